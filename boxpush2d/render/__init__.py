@@ -1,0 +1,1 @@
+"""Rendering: frames (and later trajectories, video and the browser viewer)."""

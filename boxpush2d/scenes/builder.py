@@ -1,0 +1,128 @@
+"""Placement primitives for scene generators (in the manner of MiniGrid's `place_obj`)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from boxpush2d.scenes.geometry import (
+    box_polygon,
+    circle_polygon_overlap,
+    obstacle_polygon,
+    polygons_overlap,
+    rect_polygon,
+    target_polygon,
+)
+from boxpush2d.scenes.spec import Agent, Arena, Box, Floor, Goal, Obstacle, SceneSpec, Target, Zone
+
+
+class SceneBuilder:
+    """Collects objects, answers 'is this spot free?', and produces a validated-by-schema spec."""
+
+    def __init__(self, name: str, width: float, height: float, friction: float = 0.5):
+        self.name = name
+        self.arena = Arena(width=width, height=height)
+        self.friction = friction
+        self.zones: list[Zone] = []
+        self.agents: list[Agent] = []
+        self.boxes: list[Box] = []
+        self.obstacles: list[Obstacle] = []
+        self.goal: Goal | None = None
+        self._target: Target | None = None
+
+    # --- adding objects ---------------------------------------------------------------------
+    def zone(self, name: str, polygon, friction: float) -> None:
+        self.zones.append(
+            Zone(name=name, polygon=[tuple(map(float, p)) for p in polygon], friction=friction)
+        )
+
+    def wall(
+        self,
+        x0: float,
+        y0: float,
+        x1: float,
+        y1: float,
+        name: str | None = None,
+        tag: str = "obstacle",
+    ) -> None:
+        """An axis-aligned static block spanning [x0, x1] x [y0, y1]."""
+        self.obstacle(
+            name or f"wall_{len(self.obstacles)}",
+            ((x0 + x1) / 2, (y0 + y1) / 2),
+            (abs(x1 - x0), abs(y1 - y0)),
+            tag=tag,
+        )
+
+    def obstacle(
+        self, name: str, position, size, angle: float = 0.0, tag: str = "obstacle"
+    ) -> None:
+        self.obstacles.append(
+            Obstacle(name=name, position=_v(position), size=_v(size), angle=float(angle), tag=tag)
+        )
+
+    def agent(self, position, angle: float = 0.0, **props: Any) -> None:
+        self.agents.append(Agent(position=_v(position), angle=float(angle), **props))
+
+    def box(self, position, size, angle: float = 0.0, **props: Any) -> None:
+        self.boxes.append(Box(position=_v(position), size=_v(size), angle=float(angle), **props))
+
+    def set_goal(self, **fields: Any) -> None:
+        self.goal = Goal(**fields)
+        self._target = self.goal.target
+
+    # --- free space -------------------------------------------------------------------------
+    def _footprints(self) -> list[np.ndarray]:
+        polys = [obstacle_polygon(o) for o in self.obstacles] + [box_polygon(b) for b in self.boxes]
+        if self._target is not None:
+            polys.append(target_polygon(self._target))
+        return polys
+
+    def circle_free(self, center, radius: float, gap: float = 0.0) -> bool:
+        if any(math.dist(center, a.position) < radius + a.radius + gap for a in self.agents):
+            return False
+        return not any(circle_polygon_overlap(center, radius, p, gap) for p in self._footprints())
+
+    def rect_free(self, center, size, angle: float = 0.0, gap: float = 0.0) -> bool:
+        poly = rect_polygon(center, size, angle)
+        if any(circle_polygon_overlap(a.position, a.radius, poly, gap) for a in self.agents):
+            return False
+        return not any(polygons_overlap(poly, p, gap) for p in self._footprints())
+
+    def sample_point(
+        self,
+        rng: np.random.Generator,
+        region,
+        margin: float = 0.0,
+        free_radius: float | None = None,
+        gap: float = 0.0,
+        tries: int = 200,
+    ) -> tuple[float, float] | None:
+        """A uniform point in region (x0, y0, x1, y1) shrunk by margin, optionally free of objects."""
+        x0, y0, x1, y1 = region
+        lo = np.array([x0 + margin, y0 + margin])
+        hi = np.array([x1 - margin, y1 - margin])
+        if np.any(hi < lo):
+            return None
+        for _ in range(tries):
+            p = tuple(float(v) for v in rng.uniform(lo, hi))
+            if free_radius is None or self.circle_free(p, free_radius, gap):
+                return p
+        return None
+
+    def build(self, meta: dict[str, Any] | None = None) -> SceneSpec:
+        return SceneSpec(
+            name=self.name,
+            arena=self.arena,
+            floor=Floor(friction=self.friction, zones=tuple(self.zones)),
+            agents=tuple(self.agents),
+            boxes=tuple(self.boxes),
+            obstacles=tuple(self.obstacles),
+            goal=self.goal,
+            meta=meta or {},
+        )
+
+
+def _v(p) -> tuple[float, float]:
+    return (float(p[0]), float(p[1]))

@@ -1,0 +1,468 @@
+"""Procedural scene families. Each takes typed parameters and an RNG and returns a valid SceneSpec.
+
+`generate(family, rng, params)` resamples until :func:`check_scene` passes, within a bounded number
+of tries, and raises :class:`SceneGenerationError` naming the family, parameters and last problems.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import Field
+
+from boxpush2d.config import Closed, parse_model, unknown_name_message
+from boxpush2d.errors import ConfigError, SceneGenerationError
+from boxpush2d.scenes.builder import SceneBuilder
+from boxpush2d.scenes.spec import PosFloat, SceneSpec, Size2, Vec2
+from boxpush2d.scenes.validation import check_scene
+
+BOX_LEVELS = tuple(range(1, 12))  # LV1 ... LV11, small to large
+
+
+def box_level_scale(level: int) -> float:
+    """Side-length factor of box size level LV`level`: LV1 x1.0, LV6 x1.5, LV11 x2.0."""
+    return 1.0 + 0.1 * (level - 1)
+
+
+# --------------------------------------------------------------------------------------------
+# Box-manipulation study: sparse and dense
+# --------------------------------------------------------------------------------------------
+class BoxSceneParams(Closed):
+    arena: Size2 = (24.0, 16.0)  # [m]
+    box_position: Vec2 = (6.0, 8.0)  # fixed across episodes, as in the study
+    goal_position: Vec2 = (18.0, 8.0)
+    box_angle: float | None = None  # [rad]; None: drawn uniformly
+    goal_angle: float | None = None  # [rad]; None: drawn uniformly
+    ignore_orientation: bool = False  # goal without an angle (epsilon_phi -> infinity)
+    tolerance_position: PosFloat = 0.75  # [m] epsilon_p
+    tolerance_angle: PosFloat = 0.35  # [rad] epsilon_phi
+    box_size: Size2 = (1.5, 1.0)  # [m] at LV1
+    box_level: Annotated[int, Field(ge=1, le=11)] = 1
+    box_mass: PosFloat = 10.0  # [kg]
+    agent_radius: PosFloat = 0.5  # [m]
+    agent_spawn_radius: tuple[PosFloat, PosFloat] = (1.5, 4.0)  # [m] from the box
+    obstacle_layout: Literal["fixed", "random"] = "fixed"
+    n_random_obstacles: Annotated[int, Field(ge=0, le=40)] = 6
+    obstacle_size: Size2 = (1.0, 1.0)  # [m] at scale 1 (dense: rotated to stand across the path)
+    obstacle_scale: Literal["none", "CA", "CB"] = "none"  # CA: one factor for all; CB: each its own
+    scale_factors: tuple[PosFloat, ...] = (1.0, 2.0, 3.0, 4.0)
+    friction: Annotated[float, Field(ge=0, le=2)] = 0.5
+
+
+_SPARSE_ANCHORS = ((12.0, 3.0), (12.0, 13.0), (3.0, 13.5), (21.0, 2.5))
+# Three layers between box and goal, staggered so that every layer has a gap off the straight line.
+_DENSE_ANCHORS = (
+    (9.5, 2.5), (9.5, 8.0), (9.5, 13.5),
+    (12.5, 5.0), (12.5, 11.0),
+    (15.5, 2.5), (15.5, 8.0), (15.5, 13.5),
+)  # fmt: skip
+
+
+def _scales(p: BoxSceneParams, n: int, rng: np.random.Generator) -> list[float]:
+    if p.obstacle_scale == "none":
+        return [1.0] * n
+    if p.obstacle_scale == "CA":
+        return [float(rng.choice(p.scale_factors))] * n
+    return [float(f) for f in rng.choice(p.scale_factors, size=n)]
+
+
+def _box_scene(name: str, anchors, obstacle_size, p: BoxSceneParams, rng) -> SceneBuilder:
+    b = SceneBuilder(name, *p.arena, friction=p.friction)
+    s = box_level_scale(p.box_level)
+    size = (p.box_size[0] * s, p.box_size[1] * s)
+    box_angle = p.box_angle if p.box_angle is not None else float(rng.uniform(-math.pi, math.pi))
+    b.box(p.box_position, size, box_angle, mass=p.box_mass, name="box")
+    if p.obstacle_layout == "fixed":
+        positions = list(anchors)
+    else:
+        w, h = p.arena
+        positions = []
+        for _ in range(p.n_random_obstacles):
+            pt = b.sample_point(rng, (0, 0, w, h), margin=1.0)
+            if pt is not None:
+                positions.append(pt)
+    for i, (pos, f) in enumerate(zip(positions, _scales(p, len(positions), rng), strict=True)):
+        b.obstacle(f"obstacle_{i}", pos, (obstacle_size[0] * f, obstacle_size[1] * f))
+    lo, hi = p.agent_spawn_radius
+    for _ in range(200):
+        r, a = rng.uniform(lo, hi), rng.uniform(-math.pi, math.pi)
+        pos = (p.box_position[0] + r * math.cos(a), p.box_position[1] + r * math.sin(a))
+        w, h = p.arena
+        inside = (
+            p.agent_radius <= pos[0] <= w - p.agent_radius
+            and p.agent_radius <= pos[1] <= h - p.agent_radius
+        )
+        if inside and b.circle_free(pos, p.agent_radius, gap=0.1):
+            b.agent(pos, float(rng.uniform(-math.pi, math.pi)), radius=p.agent_radius)
+            break
+    else:
+        b.agent((p.agent_radius * 2, p.agent_radius * 2), radius=p.agent_radius)
+    goal_angle = None
+    if not p.ignore_orientation:
+        goal_angle = (
+            p.goal_angle if p.goal_angle is not None else float(rng.uniform(-math.pi, math.pi))
+        )
+    b.set_goal(
+        kind="box_pose",
+        box="box",
+        position=p.goal_position,
+        angle=goal_angle,
+        tolerance={"position": p.tolerance_position, "angle": p.tolerance_angle},
+    )
+    return b
+
+
+def sparse(rng: np.random.Generator, p: BoxSceneParams) -> SceneSpec:
+    """Objects far apart; the box and goal positions fixed, their orientations random."""
+    return _box_scene("sparse", _SPARSE_ANCHORS, p.obstacle_size, p, rng).build()
+
+
+def dense(rng: np.random.Generator, p: BoxSceneParams) -> SceneSpec:
+    """Three layers of obstacles between the box and the goal."""
+    size = (p.obstacle_size[0], p.obstacle_size[1] * 2.5)
+    return _box_scene("dense", _DENSE_ANCHORS, size, p, rng).build()
+
+
+# --------------------------------------------------------------------------------------------
+# Exploration study: random arena and structured transfer scenes
+# --------------------------------------------------------------------------------------------
+class ExploreParams(Closed):
+    arena: Size2 = (50.0, 50.0)  # [m]
+    n_obstacles: Annotated[int, Field(ge=0, le=60)] = 10
+    obstacle_size: PosFloat = 3.0  # [m] square side
+    min_spawn_distance: Annotated[float, Field(ge=0)] = 2.0  # [m] free gap around every object
+    target_distance: PosFloat = 45.0  # [m] agent-to-target centre distance
+    target_size: PosFloat = 3.0  # [m]
+    agent_radius: PosFloat = 0.5
+    agent_max_speed: PosFloat = 5.0  # [m/s]
+
+
+def explore(rng: np.random.Generator, p: ExploreParams) -> SceneSpec:
+    """Random square obstacles; the target at a fixed distance from the agent."""
+    w, h = p.arena
+    b = SceneBuilder("explore", w, h)
+    half_t = p.target_size / 2
+    for _ in range(500):
+        agent = b.sample_point(rng, (0, 0, w, h), margin=p.agent_radius + 0.5)
+        ang = rng.uniform(-math.pi, math.pi)
+        tx = agent[0] + p.target_distance * math.cos(ang)
+        ty = agent[1] + p.target_distance * math.sin(ang)
+        if half_t + 0.5 <= tx <= w - half_t - 0.5 and half_t + 0.5 <= ty <= h - half_t - 0.5:
+            break
+    else:
+        raise SceneGenerationError(
+            f"explore: target_distance {p.target_distance} does not fit in an arena of {w} x {h}"
+        )
+    b.agent(
+        agent,
+        float(rng.uniform(-math.pi, math.pi)),
+        radius=p.agent_radius,
+        max_speed=p.agent_max_speed,
+    )
+    b.set_goal(
+        kind="touch_target", target={"position": (tx, ty), "size": (p.target_size, p.target_size)}
+    )
+    side = p.obstacle_size
+    for i in range(p.n_obstacles):
+        for _ in range(200):
+            c = b.sample_point(rng, (0, 0, w, h), margin=side / 2)
+            if b.rect_free(c, (side, side), gap=p.min_spawn_distance):
+                b.obstacle(f"obstacle_{i}", c, (side, side))
+                break
+    return b.build()
+
+
+class CorridorParams(Closed):
+    length: PosFloat = 60.0  # [m]
+    width: PosFloat = 6.0  # [m]
+    target_size: PosFloat = 3.0
+    agent_radius: PosFloat = 0.5
+    agent_max_speed: PosFloat = 5.0
+
+
+def _corridor(name: str, rng, p: CorridorParams) -> SceneSpec:
+    b = SceneBuilder(name, p.length, p.width)
+    y = p.width / 2
+    jitter = max(0.0, p.width / 2 - p.agent_radius - 0.3)
+    b.agent(
+        (2.0, y + rng.uniform(-jitter, jitter)),
+        0.0,
+        radius=p.agent_radius,
+        max_speed=p.agent_max_speed,
+    )
+    t = min(p.target_size, p.width - 0.2)
+    b.set_goal(
+        kind="touch_target", target={"position": (p.length - t / 2 - 0.5, y), "size": (t, t)}
+    )
+    return b.build()
+
+
+def corridor(rng: np.random.Generator, p: CorridorParams) -> SceneSpec:
+    """A long corridor; the target at its far end."""
+    return _corridor("corridor", rng, p)
+
+
+class TightCorridorParams(CorridorParams):
+    width: PosFloat = 2.5
+
+
+def corridor_tight(rng: np.random.Generator, p: TightCorridorParams) -> SceneSpec:
+    """The corridor, only a little wider than the agent."""
+    return _corridor("corridor_tight", rng, p)
+
+
+class RoomsParams(Closed):
+    arena: Size2 = (40.0, 20.0)
+    wall_thickness: PosFloat = 1.0
+    gap: PosFloat = 3.0  # [m] the opening between the rooms
+    target_size: PosFloat = 3.0
+    agent_radius: PosFloat = 0.5
+    agent_max_speed: PosFloat = 5.0
+
+
+def rooms(rng: np.random.Generator, p: RoomsParams) -> SceneSpec:
+    """Two rooms joined by an opening in the wall between them; agent in one, target in the other."""
+    w, h = p.arena
+    b = SceneBuilder("rooms", w, h)
+    x0, x1 = w / 2 - p.wall_thickness / 2, w / 2 + p.wall_thickness / 2
+    gy = float(rng.uniform(p.gap / 2 + 1.0, h - p.gap / 2 - 1.0))
+    b.wall(x0, 0, x1, gy - p.gap / 2, "wall_lower")
+    b.wall(x0, gy + p.gap / 2, x1, h, "wall_upper")
+    b.agent(b.sample_point(rng, (0, 0, x0, h), margin=1.5), float(rng.uniform(-math.pi, math.pi)),
+            radius=p.agent_radius, max_speed=p.agent_max_speed)  # fmt: skip
+    t = p.target_size
+    b.set_goal(
+        kind="touch_target",
+        target={"position": b.sample_point(rng, (x1, 0, w, h), margin=t / 2 + 0.5), "size": (t, t)},
+    )
+    return b.build()
+
+
+class TurnParams(Closed):
+    arena: Size2 = (30.0, 30.0)
+    width: PosFloat = 6.0  # [m] corridor width
+    target_size: PosFloat = 3.0
+    agent_radius: PosFloat = 0.5
+    agent_max_speed: PosFloat = 5.0
+
+
+def turn(rng: np.random.Generator, p: TurnParams) -> SceneSpec:
+    """A corridor along the bottom that turns 90 degrees left, up the right side."""
+    w, h = p.arena
+    b = SceneBuilder("turn", w, h)
+    b.wall(0, p.width, w - p.width, h, "inner_block")
+    y = p.width / 2
+    b.agent((2.0, y + rng.uniform(-1, 1)), 0.0, radius=p.agent_radius, max_speed=p.agent_max_speed)
+    t = min(p.target_size, p.width - 0.2)
+    b.set_goal(
+        kind="touch_target", target={"position": (w - p.width / 2, h - t / 2 - 0.5), "size": (t, t)}
+    )
+    return b.build()
+
+
+class CrossroadParams(Closed):
+    arena: Size2 = (40.0, 40.0)
+    width: PosFloat = 6.0
+    exit: Literal["random", "left", "straight", "right"] = "random"
+    target_size: PosFloat = 3.0
+    agent_radius: PosFloat = 0.5
+    agent_max_speed: PosFloat = 5.0
+
+
+def crossroad(rng: np.random.Generator, p: CrossroadParams) -> SceneSpec:
+    """Two corridors crossing; the agent enters from the bottom, the target waits at one exit."""
+    w, h = p.arena
+    b = SceneBuilder("crossroad", w, h)
+    cx0, cx1 = (w - p.width) / 2, (w + p.width) / 2
+    cy0, cy1 = (h - p.width) / 2, (h + p.width) / 2
+    b.wall(0, 0, cx0, cy0, "block_sw")
+    b.wall(cx1, 0, w, cy0, "block_se")
+    b.wall(0, cy1, cx0, h, "block_nw")
+    b.wall(cx1, cy1, w, h, "block_ne")
+    b.agent(
+        (w / 2 + rng.uniform(-1, 1), 2.0),
+        math.pi / 2,
+        radius=p.agent_radius,
+        max_speed=p.agent_max_speed,
+    )
+    exit_ = p.exit if p.exit != "random" else str(rng.choice(["left", "straight", "right"]))
+    t = min(p.target_size, p.width - 0.2)
+    pos = {
+        "left": (t / 2 + 0.5, h / 2),
+        "straight": (w / 2, h - t / 2 - 0.5),
+        "right": (w - t / 2 - 0.5, h / 2),
+    }
+    b.set_goal(kind="touch_target", target={"position": pos[exit_], "size": (t, t)})
+    return b.build(meta={"exit": exit_})
+
+
+# --------------------------------------------------------------------------------------------
+# Physics-aware study: friction bands and variable mass
+# --------------------------------------------------------------------------------------------
+class FrictionBandsParams(Closed):
+    arena: Size2 = (16.0, 8.0)  # [m]
+    low_friction: Annotated[float, Field(ge=0, le=2)] = 0.2
+    high_friction: Annotated[float, Field(ge=0, le=2)] = 0.8
+    start_band: Literal["low", "high"] = "low"
+    box_size: Size2 = (1.0, 1.0)
+    box_mass: PosFloat = 10.0
+    region_size: Size2 = (3.0, 2.5)  # [m] the target region
+    agent_radius: PosFloat = 0.4
+
+
+def friction_bands(rng: np.random.Generator, p: FrictionBandsParams) -> SceneSpec:
+    """Two horizontal bands (low friction below, high above); the target region on the other band.
+
+    The straight line from box to region crosses between bands early; a path that stays on the
+    low band for longer is longer but cheaper, so energy-aware and baseline policies can differ.
+    """
+    w, h = p.arena
+    mid = h / 2
+    b = SceneBuilder("friction_bands", w, h, friction=p.high_friction)
+    b.zone("low_band", [(0, 0), (w, 0), (w, mid), (0, mid)], p.low_friction)
+    b.zone("high_band", [(0, mid), (w, mid), (w, h), (0, h)], p.high_friction)
+    start_lo, start_hi = (0.0, mid) if p.start_band == "low" else (mid, h)
+    goal_lo, goal_hi = (mid, h) if p.start_band == "low" else (0.0, mid)
+    by = float(rng.uniform(start_lo + 1.2, start_hi - 1.2))
+    bx = float(rng.uniform(2.5, 4.0))
+    b.box((bx, by), p.box_size, float(rng.uniform(-math.pi, math.pi)), mass=p.box_mass)
+    rw, rh = p.region_size
+    rx = float(rng.uniform(w - rw / 2 - 2.5, w - rw / 2 - 0.5))
+    ry = float(rng.uniform(goal_lo + rh / 2 + 0.3, goal_hi - rh / 2 - 0.3))
+    region = [
+        (rx - rw / 2, ry - rh / 2),
+        (rx + rw / 2, ry - rh / 2),
+        (rx + rw / 2, ry + rh / 2),
+        (rx - rw / 2, ry + rh / 2),
+    ]
+    ax = b.sample_point(
+        rng,
+        (0.5, start_lo, bx, start_hi),
+        margin=p.agent_radius + 0.1,
+        free_radius=p.agent_radius,
+        gap=0.2,
+    )
+    b.agent(
+        ax or (1.0, (start_lo + start_hi) / 2),
+        float(rng.uniform(-math.pi, math.pi)),
+        radius=p.agent_radius,
+    )
+    b.set_goal(kind="box_in_region", box="box", polygon=region)
+    return b.build()
+
+
+VARIABLE_MASS_CONFIGURATIONS = 16  # 2 choices (light box left/right) for each of 4 facings
+
+
+class VariableMassParams(Closed):
+    arena: Size2 = (12.0, 12.0)
+    circle_radius: PosFloat = 4.0  # [m]
+    box_distance: PosFloat = 2.0  # [m] from the agent (the circle's centre)
+    box_size: Size2 = (1.0, 1.0)
+    light_mass: PosFloat = 10.0  # [kg]
+    heavy_mass: PosFloat = 50.0  # [kg]
+    configuration: Annotated[int, Field(ge=0, lt=VARIABLE_MASS_CONFIGURATIONS)] = 0
+    facing: Annotated[int, Field(ge=0, le=3)] | None = None  # None: drawn from the 4 facings
+    friction: Annotated[float, Field(ge=0, le=2)] = 0.5
+    agent_radius: PosFloat = 0.4
+
+
+def light_on_left(configuration: int, facing: int) -> bool:
+    """Bit `facing` of the configuration index: 1 puts the light box on the agent's left."""
+    return bool((configuration >> facing) & 1)
+
+
+def variable_mass(rng: np.random.Generator, p: VariableMassParams) -> SceneSpec:
+    """The agent at the centre of a circle, a light and a heavy box either side of it."""
+    w, h = p.arena
+    c = (w / 2, h / 2)
+    b = SceneBuilder("variable_mass", w, h, friction=p.friction)
+    facing = p.facing if p.facing is not None else int(rng.integers(4))
+    heading = facing * math.pi / 2
+    left = (
+        c[0] + p.box_distance * math.cos(heading + math.pi / 2),
+        c[1] + p.box_distance * math.sin(heading + math.pi / 2),
+    )
+    right = (
+        c[0] + p.box_distance * math.cos(heading - math.pi / 2),
+        c[1] + p.box_distance * math.sin(heading - math.pi / 2),
+    )
+    light, heavy = (left, right) if light_on_left(p.configuration, facing) else (right, left)
+    b.box(light, p.box_size, heading, mass=p.light_mass, name="light_box", color=(240, 190, 80))
+    b.box(heavy, p.box_size, heading, mass=p.heavy_mass, name="heavy_box", color=(150, 80, 30))
+    b.agent(c, heading, radius=p.agent_radius)
+    b.set_goal(kind="box_outside_circle", center=c, radius=p.circle_radius)
+    return b.build(meta={"configuration": p.configuration, "facing": facing})
+
+
+# --------------------------------------------------------------------------------------------
+# Registry
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Family:
+    name: str
+    params: type[Closed]
+    make: Callable[[np.random.Generator, Any], SceneSpec]
+
+    @property
+    def doc(self) -> str:
+        return (self.make.__doc__ or "").strip().splitlines()[0]
+
+
+FAMILIES: dict[str, Family] = {
+    f.name: f
+    for f in (
+        Family("sparse", BoxSceneParams, sparse),
+        Family("dense", BoxSceneParams, dense),
+        Family("explore", ExploreParams, explore),
+        Family("rooms", RoomsParams, rooms),
+        Family("corridor", CorridorParams, corridor),
+        Family("corridor_tight", TightCorridorParams, corridor_tight),
+        Family("turn", TurnParams, turn),
+        Family("crossroad", CrossroadParams, crossroad),
+        Family("friction_bands", FrictionBandsParams, friction_bands),
+        Family("variable_mass", VariableMassParams, variable_mass),
+    )
+}
+
+MAX_TRIES = 100
+
+
+def family(name: str) -> Family:
+    if name not in FAMILIES:
+        raise ConfigError([unknown_name_message("scene family", name, list(FAMILIES))])
+    return FAMILIES[name]
+
+
+def family_params(name: str, params: dict[str, Any] | Closed | None = None) -> Closed:
+    fam = family(name)
+    if isinstance(params, fam.params):
+        return params
+    return parse_model(fam.params, dict(params or {}), source=f"scene_params of '{name}'")
+
+
+def generate(
+    name: str,
+    rng: np.random.Generator | int | None = None,
+    params: dict[str, Any] | Closed | None = None,
+    max_tries: int = MAX_TRIES,
+) -> SceneSpec:
+    """A valid scene of family `name`, drawn from `rng` alone (an int seeds a new Generator)."""
+    fam = family(name)
+    p = family_params(name, params)
+    gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    problems: list[str] = []
+    for _ in range(max_tries):
+        spec = fam.make(gen, p)
+        problems = check_scene(spec)
+        if not problems:
+            meta = {"family": name, "params": p.model_dump(mode="json"), **spec.meta}
+            return spec.replace(meta=meta)
+    raise SceneGenerationError(
+        f"scene family '{name}' produced no valid scene in {max_tries} tries with parameters "
+        f"{p.model_dump(mode='json')}; last problems: {'; '.join(problems[:3])}"
+    )

@@ -1,0 +1,126 @@
+"""Plane geometry on numpy arrays: footprints of scene objects and overlap tests.
+
+Polygons are (n, 2) float arrays, counter-clockwise. Obstacle and box footprints are convex, so
+overlap uses the separating-axis theorem; floor zones may be concave (point tests only).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from boxpush2d.scenes.spec import Box, Obstacle, SceneSpec, Target
+
+
+def rect_polygon(center, size, angle: float = 0.0) -> np.ndarray:
+    hx, hy = 0.5 * size[0], 0.5 * size[1]
+    local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+    c, s = math.cos(angle), math.sin(angle)
+    return local @ np.array([[c, s], [-s, c]]) + np.asarray(center, dtype=float)
+
+
+def signed_area(poly) -> float:
+    p = np.asarray(poly, dtype=float)
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def ccw(poly) -> np.ndarray:
+    p = np.asarray(poly, dtype=float)
+    return p if signed_area(p) >= 0 else p[::-1].copy()
+
+
+def is_convex(poly) -> bool:
+    p = ccw(poly)
+    edges = np.roll(p, -1, axis=0) - p
+    nxt = np.roll(edges, -1, axis=0)
+    cross = edges[:, 0] * nxt[:, 1] - edges[:, 1] * nxt[:, 0]
+    return bool(np.all(cross >= -1e-12)) and abs(signed_area(p)) > 1e-12
+
+
+def centroid(poly) -> np.ndarray:
+    p = ccw(poly)
+    x, y = p[:, 0], p[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    a = cross.sum() / 2.0
+    return np.array([((x + xn) * cross).sum(), ((y + yn) * cross).sum()]) / (6.0 * a)
+
+
+def obstacle_polygon(ob: Obstacle) -> np.ndarray:
+    if ob.polygon is not None:
+        return ccw(ob.polygon)
+    return rect_polygon(ob.position, ob.size, ob.angle)
+
+
+def box_polygon(box: Box, pose=None) -> np.ndarray:
+    x, y, a = pose if pose is not None else (*box.position, box.angle)
+    return rect_polygon((x, y), box.size, a)
+
+
+def target_polygon(target: Target) -> np.ndarray:
+    return rect_polygon(target.position, target.size, 0.0)
+
+
+def _project(poly: np.ndarray, axis: np.ndarray) -> tuple[float, float]:
+    d = poly @ axis
+    return float(d.min()), float(d.max())
+
+
+def polygons_overlap(a: np.ndarray, b: np.ndarray, margin: float = 0.0) -> bool:
+    """True when convex polygons `a` and `b` come closer than `margin` (SAT, edge normals)."""
+    for poly in (a, b):
+        edges = np.roll(poly, -1, axis=0) - poly
+        normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        for n in normals:
+            amin, amax = _project(a, n)
+            bmin, bmax = _project(b, n)
+            if amax + margin <= bmin or bmax + margin <= amin:
+                return False
+    return True
+
+
+def point_polygon_distance(point, poly: np.ndarray) -> float:
+    """Distance from a point to a polygon's boundary, negative inside (any simple polygon)."""
+    p = np.asarray(point, dtype=float)
+    a = poly
+    b = np.roll(poly, -1, axis=0)
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.einsum("ij,ij->i", ab, ab), 0.0, 1.0)
+    closest = a + t[:, None] * ab
+    d = float(np.min(np.linalg.norm(closest - p, axis=1)))
+    return -d if points_in_polygon(p[None, :], poly)[0] else d
+
+
+def circle_polygon_overlap(center, radius: float, poly: np.ndarray, margin: float = 0.0) -> bool:
+    return point_polygon_distance(center, poly) < radius + margin
+
+
+def points_in_polygon(points: np.ndarray, poly) -> np.ndarray:
+    """Even-odd test for many points against one simple polygon (concave allowed)."""
+    pts = np.asarray(points, dtype=float)
+    poly = np.asarray(poly, dtype=float)
+    x, y = pts[:, 0:1], pts[:, 1:2]
+    x1, y1 = poly[:, 0], poly[:, 1]
+    x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
+    straddles = (y1 > y) != (y2 > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x_cross = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
+    return np.count_nonzero(straddles & (x < x_cross), axis=1) % 2 == 1
+
+
+def inside_arena(poly: np.ndarray, spec: SceneSpec, margin: float = 0.0) -> bool:
+    w, h = spec.arena.width, spec.arena.height
+    return bool(
+        np.all(poly[:, 0] >= margin - 1e-9)
+        and np.all(poly[:, 0] <= w - margin + 1e-9)
+        and np.all(poly[:, 1] >= margin - 1e-9)
+        and np.all(poly[:, 1] <= h - margin + 1e-9)
+    )
+
+
+def wrap_angle(a: float) -> float:
+    """Angle in (-pi, pi]."""
+    return math.atan2(math.sin(a), math.cos(a))
