@@ -62,7 +62,7 @@ def _loc_text(loc: tuple[Any, ...], raw: Any) -> str:
                 continue
             parts.append(("." if parts else "") + str(item))
             node = node.get(item) if isinstance(node, dict) else None
-    return "".join(parts) or "(top level)"
+    return "".join(parts)
 
 
 def _is_tag(item: str) -> bool:
@@ -90,7 +90,8 @@ def format_validation_error(err: ValidationError, raw: Any) -> list[str]:
                 msg = msg[len(prefix) :]
         if e["type"] == "finite_number":
             msg = "must be a finite number (got NaN or infinity)"
-        lines.append(f"{_loc_text(tuple(e['loc']), raw)}: {msg}")
+        where = _loc_text(tuple(e["loc"]), raw)
+        lines.append(f"{where}: {msg}" if where else msg)
     return lines
 
 

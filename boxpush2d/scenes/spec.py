@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import Field, model_validator
+from pydantic import Field, model_serializer, model_validator
 
 from boxpush2d.config import Closed
 
@@ -150,6 +150,12 @@ class Goal(Closed):
         if problems:
             raise ValueError("; ".join(problems))
         return data
+
+    @model_serializer(mode="wrap")
+    def _only_fields_of_kind(self, handler):
+        required, optional = _GOAL_FIELDS[self.kind]
+        keep = required | optional | {"kind"}
+        return {k: v for k, v in handler(self).items() if k in keep}
 
 
 class SceneSpec(Closed):

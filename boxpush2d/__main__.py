@@ -1,0 +1,3 @@
+from boxpush2d.cli import main
+
+main()

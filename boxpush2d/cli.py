@@ -1,0 +1,196 @@
+"""The `boxpush2d` command line. User mistakes print a message and exit 2, never a traceback."""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+import yaml
+from rich.console import Console
+from rich.table import Table
+
+from boxpush2d.errors import BoxPushError
+
+app = typer.Typer(no_args_is_help=True, add_completion=False, help=__doc__)
+scenes_app = typer.Typer(no_args_is_help=True, help="List, show, validate and generate scenes.")
+app.add_typer(scenes_app, name="scenes")
+out = Console()
+err = Console(stderr=True)
+
+EXIT_USER_ERROR = 2
+
+
+def user_errors(fn):
+    """Turn a BoxPushError into its message and exit code 2."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except BoxPushError as e:
+            err.print(f"[bold red]error:[/] {e}", markup=True, highlight=False, soft_wrap=True)
+            raise typer.Exit(EXIT_USER_ERROR) from None
+
+    return wrapper
+
+
+def parse_params(pairs: list[str] | None) -> dict[str, Any]:
+    """`key=value` pairs, each value read as YAML (`box_level=6`, `arena=[30, 20]`)."""
+    params: dict[str, Any] = {}
+    for pair in pairs or []:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise BoxPushError(f"--param '{pair}': expected key=value")
+        try:
+            params[key.strip()] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            raise BoxPushError(f"--param '{pair}': the value is not valid YAML") from None
+    return params
+
+
+Params = Annotated[
+    list[str] | None, typer.Option("--param", "-p", help="Generator parameter key=value.")
+]
+Seed = Annotated[int, typer.Option(help="Seed of the generator's RNG.")]
+
+
+@scenes_app.command("list")
+@user_errors
+def scenes_list() -> None:
+    """Scene families (generated) and catalog scenes (YAML files)."""
+    from boxpush2d.scenes import FAMILIES, catalog_names
+
+    table = Table("name", "kind", "description")
+    for name, fam in FAMILIES.items():
+        table.add_row(name, "family", fam.doc)
+    for name in catalog_names():
+        table.add_row(name, "catalog", "")
+    out.print(table)
+
+
+@scenes_app.command("show")
+@user_errors
+def scenes_show(
+    scene: Annotated[str, typer.Argument(help="Family name, catalog name or YAML path.")],
+    png: Annotated[Path | None, typer.Option(help="Write a picture of the scene.")] = None,
+    seed: Seed = 0,
+    param: Params = None,
+    size: Annotated[int, typer.Option(help="Picture width and height [px].")] = 640,
+) -> None:
+    """Summarise a scene and optionally draw it."""
+    from boxpush2d.scenes import resolve
+
+    spec = resolve(scene, seed, parse_params(param) or None)
+    g = spec.goal
+    out.print(
+        f"{spec.name}: arena {spec.arena.width} x {spec.arena.height} m, {len(spec.agents)} agent(s), "
+        f"{len(spec.boxes)} box(es), {len(spec.obstacles)} obstacle(s), {len(spec.floor.zones)} zone(s), "
+        f"goal {g.kind if g else 'none'}",
+        highlight=False,
+    )
+    if png is not None:
+        from boxpush2d.render.frames import render_scene, save_png
+
+        save_png(render_scene(spec, size=(size, size), title=spec.name), png)
+        out.print(f"wrote {png}", highlight=False)
+
+
+@scenes_app.command("validate")
+def scenes_validate(files: Annotated[list[Path], typer.Argument(help="Scene YAML files.")]) -> None:
+    """Exit 0 when every file is valid; print each problem and exit 2 otherwise."""
+    from boxpush2d.scenes import load
+
+    bad = 0
+    for f in files:
+        try:
+            load(f)
+            out.print(f"ok: {f}", highlight=False)
+        except BoxPushError as e:
+            bad += 1
+            err.print(str(e), highlight=False, markup=False, soft_wrap=True)
+    if bad:
+        raise typer.Exit(EXIT_USER_ERROR)
+
+
+@scenes_app.command("schema")
+@user_errors
+def scenes_schema(
+    out_file: Annotated[
+        Path | None, typer.Option("--out", help="Write to a file instead of stdout.")
+    ] = None,
+) -> None:
+    """The scene file's JSON Schema, for editor completion."""
+    from boxpush2d.scenes.spec import SceneSpec
+
+    text = json.dumps(SceneSpec.model_json_schema(), indent=2)
+    if out_file is None:
+        sys.stdout.write(text + "\n")
+    else:
+        from boxpush2d.scenes.io import write_text_atomic
+
+        write_text_atomic(out_file, text + "\n")
+
+
+@scenes_app.command("generate")
+@user_errors
+def scenes_generate(
+    family: Annotated[str, typer.Argument(help="Scene family.")],
+    seed: Seed = 0,
+    param: Params = None,
+    out_file: Annotated[
+        Path | None, typer.Option("--out", help="Write YAML here (default: stdout).")
+    ] = None,
+) -> None:
+    """Generate one scene of a family and print or save it as YAML."""
+    from boxpush2d.scenes import generate, save
+
+    spec = generate(family, seed, parse_params(param))
+    if out_file is None:
+        sys.stdout.write(spec.to_yaml())
+    else:
+        save(spec, out_file)
+        out.print(f"wrote {out_file}", highlight=False)
+
+
+@app.command("demo")
+@user_errors
+def demo(
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out"),
+    seed: Seed = 0,
+    per_family: Annotated[int, typer.Option(help="Scenes drawn per family for validation.")] = 20,
+) -> None:
+    """The main job on embedded defaults: generate and validate every scene family, draw a sheet."""
+    from boxpush2d.render.frames import render_scene, save_png, sheet
+    from boxpush2d.scenes import FAMILIES, catalog, catalog_names, check_scene, generate, save
+
+    frames = []
+    table = Table("scene", "kind", "validated", "obstacles")
+    for i, name in enumerate(FAMILIES):
+        specs = [generate(name, seed + i * 1000 + k) for k in range(per_family)]
+        bad = sum(bool(check_scene(s)) for s in specs)
+        if bad:
+            raise BoxPushError(
+                f"family '{name}': {bad} of {per_family} generated scenes are invalid"
+            )
+        save(specs[0], out_dir / "scenes" / f"{name}.yaml")
+        frames.append(render_scene(specs[0], size=(360, 360), title=name))
+        table.add_row(name, "family", f"{per_family}/{per_family}", str(len(specs[0].obstacles)))
+    for name in catalog_names():
+        spec = catalog(name)
+        frames.append(render_scene(spec, size=(360, 360), title=name))
+        table.add_row(name, "catalog", "1/1", str(len(spec.obstacles)))
+    save_png(sheet(frames, cols=5), out_dir / "scenes.png")
+    out.print(table)
+    out.print(f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml", highlight=False)
+
+
+def main() -> None:
+    app()
+
+
+if __name__ == "__main__":
+    main()
