@@ -85,4 +85,4 @@ class OccupancyGrid:
 def grid_cell(spec: SceneSpec) -> float:
     """A cell small enough to resolve the narrowest clearance in the scene."""
     sizes = [a.radius for a in spec.agents] + [0.5 * min(b.size) for b in spec.boxes]
-    return float(np.clip(min(sizes) / 3.0, 0.05, 0.25))
+    return float(np.clip(min(sizes) / 5.0, 0.04, 0.2))
