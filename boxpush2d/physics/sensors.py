@@ -22,10 +22,12 @@ from boxpush2d.physics.world import World
 
 
 class RaySensorConfig(Closed):
-    """Either `n_rays` spread evenly over 360 degrees, or a fan of 2·rays_per_direction + 1."""
+    """One layout: `n_rays` evenly over 360 degrees; a fan of 2·rays_per_direction + 1 as in
+    ML-Agents; or `fan_rays` spread evenly from -max_ray_degrees to +max_ray_degrees."""
 
     n_rays: Annotated[int, Field(ge=1, le=360)] | None = None
     rays_per_direction: Annotated[int, Field(ge=0, le=180)] | None = None
+    fan_rays: Annotated[int, Field(ge=2, le=360)] | None = None
     max_ray_degrees: Annotated[float, Field(gt=0, le=180)] = 90.0  # half-angle of the fan
     ray_length: Annotated[float, Field(gt=0)] = 10.0  # [m] from the owner's edge
     cast_radius: Annotated[float, Field(ge=0)] = 0.0  # [m] 0: thin rays; >0: circle casts
@@ -34,9 +36,11 @@ class RaySensorConfig(Closed):
 
     @model_validator(mode="after")
     def _one_layout(self) -> RaySensorConfig:
-        if (self.n_rays is None) == (self.rays_per_direction is None):
+        layouts = (self.n_rays, self.rays_per_direction, self.fan_rays)
+        if sum(v is not None for v in layouts) != 1:
             raise ValueError(
-                "give exactly one of 'n_rays' (around 360°) or 'rays_per_direction' (a fan)"
+                "give exactly one of 'n_rays' (around 360°), 'rays_per_direction' (an ML-Agents fan) "
+                "or 'fan_rays' (evenly over ±max_ray_degrees)"
             )
         if len(set(self.detectable_tags)) != len(self.detectable_tags):
             raise ValueError(f"detectable_tags has duplicates: {list(self.detectable_tags)}")
@@ -44,7 +48,11 @@ class RaySensorConfig(Closed):
 
     @property
     def count(self) -> int:
-        return self.n_rays if self.n_rays is not None else 2 * self.rays_per_direction + 1
+        if self.n_rays is not None:
+            return self.n_rays
+        if self.fan_rays is not None:
+            return self.fan_rays
+        return 2 * self.rays_per_direction + 1
 
     @property
     def ray_width(self) -> int:
@@ -62,6 +70,9 @@ class RaySensorConfig(Closed):
         """
         if self.n_rays is not None:
             return np.arange(self.n_rays) * (2 * math.pi / self.n_rays)
+        if self.fan_rays is not None:
+            half = math.radians(self.max_ray_degrees)
+            return np.linspace(-half, half, self.fan_rays)
         n = self.rays_per_direction
         if n == 0:
             return np.zeros(1)
@@ -130,6 +141,19 @@ class RaySensor:
             out[i, -1] = hit.alpha
             self.last_fractions[i] = hit.alpha
             self.last_tags[i] = tag
+        return out
+
+    def segments(self) -> list[tuple[tuple[float, float], tuple[float, float], str | None]]:
+        """(start, end, tag) of each ray as last cast, for drawing."""
+        x, y, heading = self.world.pose(self.owner)
+        out = []
+        for a, off, f, tag in zip(
+            self.angles, self._offsets, self.last_fractions, self.last_tags, strict=True
+        ):
+            dx, dy = math.cos(heading + a), math.sin(heading + a)
+            start = (x + off * dx, y + off * dy)
+            reach = f * self.config.ray_length
+            out.append((start, (start[0] + reach * dx, start[1] + reach * dy), tag))
         return out
 
     def reset(self) -> None:

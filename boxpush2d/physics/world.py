@@ -201,13 +201,13 @@ class World:
 
     def friction_at(self, x: float, y: float) -> float:
         for poly, mu in self._zones:
-            if _point_in_polygon(x, y, poly):
+            if point_in_polygon(x, y, poly):
                 return mu
         return self.spec.floor.friction
 
     def zone_at(self, x: float, y: float) -> str | None:
         for z in reversed(self.spec.floor.zones):
-            if _point_in_polygon(x, y, z.polygon):
+            if point_in_polygon(x, y, z.polygon):
                 return z.name
         return None
 
@@ -332,7 +332,7 @@ class World:
             raise PhysicsGuardError("; ".join(problems))
 
 
-def _point_in_polygon(x: float, y: float, poly) -> bool:
+def point_in_polygon(x: float, y: float, poly) -> bool:
     inside = False
     n = len(poly)
     for i in range(n):

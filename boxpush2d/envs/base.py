@@ -1,0 +1,354 @@
+"""The common machinery of every boxpush2d env: config, scene per reset, physics, sensing,
+actions, reward and rendering, each chosen by name. Tasks subclass and set DEFAULTS."""
+
+from __future__ import annotations
+
+import copy
+import math
+from typing import Annotated, Any, ClassVar, Literal
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from pydantic import Field
+
+from boxpush2d.config import Closed, parse_model
+from boxpush2d.envs import goals
+from boxpush2d.envs.actions import ACTION_MODES, make_action_mode
+from boxpush2d.envs.observations import PARTS, require_parts
+from boxpush2d.errors import ConfigError
+from boxpush2d.physics import RaySensor, RaySensorConfig, World
+from boxpush2d.rewards import RewardFn, RewardParams, Snapshot, StepContext, resolve_weights
+from boxpush2d.scenes import FAMILIES, resolve
+from boxpush2d.scenes.geometry import wrap_angle
+from boxpush2d.scenes.spec import SceneSpec
+
+OBSTACLE_KINDS = ("agent-obstacle", "agent-wall", "box-obstacle", "box-wall")
+
+
+class SensorsConfig(Closed):
+    agent: RaySensorConfig | None = None
+    box: RaySensorConfig | None = None
+
+
+class RandomizeConfig(Closed):
+    """What is re-drawn at each reset on top of the scene (generated families draw their own)."""
+
+    box_angle: bool = False
+    goal_angle: bool = False
+    agent_angle: bool = False
+
+
+class EnvConfig(Closed):
+    scene: str | SceneSpec = "sparse"  # family, catalog name, YAML path, or a SceneSpec
+    scene_params: dict[str, Any] = {}
+    randomize: RandomizeConfig = RandomizeConfig()
+    action_mode: str = "discrete6"
+    sensors: SensorsConfig = SensorsConfig()
+    observation: tuple[str, ...] = ()
+    rewards: dict[str, Any] | str | None = None
+    reward_params: RewardParams = RewardParams()
+    goal: Literal["scene", "behind_box"] = "scene"  # behind_box: reach the box's pushing side
+    max_steps: Annotated[int, Field(ge=1)] = 500
+    decision_period: Annotated[int, Field(ge=1, le=100)] = 5  # physics steps per action
+    physics_dt: Annotated[float, Field(gt=0, le=0.1)] = 0.02  # [s]
+    reward_floor: float | None = None  # end the episode when the return drops below this
+    render_mode: Literal["rgb_array"] | None = None
+    render_size: tuple[Annotated[int, Field(ge=16)], Annotated[int, Field(ge=16)]] = (512, 512)
+
+
+def deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if (
+            isinstance(v, dict)
+            and isinstance(out.get(k), dict)
+            and k not in ("rewards", "scene_params")
+        ):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+class BoxPushEnv(gym.Env):
+    """Base class; see the task classes for Description / Observation / Action / Reward sections."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
+    DEFAULTS: ClassVar[dict[str, Any]] = {}
+    DEFAULT_PRESET: ClassVar[str] = "box_manipulation"
+    ENV_ID: ClassVar[str] = ""
+
+    def __init__(self, **kwargs: Any):
+        raw = deep_merge(self.DEFAULTS, kwargs)
+        self.config = parse_model(
+            EnvConfig, raw, source=f"{self.ENV_ID or type(self).__name__} kwargs"
+        )
+        cfg = self.config
+        problems = []
+        if cfg.action_mode not in ACTION_MODES:
+            problems.append(
+                f"action_mode: unknown '{cfg.action_mode}'; allowed: {', '.join(ACTION_MODES)}"
+            )
+        for part in cfg.observation:
+            if (
+                part in ("agent_rays", "box_rays")
+                and getattr(cfg.sensors, part.split("_")[0]) is None
+            ):
+                problems.append(f"observation: '{part}' needs sensors.{part.split('_')[0]}")
+        if problems:
+            raise ConfigError(problems, f"{self.ENV_ID} kwargs")
+        require_parts(cfg.observation)
+        self.weights = resolve_weights(cfg.rewards, self.DEFAULT_PRESET)
+        self.reward_fn = RewardFn(self.weights)
+        self.render_mode = cfg.render_mode
+        self._family = isinstance(cfg.scene, str) and cfg.scene in FAMILIES
+        self._fixed_scene = (
+            None if self._family else resolve(cfg.scene, None, cfg.scene_params or None)
+        )
+        # One scene now fixes the observation and action spaces (a generated family keeps them).
+        self._new_episode(self._draw_scene(np.random.default_rng(0)))
+        self.action_space = self.mode.space
+        sizes = [PARTS[p].size(self) for p in cfg.observation]
+        low = np.concatenate(
+            [np.full(n, PARTS[p].low) for p, n in zip(cfg.observation, sizes, strict=True)]
+        )
+        high = np.concatenate(
+            [np.full(n, PARTS[p].high) for p, n in zip(cfg.observation, sizes, strict=True)]
+        )
+        self.observation_space = spaces.Box(
+            low.astype(np.float32), high.astype(np.float32), dtype=np.float32
+        )
+        self._low, self._high = low, high
+
+    # --- scene and episode ------------------------------------------------------------------
+    def _draw_scene(self, rng: np.random.Generator) -> SceneSpec:
+        cfg = self.config
+        spec = resolve(cfg.scene, rng, cfg.scene_params) if self._family else self._fixed_scene
+        spec = self._randomize(spec, rng)
+        if cfg.goal == "behind_box":
+            spec = behind_box_goal(spec)
+        if spec.goal is None:
+            raise ConfigError([f"scene '{spec.name}' has no goal; this task needs one"])
+        return spec
+
+    def _randomize(self, spec: SceneSpec, rng: np.random.Generator) -> SceneSpec:
+        r = self.config.randomize
+        if r.box_angle and spec.boxes:
+            boxes = tuple(
+                b.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))})
+                for b in spec.boxes
+            )
+            spec = spec.replace(boxes=boxes)
+        if r.goal_angle and spec.goal is not None and spec.goal.kind == "box_pose":
+            spec = spec.replace(
+                goal=spec.goal.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))})
+            )
+        if r.agent_angle:
+            agents = tuple(
+                a.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))})
+                for a in spec.agents
+            )
+            spec = spec.replace(agents=agents)
+        return spec
+
+    def _new_episode(self, spec: SceneSpec) -> None:
+        cfg = self.config
+        self.scene = spec
+        self.world = World(spec)
+        if cfg.physics_dt > self.world.max_dt:
+            raise ConfigError(
+                [
+                    f"physics_dt {cfg.physics_dt} s exceeds {self.world.max_dt:.4g} s, the largest step at "
+                    f"which scene '{spec.name}' cannot tunnel; lower physics_dt"
+                ]  # fmt: skip
+            )
+        self.agent_name = spec.agent(spec.goal.agent).name
+        self.box_name = goals.goal_box_name(spec)
+        self.sensors: dict[str, RaySensor] = {}
+        if cfg.sensors.agent is not None:
+            self.sensors["agent"] = RaySensor(cfg.sensors.agent, self.world, self.agent_name)
+        if cfg.sensors.box is not None and self.box_name is not None:
+            self.sensors["box"] = RaySensor(cfg.sensors.box, self.world, self.box_name)
+        agent = spec.agent(self.agent_name)
+        self.mode = make_action_mode(
+            cfg.action_mode, agent.max_speed, agent.max_angular_speed, agent.radius
+        )
+        self.diagonal = math.hypot(spec.arena.width, spec.arena.height)
+        self.steps = 0
+        self.episode_return = 0.0
+        self.episode_collisions = 0
+        self.episode_energy = 0.0
+        self.targets = 0
+        self._snapshot = self._snap()
+
+    # --- goal measures used by observations -------------------------------------------------
+    def goal_point(self) -> tuple[float, float]:
+        return goals.goal_point(self.scene)
+
+    def orientation_error(self) -> float:
+        return goals.orientation_error(self.scene, self.world)
+
+    def _snap(self) -> Snapshot:
+        w = self.world
+        return Snapshot(
+            agent=w.pose(self.agent_name),
+            agent_velocity=w.velocity(self.agent_name),
+            box=w.pose(self.box_name) if self.box_name else None,
+            goal_distance=goals.goal_distance(self.scene, w, self.agent_name),
+            orientation_error=self.orientation_error(),
+        )
+
+    def _observe(self) -> np.ndarray:
+        values = np.concatenate([PARTS[p].read(self) for p in self.config.observation])
+        return np.clip(values, self._low, self._high).astype(np.float32)
+
+    # --- gymnasium API ----------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        self._new_episode(self._draw_scene(self.np_random))
+        self.mode.reset()
+        for s in self.sensors.values():
+            s.reset()
+        return self._observe(), self._info({}, [], [], 0.0, False)
+
+    def step(self, action):
+        cfg = self.config
+        dt = cfg.physics_dt
+        decision_dt = dt * cfg.decision_period
+        fwd, left, omega = self.mode.command(action, decision_dt)
+        began: list[str] = []
+        touching: set[str] = set()
+        collided = pushing = touched = False
+        collisions_began = agent_began = 0
+        impact = energy = 0.0
+        agent_mass = self.scene.agent(self.agent_name).mass
+        for _ in range(cfg.decision_period):
+            _, _, heading = self.world.pose(self.agent_name)
+            c, s = math.cos(heading), math.sin(heading)
+            self.world.drive(self.agent_name, fwd * c - left * s, fwd * s + left * c, omega)
+            ledger = self.world.step(dt)
+            for contact in ledger.contacts:
+                touching.add(contact.kind)
+                involved = self.agent_name in (contact.a, contact.b) or self.box_name in (
+                    contact.a,
+                    contact.b,
+                )
+                if contact.kind in OBSTACLE_KINDS and involved:
+                    collided = True
+                    if contact.began:
+                        collisions_began += 1
+                        if contact.kind.startswith("agent"):
+                            agent_began += 1
+                            impact += contact.impulse / agent_mass
+                if contact.kind == "agent-box" and self.agent_name in (contact.a, contact.b):
+                    pushing = True
+                if contact.began:
+                    began.append(contact.kind)
+            energy += sum(self.world.step_energy.values())
+            if self.scene.goal.kind == "touch_target" and self.world.touching_target(
+                self.agent_name
+            ):
+                touched = True
+        self.steps += 1
+        self.episode_collisions += agent_began
+        self.episode_energy += energy
+        success = goals.is_finished(self.scene, self.world, self.agent_name, touched)
+        self.targets += int(touched)
+        prev, cur = self._snapshot, self._snap()
+        self._snapshot = cur
+        rays = self.sensors.get("agent")
+        ctx = StepContext(
+            prev=prev,
+            cur=cur,
+            dt=decision_dt,
+            step=self.steps,
+            params=cfg.reward_params,
+            box_radius=self._box_radius(),
+            collided=collided,
+            collisions_began=collisions_began,
+            agent_collisions_began=agent_began,
+            episode_collisions=self.episode_collisions,
+            impact_speed=impact,
+            pushing=pushing,
+            energy=energy,
+            energy_cost=self.reward_fn.energy_cost(energy, pushing),
+            episode_energy_cost=self.reward_fn.episode_energy_cost(self.episode_energy, success),
+            success=success,
+            target_reached=touched,
+            action=self.mode.normalised(action),
+            nearest_obstacle=self._nearest_obstacle(rays),
+        )
+        reward, parts = self.reward_fn(ctx)
+        self.episode_return += reward
+        obs = self._observe()
+        terminated = success or (
+            cfg.reward_floor is not None and self.episode_return < cfg.reward_floor
+        )
+        truncated = not terminated and self.steps >= cfg.max_steps
+        info = self._info(parts, began, sorted(touching), energy, success)
+        return obs, float(reward), bool(terminated), bool(truncated), info
+
+    def _box_radius(self) -> float:
+        if self.box_name is None:
+            return self.scene.agent(self.agent_name).radius
+        return 0.5 * math.hypot(*self.scene.box(self.box_name).size)
+
+    def _nearest_obstacle(self, sensor: RaySensor | None) -> float:
+        if sensor is None:
+            return math.inf
+        hits = [
+            f
+            for f, t in zip(sensor.last_fractions, sensor.last_tags, strict=True)
+            if t in ("obstacle", "wall")
+        ]
+        return min(hits) * sensor.config.ray_length if hits else math.inf
+
+    def _info(self, parts, began, touching, energy, success) -> dict[str, Any]:
+        info: dict[str, Any] = {f"reward/{k}": v for k, v in parts.items()}
+        bx = self.world.pose(self.box_name) if self.box_name else None
+        info.update(
+            is_success=bool(success),
+            contacts_began=list(began),
+            touching=list(touching),
+            energy=float(energy),
+            episode_energy=float(self.episode_energy),
+            goal_distance=float(self._snapshot.goal_distance),
+            orientation_error=float(self._snapshot.orientation_error),
+            collisions=int(self.episode_collisions),
+            targets=int(self.targets),
+            time=float(self.world.time),
+            zone=self.world.zone_at(bx[0], bx[1]) if bx else None,
+        )
+        if self.scene.goal.kind == "box_outside_circle":
+            info["box_outside"] = goals.box_outside(self.scene, self.world)
+        return info
+
+    def render(self):
+        from boxpush2d.render.frames import render_scene
+
+        poses = {n: self.world.pose(n) for n in self.world.names}
+        rays = []
+        for s in self.sensors.values():
+            rays += s.segments()
+        return render_scene(self.scene, poses, size=tuple(self.config.render_size), rays=rays)
+
+
+def behind_box_goal(spec: SceneSpec, margin: float = 0.3) -> SceneSpec:
+    """An agent_reach goal at the box's pushing side: behind it, opposite the box's goal."""
+    from boxpush2d.scenes.spec import Goal
+
+    box = spec.box(spec.goal.box if spec.goal is not None else None)
+    gx, gy = (
+        goals.goal_point(spec)
+        if spec.goal is not None
+        else (spec.arena.width / 2, spec.arena.height / 2)
+    )
+    ang = math.atan2(gy - box.position[1], gx - box.position[0])
+    back = 0.5 * math.hypot(*box.size) + spec.agent().radius + margin
+    pos = (box.position[0] - back * math.cos(ang), box.position[1] - back * math.sin(ang))
+    w, h = spec.arena.width, spec.arena.height
+    r = spec.agent().radius
+    pos = (min(max(pos[0], r), w - r), min(max(pos[1], r), h - r))
+    goal = Goal(kind="agent_reach", position=pos, tolerance={"position": 0.5, "angle": 0.26})
+    return spec.replace(goal=goal, meta={**spec.meta, "facing": wrap_angle(ang)})

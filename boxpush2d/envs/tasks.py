@@ -1,0 +1,204 @@
+"""The registered tasks of the three studies. Each class documents its id's defaults."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+from boxpush2d.envs.base import BoxPushEnv
+
+_PUSH_SENSORS = {
+    "agent": {"n_rays": 12, "ray_length": 10.0, "detectable_tags": ["obstacle", "wall", "box"]},
+    "box": {"n_rays": 12, "ray_length": 5.0, "detectable_tags": ["obstacle", "wall"]},
+}
+_PUSH_OBS = [
+    "goal_in_box",
+    "orientation",
+    "box_in_agent",
+    "agent_velocity",
+    "agent_rays",
+    "box_rays",
+]
+
+
+class PushEnv(BoxPushEnv):
+    """Push the box to its goal pose.
+
+    Description:
+        The box study's task: an agent pushes a box to a goal position (within epsilon_p) and
+        orientation (within epsilon_phi) among static obstacles. Default scene `sparse`: box and goal
+        positions fixed, their orientations drawn at every reset; `dense` puts three layers of
+        obstacles between them.
+    Observation:
+        Box of float32: s_p (goal relative to the box, box frame, / arena diagonal), s_h (sin, cos of
+        the orientation error), s_i (box relative to the agent in the agent frame, and its relative
+        heading), the agent's velocity in its frame / its limits, 12 agent rays and 12 box rays in the
+        ML-Agents encoding; `box_size` can be added (conditions DB, DC).
+    Action:
+        `discrete6` by default; also `discrete7`, `continuous`, `multidiscrete`, `diffdrive`.
+    Reward:
+        Preset `box_manipulation`: forward progress, orientation progress, collision and finish time
+        (the study's appendix) plus a success bonus; every weighted term in info["reward/<name>"].
+    Termination:
+        Terminated when the goal pose is reached; truncated after `max_steps` decisions.
+    Registered ids:
+        boxpush2d/Push-v0 (scene sparse), boxpush2d/PushDense-v0 (scene dense).
+    """
+
+    ENV_ID = "boxpush2d/Push-v0"
+    DEFAULTS: ClassVar[dict[str, Any]] = {
+        "scene": "sparse",
+        "sensors": _PUSH_SENSORS,
+        "observation": _PUSH_OBS,
+        "max_steps": 600,
+    }
+
+
+class PushDenseEnv(PushEnv):
+    __doc__ = PushEnv.__doc__
+    ENV_ID = "boxpush2d/PushDense-v0"
+    DEFAULTS: ClassVar[dict[str, Any]] = {**PushEnv.DEFAULTS, "scene": "dense", "max_steps": 900}
+
+
+class NavigateEnv(BoxPushEnv):
+    """Move the agent to a position: by default the pushing side of the box.
+
+    Description:
+        The navigation policy of the box study's animation process: reach the point behind the box,
+        opposite its goal, so that a push policy can take over.
+    Observation:
+        The goal relative to the agent (agent frame, / arena diagonal), the box relative to the agent
+        and its relative heading, the agent's velocity / its limits, 12 agent rays.
+    Action:
+        `discrete6` by default (every action mode works).
+    Reward:
+        Preset `navigation`: forward progress of the agent, collision, finish time, success.
+    Termination:
+        Terminated within 0.5 m of the goal point; truncated after `max_steps`.
+    Registered ids:
+        boxpush2d/Navigate-v0 (scene sparse, goal behind_box).
+    """
+
+    ENV_ID = "boxpush2d/Navigate-v0"
+    DEFAULT_PRESET = "navigation"
+    DEFAULTS: ClassVar[dict[str, Any]] = {
+        "scene": "sparse",
+        "goal": "behind_box",
+        "sensors": {"agent": _PUSH_SENSORS["agent"]},
+        "observation": ["goal_in_agent", "box_in_agent", "agent_velocity", "agent_rays"],
+        "max_steps": 400,
+    }
+
+
+class ExploreEnv(BoxPushEnv):
+    """Find and touch the target in an arena of random obstacles.
+
+    Description:
+        The exploration study: a 50 x 50 m arena, random 3 x 3 m obstacles, the target at a set
+        distance. Also the structured transfer scenes rooms, corridor, corridor_tight, turn, crossroad.
+    Observation:
+        14 agent rays over +-120 degrees, length 20 m, tags obstacle/wall/target (ML-Agents
+        encoding), and the agent's velocity in its frame / its limits.
+    Action:
+        `multidiscrete` by default: forward/back, side, rotation, each in {-1, 0, 1}.
+    Reward:
+        Preset `exploration`: 5 x target - (0.1 x collisions + 0.001 x steps); `exploration_hard`
+        escalates the collision cost, with reward_floor -5 as in the study.
+    Termination:
+        Terminated when the agent touches the target (or the return drops below `reward_floor`);
+        truncated after `max_steps`.
+    Registered ids:
+        boxpush2d/Explore-v0 (scene explore).
+    """
+
+    ENV_ID = "boxpush2d/Explore-v0"
+    DEFAULT_PRESET = "exploration"
+    DEFAULTS: ClassVar[dict[str, Any]] = {
+        "scene": "explore",
+        "action_mode": "multidiscrete",
+        "sensors": {
+            "agent": {
+                "fan_rays": 14,
+                "max_ray_degrees": 120.0,
+                "ray_length": 20.0,
+                "detectable_tags": ["obstacle", "wall", "target"],
+            }  # fmt: skip
+        },
+        "observation": ["agent_velocity", "agent_rays"],
+        "max_steps": 1000,
+    }
+
+
+class FrictionBandsEnv(BoxPushEnv):
+    """Push the box into the target region on the other friction band.
+
+    Description:
+        The physics-aware study's variable-friction task: a floor of two bands (mu 0.2 and 0.8);
+        the box starts on one and the target region lies on the other, so the short path and the
+        low-friction path differ. info["zone"] names the band under the box at every step.
+    Observation:
+        The region's centre relative to the box (box frame), the box relative to the agent, the box
+        position in the arena (which band it is on), the agent's velocity, 12 agent rays.
+    Action:
+        `diffdrive` by default (the study's mobile base).
+    Reward:
+        Preset `friction_basic`: 10 success, -10 per wall collision, -0.5 per pushing step, -1 per
+        other step; `friction_energy` replaces the pushing cost by -0.5 c(t), the adaptive energy cost.
+    Termination:
+        Terminated when the box's centre is inside the region; truncated after `max_steps`.
+    Registered ids:
+        boxpush2d/FrictionBands-v0 (scene friction_bands).
+    """
+
+    ENV_ID = "boxpush2d/FrictionBands-v0"
+    DEFAULT_PRESET = "friction_basic"
+    DEFAULTS: ClassVar[dict[str, Any]] = {
+        "scene": "friction_bands",
+        "action_mode": "diffdrive",
+        "sensors": {"agent": _PUSH_SENSORS["agent"]},
+        "observation": [
+            "goal_in_box",
+            "box_in_agent",
+            "box_position",
+            "agent_velocity",
+            "agent_rays",
+        ],
+        "max_steps": 400,
+    }
+
+
+class VariableMassEnv(BoxPushEnv):
+    """Push one of two boxes (10 kg and 50 kg) out of the circle.
+
+    Description:
+        The physics-aware study's variable-mass task: the agent starts at the circle's centre facing
+        one of four directions, a light and a heavy box of the same shape either side of it
+        (`scene_params.configuration` picks which side for each facing, 16 configurations).
+        info["box_outside"] names the box that left the circle.
+    Observation:
+        Both boxes relative to the agent (agent frame), the circle's centre relative to the agent,
+        the agent's velocity, 12 agent rays.
+    Action:
+        `diffdrive` by default.
+    Reward:
+        Preset `mass_basic`: 100 success, -10 per collision; `mass_energy` pays a success reward that
+        falls with the episode's relative energy, 100 (1 - c(tau)/2), c(tau) the episode energy
+        normalised by the running min and max over successful episodes (so it never pays for spending
+        energy, the reading chosen for the study's "100 c(tau)").
+    Termination:
+        Terminated when a box's centre leaves the circle; truncated after `max_steps`.
+    Registered ids:
+        boxpush2d/VariableMass-v0 (scene variable_mass).
+    """
+
+    ENV_ID = "boxpush2d/VariableMass-v0"
+    DEFAULT_PRESET = "mass_basic"
+    DEFAULTS: ClassVar[dict[str, Any]] = {
+        "scene": "variable_mass",
+        "action_mode": "diffdrive",
+        "sensors": {"agent": _PUSH_SENSORS["agent"]},
+        "observation": ["boxes_in_agent", "goal_in_agent", "agent_velocity", "agent_rays"],
+        "max_steps": 400,
+    }
+
+
+TASKS = (PushEnv, PushDenseEnv, NavigateEnv, ExploreEnv, FrictionBandsEnv, VariableMassEnv)
