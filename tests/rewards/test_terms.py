@@ -1,0 +1,168 @@
+"""Each reward term against hand-computed values in constructed contexts."""
+
+import math
+
+import numpy as np
+import pytest
+
+from boxpush2d.errors import ConfigError
+from boxpush2d.rewards import (
+    PRESETS,
+    TERMS,
+    MinMax,
+    RewardFn,
+    RewardParams,
+    Snapshot,
+    StepContext,
+    resolve_weights,
+)
+
+
+def snap(d=2.0, phi=0.0):
+    return Snapshot(
+        agent=(0, 0, 0),
+        agent_velocity=(0, 0, 0),
+        box=(1, 0, 0),
+        goal_distance=d,
+        orientation_error=phi,
+    )
+
+
+def ctx(prev=None, cur=None, **kw):
+    base = dict(
+        prev=prev or snap(),
+        cur=cur or snap(),
+        dt=0.1,
+        step=1,
+        params=RewardParams(),
+        box_radius=1.0,
+    )
+    base.update(kw)
+    return StepContext(**base)
+
+
+def value(name, c):
+    return TERMS[name].fn(c)
+
+
+def test_forward_progress_and_its_zero_on_collision():
+    c = ctx(prev=snap(d=3.0), cur=snap(d=2.75))
+    assert value("forward", c) == pytest.approx(0.25)
+    assert value("forward", ctx(prev=snap(d=3.0), cur=snap(d=2.75), collided=True)) == 0.0
+    assert value("forward", ctx(prev=snap(d=2.0), cur=snap(d=2.5))) == pytest.approx(-0.5)
+
+
+def test_orientation_progress_four_cases():
+    p = RewardParams(lambda1=1.0, lambda2=2.0, theta_alpha=0.2)
+    tau = math.exp(-1.0 * (1.0 / (2.0 * 1.0)) ** 2)  # d^t = 1, l_j = 1
+    # 1: collision
+    assert value("orientation", ctx(snap(1, 0.5), snap(1, 0.3), params=p, collided=True)) == 0.0
+    # 2: aligned within theta_alpha
+    assert value("orientation", ctx(snap(1, 0.5), snap(1, 0.1), params=p)) == pytest.approx(tau)
+    # 3: improving: |phi_prev| >= |phi|
+    assert value("orientation", ctx(snap(1, 0.9), snap(1, 0.6), params=p)) == pytest.approx(
+        tau * 0.3
+    )
+    # 4: worsening
+    assert value("orientation", ctx(snap(1, -0.6), snap(1, -0.9), params=p)) == pytest.approx(
+        -tau * 0.3
+    )
+
+
+def test_collision_and_time_are_costs_of_dt():
+    assert value("collision", ctx(collided=True)) == pytest.approx(0.1)
+    assert value("collision", ctx()) == 0.0
+    assert value("time", ctx(dt=0.25)) == 0.25
+
+
+def test_energy_min_max_normalisation_including_the_equal_case():
+    mm = MinMax()
+    assert mm.normalise(3.0) == 1.0  # empty history: equal min and max
+    mm.update(3.0)
+    assert mm.normalise(3.0) == 1.0  # min == max
+    mm.update(1.0)
+    mm.update(5.0)
+    assert mm.normalise(2.0) == pytest.approx(0.25)
+    fn = RewardFn({"energy": -0.5})
+    assert fn.energy_cost(2.0, pushing=True) == 1.0  # first pushing step: equal case
+    assert fn.energy_cost(4.0, pushing=True) == 1.0
+    assert fn.energy_cost(3.0, pushing=True) == pytest.approx(0.5)
+    assert fn.energy_cost(9.0, pushing=False) == 0.0  # not pushing: no cost, history untouched
+    assert fn.step_energy.hi == 4.0
+    c = ctx(pushing=True, energy_cost=0.5)
+    assert fn(c) == (pytest.approx(-0.25), {"energy": pytest.approx(-0.25)})
+    assert value("energy", ctx(pushing=False, energy_cost=0.5)) == 0.0
+
+
+def test_success_energy_falls_with_relative_episode_energy():
+    fn = RewardFn({"success_energy": 100.0})
+    assert fn.episode_energy_cost(50.0, success=True) == 0.0  # first success: nothing to compare
+    assert fn.episode_energy_cost(10.0, success=True) == 0.0  # the cheapest so far
+    assert fn.episode_energy_cost(30.0, success=True) == pytest.approx(0.5)
+    assert value("success_energy", ctx(success=True, episode_energy_cost=0.5)) == pytest.approx(
+        0.75
+    )
+    assert value("success_energy", ctx(success=True, episode_energy_cost=1.0)) == pytest.approx(0.5)
+    assert value("success_energy", ctx(success=False, episode_energy_cost=0.0)) == 0.0
+
+
+def test_exploration_terms():
+    assert value("target", ctx(target_reached=True)) == 1.0
+    assert value("collisions", ctx(agent_collisions_began=2)) == 2.0
+    assert value("step", ctx()) == 1.0
+    # escalating: the 3rd and 4th collisions of an episode cost (0.5 + 3) + (0.5 + 4)
+    p = RewardParams(penalty_offset=0.5, penalty_growth=1.0)
+    assert (
+        value("collision_hard", ctx(agent_collisions_began=2, episode_collisions=4, params=p))
+        == 8.0
+    )
+    assert (
+        value("collision_hard", ctx(agent_collisions_began=0, episode_collisions=4, params=p))
+        == 0.0
+    )
+    assert value("soft_collision", ctx(impact_speed=1.5)) == 1.5
+
+
+def test_shaping_terms():
+    p = RewardParams(safe_distance=2.0)
+    assert value("proximity", ctx(nearest_obstacle=0.5, params=p)) == pytest.approx(0.75)
+    assert value("proximity", ctx(nearest_obstacle=3.0, params=p)) == 0.0
+    assert value("proximity", ctx(params=p)) == 0.0  # nothing seen
+    assert value("action", ctx(action=np.array([0.5, -1.0]))) == pytest.approx(1.25)
+
+
+def test_pushing_terms():
+    assert (
+        value("pushing", ctx(pushing=True)) == 1.0
+        and value("not_pushing", ctx(pushing=True)) == 0.0
+    )
+    assert value("not_pushing", ctx()) == 1.0
+    assert value("wall_collision", ctx(collisions_began=3)) == 3.0
+
+
+def test_weighted_terms_sum_to_the_reward():
+    fn = RewardFn(
+        resolve_weights({"preset": "box_manipulation", "forward": 2.0}, "box_manipulation")
+    )
+    total, parts = fn(ctx(prev=snap(3.0, 0.9), cur=snap(2.5, 0.6), success=True))
+    assert parts["forward"] == pytest.approx(1.0)
+    assert parts["time"] == pytest.approx(-0.1 * 0.1)
+    assert sum(parts.values()) == total
+    assert set(parts) == set(PRESETS["box_manipulation"])
+
+
+def test_unknown_terms_presets_and_bad_weights_are_named():
+    with pytest.raises(
+        ConfigError, match="unknown reward term 'forwrd' \\(did you mean 'forward'\\?\\)"
+    ):
+        resolve_weights({"forwrd": 1.0}, "box_manipulation")
+    with pytest.raises(ConfigError, match="unknown preset 'exploraton'"):
+        resolve_weights("exploraton", "box_manipulation")
+    with pytest.raises(ConfigError, match="finite number"):
+        resolve_weights({"forward": float("nan")}, "box_manipulation")
+
+
+def test_every_preset_names_only_registered_terms():
+    for name, weights in PRESETS.items():
+        assert set(weights) <= set(TERMS), name
+        assert resolve_weights(name, "box_manipulation") == weights
