@@ -14,7 +14,7 @@ from pydantic import Field
 
 from boxpush2d.config import Closed, parse_model
 from boxpush2d.envs import goals
-from boxpush2d.envs.actions import ACTION_MODES, make_action_mode
+from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.observations import PARTS, require_parts
 from boxpush2d.errors import ConfigError
 from boxpush2d.physics import RaySensor, RaySensorConfig, World
@@ -86,10 +86,6 @@ class BoxPushEnv(gym.Env):
         )
         cfg = self.config
         problems = []
-        if cfg.action_mode not in ACTION_MODES:
-            problems.append(
-                f"action_mode: unknown '{cfg.action_mode}'; allowed: {', '.join(ACTION_MODES)}"
-            )
         for part in cfg.observation:
             if (
                 part in ("agent_rays", "box_rays")
