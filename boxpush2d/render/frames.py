@@ -118,19 +118,17 @@ def render_scene(
     return img
 
 
+def _tolerance_circle(img, view: View, goal, thickness: int) -> None:
+    radius = max(2, round(goal.tolerance.position * view.scale))
+    cv2.circle(img, view.pt(goal.position), radius, GOAL, thickness, cv2.LINE_AA)
+
+
 def _draw_goal(img, view: View, spec: SceneSpec) -> None:
     g = spec.goal
     if g.kind == "box_pose":
         box = spec.box(g.box)
         angle = g.angle if g.angle is not None else 0.0
-        cv2.circle(
-            img,
-            view.pt(g.position),
-            max(2, round(g.tolerance.position * view.scale)),
-            GOAL,
-            1,
-            cv2.LINE_AA,
-        )
+        _tolerance_circle(img, view, g, 1)
         if g.angle is not None:
             _poly(
                 img,
@@ -142,14 +140,7 @@ def _draw_goal(img, view: View, spec: SceneSpec) -> None:
             )
             _arrow(img, view, *g.position, angle, 0.6 * box.size[0], GOAL)
     elif g.kind == "agent_reach":
-        cv2.circle(
-            img,
-            view.pt(g.position),
-            max(2, round(g.tolerance.position * view.scale)),
-            GOAL,
-            2,
-            cv2.LINE_AA,
-        )
+        _tolerance_circle(img, view, g, 2)
     elif g.kind == "touch_target":
         _poly(img, view, target_polygon(g.target), TARGET)
     elif g.kind == "box_in_region":

@@ -176,12 +176,17 @@ def explore(rng: np.random.Generator, p: ExploreParams) -> SceneSpec:
     return b.build()
 
 
-class CorridorParams(Closed):
+class _WalkerParams(Closed):
+    """What every structured exploration scene shares: the target and the agent."""
+
+    target_size: PosFloat = 3.0  # [m]
+    agent_radius: PosFloat = 0.5  # [m]
+    agent_max_speed: PosFloat = 5.0  # [m/s]
+
+
+class CorridorParams(_WalkerParams):
     length: PosFloat = 60.0  # [m]
     width: PosFloat = 6.0  # [m]
-    target_size: PosFloat = 3.0
-    agent_radius: PosFloat = 0.5
-    agent_max_speed: PosFloat = 5.0
 
 
 def _corridor(name: str, rng, p: CorridorParams) -> SceneSpec:
@@ -215,13 +220,10 @@ def corridor_tight(rng: np.random.Generator, p: TightCorridorParams) -> SceneSpe
     return _corridor("corridor_tight", rng, p)
 
 
-class RoomsParams(Closed):
+class RoomsParams(_WalkerParams):
     arena: Size2 = (40.0, 20.0)
     wall_thickness: PosFloat = 1.0
     gap: PosFloat = 3.0  # [m] the opening between the rooms
-    target_size: PosFloat = 3.0
-    agent_radius: PosFloat = 0.5
-    agent_max_speed: PosFloat = 5.0
 
 
 def rooms(rng: np.random.Generator, p: RoomsParams) -> SceneSpec:
@@ -242,12 +244,9 @@ def rooms(rng: np.random.Generator, p: RoomsParams) -> SceneSpec:
     return b.build()
 
 
-class TurnParams(Closed):
+class TurnParams(_WalkerParams):
     arena: Size2 = (30.0, 30.0)
     width: PosFloat = 6.0  # [m] corridor width
-    target_size: PosFloat = 3.0
-    agent_radius: PosFloat = 0.5
-    agent_max_speed: PosFloat = 5.0
 
 
 def turn(rng: np.random.Generator, p: TurnParams) -> SceneSpec:
@@ -264,13 +263,10 @@ def turn(rng: np.random.Generator, p: TurnParams) -> SceneSpec:
     return b.build()
 
 
-class CrossroadParams(Closed):
+class CrossroadParams(_WalkerParams):
     arena: Size2 = (40.0, 40.0)
     width: PosFloat = 6.0
     exit: Literal["random", "left", "straight", "right"] = "random"
-    target_size: PosFloat = 3.0
-    agent_radius: PosFloat = 0.5
-    agent_max_speed: PosFloat = 5.0
 
 
 def crossroad(rng: np.random.Generator, p: CrossroadParams) -> SceneSpec:
