@@ -1,0 +1,8 @@
+# Goal kind misspelled: 'box_pos' instead of 'box_pose'.
+name: goal_kind_typo
+arena: {width: 10.0, height: 10.0}
+agents:
+  - {name: agent, position: [1.0, 1.0]}
+boxes:
+  - {name: crate, position: [3.0, 3.0], size: [1.0, 1.0]}
+goal: {kind: box_pos, box: crate, position: [7.0, 7.0]}

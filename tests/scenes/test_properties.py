@@ -1,0 +1,279 @@
+"""Property tests over thousands of generated scenes.
+
+For every registered family and for the parameter ranges the studies use, a generated scene must
+pass `check_scene`, hold no overlapping solids according to pymunk itself (independently of the
+validator's own geometry), keep every object inside the arena, and survive a YAML round trip.
+
+`BOXPUSH2D_PROPERTY_EXAMPLES` sets the number of examples per family test; the parameter tests run a
+fifth of that. The default, 150, keeps this file near 75 s on a 2-core machine (each example costs
+three `check_scene` runs and two YAML round trips, 5-120 ms by family); set it to 1000 or more for a
+thorough run.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import event, given, settings
+from hypothesis import strategies as st
+
+from boxpush2d.errors import SceneGenerationError
+from boxpush2d.physics import World
+from boxpush2d.scenes import FAMILIES, SceneSpec, check_scene, generate, load, save
+from boxpush2d.scenes.generators import (
+    VARIABLE_MASS_CONFIGURATIONS,
+    BoxSceneParams,
+    FrictionBandsParams,
+    VariableMassParams,
+    box_level_scale,
+)
+
+EXAMPLES = int(os.environ.get("BOXPUSH2D_PROPERTY_EXAMPLES", "150"))
+PARAM_EXAMPLES = max(10, EXAMPLES // 5)
+FAMILY_SETTINGS = settings(max_examples=EXAMPLES, deadline=None)
+PARAM_SETTINGS = settings(max_examples=PARAM_EXAMPLES, deadline=None)
+
+seeds = st.integers(0, 2**32 - 1)
+EPS = 1e-9
+SENSOR_KINDS = {"target", "goal"}
+
+
+# --- independent checks ---------------------------------------------------------------------
+def solid_overlaps(world: World, spec: SceneSpec) -> list[str]:
+    """Every solid shape that pymunk finds overlapping an agent or a box."""
+    found = []
+    for name in [a.name for a in spec.agents] + [b.name for b in spec.boxes]:
+        for shape in world.body(name).shapes:
+            for hit in world.space.shape_query(shape):
+                if hit.shape.sensor:
+                    continue
+                found.append(f"{name} overlaps {world.shape_info(hit.shape)}")
+    return found
+
+
+def outside_arena(world: World, spec: SceneSpec) -> list[str]:
+    """Agents, boxes, obstacles and the target whose pymunk bounding box leaves the arena."""
+    w, h = spec.arena.width, spec.arena.height
+    found = []
+    kinds = []
+    for shape in world.space.shapes:
+        info = world.shape_info(shape)
+        assert info is not None
+        name, kind, _ = info
+        kinds.append(kind)
+        if kind in ("wall", "goal"):
+            continue
+        bb = shape.bb
+        if bb.left < -EPS or bb.bottom < -EPS or bb.right > w + EPS or bb.top > h + EPS:
+            found.append(f"{kind} {name}: {bb} outside [0, {w}] x [0, {h}]")
+    assert kinds.count("agent") == len(spec.agents)
+    assert kinds.count("box") == len(spec.boxes)
+    assert kinds.count("obstacle") == len(spec.obstacles)
+    assert kinds.count("wall") == 4
+    return found
+
+
+def assert_round_trip(spec: SceneSpec, path) -> None:
+    save(spec, path)
+    assert load(path) == spec
+    assert SceneSpec.model_validate(yaml.safe_load(spec.to_yaml())) == spec
+
+
+def assert_valid(spec: SceneSpec, path=None) -> World:
+    assert check_scene(spec) == []
+    world = World(spec)
+    assert solid_overlaps(world, spec) == []
+    assert outside_arena(world, spec) == []
+    if path is not None:
+        assert_round_trip(spec, path)
+    return world
+
+
+def box_corners(world: World, name: str) -> list[tuple[float, float]]:
+    (shape,) = world.body(name).shapes
+    body = world.body(name)
+    return [tuple(body.local_to_world(v)) for v in shape.get_vertices()]
+
+
+@pytest.fixture(scope="module")
+def scene_file(tmp_path_factory):
+    return tmp_path_factory.mktemp("scenes") / "scene.yaml"
+
+
+# --- every family at its default parameters -------------------------------------------------
+@pytest.mark.parametrize("name", list(FAMILIES))
+@FAMILY_SETTINGS
+@given(seed=seeds)
+def test_generated_scene_is_valid(name, seed, scene_file):
+    spec = generate(name, seed)
+    assert spec.meta["family"] == name
+    assert spec.meta["params"] == FAMILIES[name].params().model_dump(mode="json")
+    assert_valid(spec, scene_file)
+
+
+@pytest.mark.parametrize("name", list(FAMILIES))
+@settings(max_examples=max(5, EXAMPLES // 50), deadline=None)
+@given(seed=seeds)
+def test_generation_depends_on_the_seed_alone(name, seed):
+    assert generate(name, seed) == generate(name, np.random.default_rng(seed))
+
+
+# --- box-manipulation study: obstacle scale, box size level, random layout --------------------
+@pytest.mark.parametrize("name", ["sparse", "dense"])
+@PARAM_SETTINGS
+@given(
+    seed=seeds,
+    scale=st.sampled_from(["CA", "CB"]),
+    level=st.integers(1, 11),
+    layout=st.sampled_from(["random", "fixed"]),
+)
+def test_box_scene_parameters(name, seed, scale, level, layout, scene_file):
+    params = {"obstacle_scale": scale, "box_level": level, "obstacle_layout": layout}
+    try:
+        spec = generate(name, seed, params)
+    except SceneGenerationError:
+        # Large obstacles standing across the dense layers may leave no valid scene.
+        if name == "dense":
+            event("dense: SceneGenerationError")
+            return
+        raise
+    assert_valid(spec, scene_file)
+    p = BoxSceneParams(**params)
+    s = box_level_scale(level)
+    assert spec.box().size == pytest.approx((p.box_size[0] * s, p.box_size[1] * s))
+    base = p.obstacle_size if name == "sparse" else (p.obstacle_size[0], p.obstacle_size[1] * 2.5)
+    factors = {o.size[0] / base[0] for o in spec.obstacles}
+    for o in spec.obstacles:
+        assert o.size[1] / base[1] == pytest.approx(o.size[0] / base[0])
+    assert all(any(math.isclose(f, g) for g in p.scale_factors) for f in factors)
+    if scale == "CA":
+        assert len(factors) <= 1
+    if layout == "fixed":
+        assert len(spec.obstacles) == (4 if name == "sparse" else 8)
+    else:
+        assert len(spec.obstacles) <= p.n_random_obstacles
+
+
+# --- exploration study: the curriculum's ranges ---------------------------------------------
+def _gap_rect_rect(a_center, a_side, b_center, b_size) -> float:
+    """Separation of two axis-aligned rectangles along the better of x and y (SAT)."""
+    dx = abs(a_center[0] - b_center[0]) - 0.5 * (a_side + b_size[0])
+    dy = abs(a_center[1] - b_center[1]) - 0.5 * (a_side + b_size[1])
+    return max(dx, dy)
+
+
+def _dist_point_rect(p, center, side) -> float:
+    dx = max(abs(p[0] - center[0]) - 0.5 * side, 0.0)
+    dy = max(abs(p[1] - center[1]) - 0.5 * side, 0.0)
+    return math.hypot(dx, dy)
+
+
+@PARAM_SETTINGS
+@given(
+    seed=seeds,
+    n_obstacles=st.integers(0, 20),
+    gap=st.floats(2.0, 6.0),
+    target_distance=st.floats(25.0, 45.0),
+)
+def test_explore_curriculum_ranges(seed, n_obstacles, gap, target_distance, scene_file):
+    params = {
+        "n_obstacles": n_obstacles,
+        "min_spawn_distance": gap,
+        "target_distance": target_distance,
+    }
+    spec = generate("explore", seed, params)
+    assert_valid(spec, scene_file)
+    agent, target = spec.agent(), spec.goal.target
+    assert spec.goal.kind == "touch_target"
+    assert math.dist(agent.position, target.position) == pytest.approx(target_distance, abs=1e-6)
+    assert len(spec.obstacles) <= n_obstacles
+    obstacles = spec.obstacles
+    for i, o in enumerate(obstacles):
+        side = o.size[0]
+        assert o.size == (side, side) and o.angle == 0.0
+        assert _dist_point_rect(agent.position, o.position, side) >= agent.radius + gap - 1e-6
+        assert _gap_rect_rect(o.position, side, target.position, target.size) >= gap - 1e-6
+        for other in obstacles[i + 1 :]:
+            assert _gap_rect_rect(o.position, side, other.position, other.size) >= gap - 1e-6
+
+
+# --- physics-aware study: variable mass -----------------------------------------------------
+def _light_is_left(spec: SceneSpec) -> bool:
+    agent, light = spec.agent(), spec.box("light_box")
+    hx, hy = math.cos(agent.angle), math.sin(agent.angle)
+    ox, oy = light.position[0] - agent.position[0], light.position[1] - agent.position[1]
+    cross = hx * oy - hy * ox
+    assert abs(cross) > 1e-6, "the light box is neither left nor right of the agent"
+    return cross > 0
+
+
+def _check_variable_mass(spec: SceneSpec, configuration: int, facing: int) -> None:
+    p = VariableMassParams()
+    agent = spec.agent()
+    light, heavy = spec.box("light_box"), spec.box("heavy_box")
+    assert spec.meta["configuration"] == configuration
+    assert spec.meta["facing"] == facing
+    assert math.cos(agent.angle - facing * math.pi / 2) == pytest.approx(1.0)
+    assert light.mass == p.light_mass < heavy.mass == p.heavy_mass
+    for box in (light, heavy):
+        assert math.dist(box.position, agent.position) == pytest.approx(p.box_distance)
+    ox = light.position[0] + heavy.position[0] - 2 * agent.position[0]
+    oy = light.position[1] + heavy.position[1] - 2 * agent.position[1]
+    assert math.hypot(ox, oy) == pytest.approx(0.0, abs=1e-9)  # on opposite sides
+    assert _light_is_left(spec) == bool((configuration >> facing) & 1)
+
+
+@pytest.mark.parametrize("facing", range(4))
+@pytest.mark.parametrize("configuration", range(VARIABLE_MASS_CONFIGURATIONS))
+def test_variable_mass_every_configuration_and_facing(configuration, facing):
+    params = {"configuration": configuration, "facing": facing}
+    spec = generate("variable_mass", 0, params)
+    assert_valid(spec)
+    _check_variable_mass(spec, configuration, facing)
+
+
+@PARAM_SETTINGS
+@given(
+    seed=seeds,
+    configuration=st.integers(0, VARIABLE_MASS_CONFIGURATIONS - 1),
+    facing=st.sampled_from([None, 0, 1, 2, 3]),
+)
+def test_variable_mass_light_box_side(seed, configuration, facing, scene_file):
+    spec = generate("variable_mass", seed, {"configuration": configuration, "facing": facing})
+    assert_valid(spec, scene_file)
+    drawn = spec.meta["facing"]
+    assert drawn in range(4) and (facing is None or drawn == facing)
+    _check_variable_mass(spec, configuration, drawn)
+
+
+# --- physics-aware study: friction bands ----------------------------------------------------
+@PARAM_SETTINGS
+@given(
+    seed=seeds,
+    start_band=st.sampled_from(["low", "high"]),
+    low=st.floats(0.0, 0.95),
+    high=st.floats(1.05, 2.0),
+)
+def test_friction_bands_box_starts_on_one_band_and_goal_lies_on_the_other(
+    seed, start_band, low, high, scene_file
+):
+    params = {"start_band": start_band, "low_friction": low, "high_friction": high}
+    spec = generate("friction_bands", seed, params)
+    world = assert_valid(spec, scene_file)
+    start_mu, goal_mu = (low, high) if start_band == "low" else (high, low)
+    box = spec.box(spec.goal.box)
+    for x, y in [box.position, *box_corners(world, box.name)]:
+        assert world.friction_at(x, y) == start_mu, (x, y)
+    assert world.friction_at(*spec.agent().position) == start_mu
+    assert spec.goal.kind == "box_in_region"
+    region = np.asarray(spec.goal.polygon)
+    (x0, y0), (x1, y1) = region.min(axis=0), region.max(axis=0)
+    assert len(region) == 4 and np.isin(region[:, 0], [x0, x1]).all()  # an axis-aligned rectangle
+    for x in np.linspace(x0, x1, 5):
+        for y in np.linspace(y0, y1, 5):
+            assert world.friction_at(x, y) == goal_mu, (x, y)
+    assert FrictionBandsParams(**params).region_size == pytest.approx((x1 - x0, y1 - y0))
