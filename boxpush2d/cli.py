@@ -96,7 +96,7 @@ def scenes_show(
         from boxpush2d.render.frames import render_scene, save_png
 
         save_png(render_scene(spec, size=(size, size), title=spec.name), png)
-        out.print(f"wrote {png}", highlight=False)
+        out.print(f"wrote {png}", highlight=False, soft_wrap=True)
 
 
 @scenes_app.command("validate")
@@ -108,7 +108,7 @@ def scenes_validate(files: Annotated[list[Path], typer.Argument(help="Scene YAML
     for f in files:
         try:
             load(f)
-            out.print(f"ok: {f}", highlight=False)
+            out.print(f"ok: {f}", highlight=False, soft_wrap=True)
         except BoxPushError as e:
             bad += 1
             err.print(str(e), highlight=False, markup=False, soft_wrap=True)
@@ -153,7 +153,7 @@ def scenes_generate(
         sys.stdout.write(spec.to_yaml())
     else:
         save(spec, out_file)
-        out.print(f"wrote {out_file}", highlight=False)
+        out.print(f"wrote {out_file}", highlight=False, soft_wrap=True)
 
 
 @app.command("demo")
@@ -185,7 +185,11 @@ def demo(
         table.add_row(name, "catalog", "1/1", str(len(spec.obstacles)))
     save_png(sheet(frames, cols=5), out_dir / "scenes.png")
     out.print(table)
-    out.print(f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml", highlight=False)
+    out.print(
+        f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml",
+        highlight=False,
+        soft_wrap=True,
+    )
 
 
 def main() -> None:
