@@ -12,7 +12,7 @@ import numpy as np
 from gymnasium import spaces
 from pydantic import Field
 
-from boxpush2d.config import Closed, parse_model
+from boxpush2d.config import Closed, parse_model, unknown_name_message
 from boxpush2d.envs import goals
 from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.observations import PARTS, require_parts
@@ -20,10 +20,13 @@ from boxpush2d.errors import ConfigError
 from boxpush2d.physics import RaySensor, RaySensorConfig, World
 from boxpush2d.rewards import RewardFn, RewardParams, Snapshot, StepContext, resolve_weights
 from boxpush2d.scenes import FAMILIES, resolve
+from boxpush2d.scenes.generators import family_params
 from boxpush2d.scenes.geometry import wrap_angle
 from boxpush2d.scenes.spec import SceneSpec
 
 OBSTACLE_KINDS = ("agent-obstacle", "agent-wall", "box-obstacle", "box-wall")
+# What a curriculum may change between episodes; the rest fixes the spaces and stays.
+TUNABLE = ("scene_params", "rewards", "reward_params", "randomize", "max_steps", "reward_floor")
 
 
 class SensorsConfig(Closed):
@@ -81,6 +84,8 @@ class BoxPushEnv(gym.Env):
 
     def __init__(self, **kwargs: Any):
         raw = deep_merge(self.DEFAULTS, kwargs)
+        self._raw_config = raw
+        self._pending: dict[str, Any] | None = None
         self.config = parse_model(
             EnvConfig, raw, source=f"{self.ENV_ID or type(self).__name__} kwargs"
         )
@@ -200,8 +205,53 @@ class BoxPushEnv(gym.Env):
         return np.clip(values, self._low, self._high).astype(np.float32)
 
     # --- gymnasium API ----------------------------------------------------------------------
+    # --- the curriculum channel -------------------------------------------------------------
+    def set_parameters(self, params: dict[str, Any]) -> None:
+        """Dotted overrides such as `scene_params.n_obstacles`, `rewards.collision` or
+        `reward_params.penalty_offset`; validated now, in effect from the next reset."""
+        raw = copy.deepcopy(self._pending if self._pending is not None else self._raw_config)
+        problems = []
+        for key, value in params.items():
+            head, _, rest = key.partition(".")
+            if head not in TUNABLE:
+                problems.append(
+                    f"{key}: " + unknown_name_message("tunable parameter", head, list(TUNABLE))
+                )
+                continue
+            if head == "rewards" and not isinstance(raw.get("rewards"), dict):
+                preset = raw.get("rewards") or self.DEFAULT_PRESET
+                raw["rewards"] = {"preset": preset}
+            if rest:
+                node = raw.setdefault(head, {})
+                *path, leaf = rest.split(".")
+                for part in path:
+                    node = node.setdefault(part, {})
+                node[leaf] = value
+            else:
+                raw[head] = value
+        if problems:
+            raise ConfigError(problems, "set_parameters")
+        config = parse_model(EnvConfig, raw, source="set_parameters")
+        resolve_weights(config.rewards, self.DEFAULT_PRESET)
+        if self._family:
+            family_params(config.scene, config.scene_params)
+        self._pending = raw
+
+    def parameters(self) -> dict[str, Any]:
+        """The tunable part of the config now in effect."""
+        return {k: copy.deepcopy(self._raw_config.get(k)) for k in TUNABLE}
+
+    def _apply_pending(self) -> None:
+        if self._pending is None:
+            return
+        self._raw_config, self._pending = self._pending, None
+        self.config = parse_model(EnvConfig, self._raw_config, source="set_parameters")
+        self.weights = resolve_weights(self.config.rewards, self.DEFAULT_PRESET)
+        self.reward_fn = self.reward_fn.with_weights(self.weights)
+
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
+        self._apply_pending()
         self._new_episode(self._draw_scene(self.np_random))
         self.mode.reset()
         for s in self.sensors.values():

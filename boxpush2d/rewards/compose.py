@@ -68,6 +68,12 @@ class RewardFn:
         self.step_energy = MinMax()  # E(t) over pushing decisions
         self.episode_energy = MinMax()  # sum of E(t) over successful episodes
 
+    def with_weights(self, weights: dict[str, float]) -> RewardFn:
+        """New weights, the same energy history (it is kept across episodes of one env)."""
+        fn = RewardFn(weights)
+        fn.step_energy, fn.episode_energy = self.step_energy, self.episode_energy
+        return fn
+
     def energy_cost(self, energy: float, pushing: bool) -> float:
         if pushing:
             self.step_energy.update(energy)

@@ -72,3 +72,23 @@ def test_variable_mass_reports_which_box_left_the_circle():
         if terminated:
             break
     assert terminated and info["box_outside"] == "light_box"
+
+
+def test_parameters_change_through_one_channel_at_the_next_reset():
+    from boxpush2d.errors import ConfigError
+
+    env = gym.make("boxpush2d/Explore-v0").unwrapped
+    env.reset(seed=0)
+    assert len(env.scene.obstacles) == 10
+    env.set_parameters({"scene_params.n_obstacles": 20, "rewards.collisions": -0.5})
+    env.step(env.action_space.sample())
+    assert len(env.scene.obstacles) == 10 and env.weights["collisions"] == -0.1  # not yet
+    env.reset()
+    assert len(env.scene.obstacles) == 20 and env.weights["collisions"] == -0.5
+    assert env.parameters()["scene_params"] == {"n_obstacles": 20}
+    with pytest.raises(ConfigError, match="unknown tunable parameter 'sensors'"):
+        env.set_parameters({"sensors.agent.n_rays": 3})
+    with pytest.raises(ConfigError, match="did you mean 'n_obstacles'"):
+        env.set_parameters({"scene_params.n_obstacle": 3})
+    with pytest.raises(ConfigError, match="unknown reward term"):
+        env.set_parameters({"rewards.colisions": 3})
