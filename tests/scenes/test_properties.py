@@ -44,14 +44,20 @@ SENSOR_KINDS = {"target", "goal"}
 
 # --- independent checks ---------------------------------------------------------------------
 def solid_overlaps(world: World, spec: SceneSpec) -> list[str]:
-    """Every solid shape that pymunk finds overlapping an agent or a box."""
+    """Every solid shape that pymunk finds overlapping an agent or a box.
+
+    pymunk also reports shapes that merely touch (contact distance 0); the schema allows touching
+    (an agent may stand flush with a wall), so only a penetration deeper than EPS counts.
+    """
     found = []
     for name in [a.name for a in spec.agents] + [b.name for b in spec.boxes]:
         for shape in world.body(name).shapes:
             for hit in world.space.shape_query(shape):
                 if hit.shape.sensor:
                     continue
-                found.append(f"{name} overlaps {world.shape_info(hit.shape)}")
+                depth = -min((p.distance for p in hit.contact_point_set.points), default=0.0)
+                if depth > EPS:
+                    found.append(f"{name} overlaps {world.shape_info(hit.shape)} by {depth:.3g} m")
     return found
 
 
@@ -194,7 +200,7 @@ def test_explore_curriculum_ranges(seed, n_obstacles, gap, target_distance, scen
     obstacles = spec.obstacles
     for i, o in enumerate(obstacles):
         side = o.size[0]
-        assert o.size == (side, side) and o.angle == 0.0
+        assert o.size == (side, side) == (3.0, 3.0) and o.angle == 0.0
         assert _dist_point_rect(agent.position, o.position, side) >= agent.radius + gap - 1e-6
         assert _gap_rect_rect(o.position, side, target.position, target.size) >= gap - 1e-6
         for other in obstacles[i + 1 :]:
@@ -272,7 +278,9 @@ def test_friction_bands_box_starts_on_one_band_and_goal_lies_on_the_other(
     assert spec.goal.kind == "box_in_region"
     region = np.asarray(spec.goal.polygon)
     (x0, y0), (x1, y1) = region.min(axis=0), region.max(axis=0)
-    assert len(region) == 4 and np.isin(region[:, 0], [x0, x1]).all()  # an axis-aligned rectangle
+    # an axis-aligned rectangle
+    assert len(region) == 4
+    assert np.isin(region[:, 0], [x0, x1]).all() and np.isin(region[:, 1], [y0, y1]).all()
     for x in np.linspace(x0, x1, 5):
         for y in np.linspace(y0, y1, 5):
             assert world.friction_at(x, y) == goal_mu, (x, y)
