@@ -45,6 +45,9 @@ class BoxSceneParams(Closed):
     box_mass: PosFloat = 10.0  # [kg]
     agent_radius: PosFloat = 0.5  # [m]
     agent_spawn_radius: tuple[PosFloat, PosFloat] = (1.5, 4.0)  # [m] from the box
+    # [rad] half-angle of the spawn arc, centred on the side of the box away from the goal;
+    # pi: anywhere around the box, small: already behind it (an easy push)
+    agent_spawn_arc: Annotated[float, Field(gt=0, le=math.pi)] = math.pi
     obstacle_layout: Literal["fixed", "random"] = "fixed"
     n_random_obstacles: Annotated[int, Field(ge=0, le=40)] = 6
     obstacle_size: Size2 = (1.0, 1.0)  # [m] at scale 1 (dense: rotated to stand across the path)
@@ -88,8 +91,11 @@ def _box_scene(name: str, anchors, obstacle_size, p: BoxSceneParams, rng) -> Sce
     for i, (pos, f) in enumerate(zip(positions, _scales(p, len(positions), rng), strict=True)):
         b.obstacle(f"obstacle_{i}", pos, (obstacle_size[0] * f, obstacle_size[1] * f))
     lo, hi = p.agent_spawn_radius
+    back = math.atan2(
+        p.box_position[1] - p.goal_position[1], p.box_position[0] - p.goal_position[0]
+    )
     for _ in range(200):
-        r, a = rng.uniform(lo, hi), rng.uniform(-math.pi, math.pi)
+        r, a = rng.uniform(lo, hi), back + rng.uniform(-p.agent_spawn_arc, p.agent_spawn_arc)
         pos = (p.box_position[0] + r * math.cos(a), p.box_position[1] + r * math.sin(a))
         w, h = p.arena
         inside = (

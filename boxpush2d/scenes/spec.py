@@ -6,12 +6,13 @@ Units are SI: metres, kilograms, seconds, radians; angles counter-clockwise from
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import Field, model_serializer, model_validator
 
-from boxpush2d.config import Closed
+from boxpush2d.config import Closed, unknown_name_message
 
 PosFloat = Annotated[float, Field(gt=0)]
 Friction = Annotated[float, Field(ge=0.0, le=2.0)]  # Coulomb coefficient, dimensionless
@@ -133,8 +134,12 @@ class Goal(Closed):
     @model_validator(mode="before")
     @classmethod
     def _fields_of_kind(cls, data: Any) -> Any:
-        if not isinstance(data, dict) or data.get("kind") not in _GOAL_FIELDS:
+        if not isinstance(data, dict):
             return data
+        if "kind" in data and data["kind"] not in _GOAL_FIELDS:
+            raise ValueError(
+                "kind: " + unknown_name_message("goal kind", str(data["kind"]), GOAL_KINDS)
+            )
         required, optional = _GOAL_FIELDS[data["kind"]]
         allowed = sorted(required | optional | {"kind"})
         missing = sorted(k for k in required if data.get(k) is None)
@@ -170,6 +175,13 @@ class SceneSpec(Closed):
     goal: Goal | None = None
     meta: dict[str, Any] = {}  # provenance, e.g. the family, parameters and seed that made it
 
+    @model_validator(mode="after")
+    def _finite_meta(self) -> SceneSpec:
+        bad = _non_finite(self.meta, "meta")
+        if bad:
+            raise ValueError(f"{bad}: must be a finite number (got NaN or infinity)")
+        return self
+
     def to_dict(self) -> dict[str, Any]:
         return self.model_dump(mode="json", exclude_none=True)
 
@@ -191,6 +203,18 @@ class SceneSpec(Closed):
     def replace(self, **changes: Any) -> SceneSpec:
         """A copy with top-level fields replaced (models stay frozen)."""
         return self.model_copy(update=changes)
+
+
+def _non_finite(value: Any, where: str) -> str | None:
+    if isinstance(value, float) and not math.isfinite(value):
+        return where
+    if isinstance(value, dict):
+        return next((w for k, v in value.items() if (w := _non_finite(v, f"{where}.{k}"))), None)
+    if isinstance(value, list | tuple):
+        return next(
+            (w for i, v in enumerate(value) if (w := _non_finite(v, f"{where}[{i}]"))), None
+        )
+    return None
 
 
 def _by_name(items: tuple[Any, ...], name: str | None, kind: str) -> Any:

@@ -48,7 +48,8 @@ EXPECTED: dict[str, tuple[str, ...]] = {
     "non_convex_obstacle.yaml": ("obstacles[0] (l_shape).polygon", "convex"),
     "yaml_syntax_error.yaml": ("invalid YAML", "line 8"),
     "top_level_list.yaml": ("must be a mapping", "list"),
-    "goal_kind_misspelled.yaml": ("goal.kind", "'box_pose'", "'box_in_region'"),
+    "duplicate_key.yaml": ("line 7", "key 'name' is given twice"),
+    "goal_kind_misspelled.yaml": ("goal", "unknown goal kind", "did you mean", "box_in_region"),
     "goal_kind_missing_field.yaml": ("goal", "box_outside_circle", "needs radius"),
     "duplicate_names.yaml": ("obstacles[0] (crate).name", "already used by boxes[0] (crate)"),
 }

@@ -179,11 +179,16 @@ def test_goal_kind_both_missing_and_foreign_fields():
     assert "does not use box" in problem
 
 
+def test_meta_must_be_finite_so_that_files_round_trip():
+    (problem,) = problems_of(raw_scene(meta={"v": [1.0, float("nan")]}))
+    assert "meta.v[1]: must be a finite number" in problem
+
+
 def test_unknown_goal_kind_lists_the_kinds():
     (problem,) = problems_of(raw_scene(goal={"kind": "box_pos", "position": [7.0, 7.0]}))
-    assert problem.startswith("goal.kind: ")
+    assert problem.startswith("goal: kind: unknown goal kind 'box_pos' (did you mean 'box_pose'?)")
     for kind in GOAL_KINDS:
-        assert f"'{kind}'" in problem
+        assert kind in problem
 
 
 def test_goal_without_angle_omits_it():

@@ -5,7 +5,7 @@ floor:
   zones: []
 agents:
 - name: agent
-  position: [3.897195254940368, 7.446359321711589]
+  position: [8.102804745059633, 8.55364067828841]
   angle: -3.03774645687452
   radius: 0.5
   mass: 10.0
@@ -104,6 +104,7 @@ meta:
     box_mass: 10.0
     agent_radius: 0.5
     agent_spawn_radius: [1.5, 4.0]
+    agent_spawn_arc: 3.141592653589793
     obstacle_layout: fixed
     n_random_obstacles: 6
     obstacle_size: [1.0, 1.0]
