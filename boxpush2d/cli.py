@@ -192,6 +192,81 @@ def demo(
     )
 
 
+@app.command("train")
+@user_errors
+def train_cmd(
+    config: Annotated[Path, typer.Argument(help="Run config YAML.")],
+    run_dir: Annotated[
+        Path | None, typer.Option(help="Run directory (default runs/<config name>).")
+    ] = None,
+    seed: Annotated[int | None, typer.Option(help="Override the config's seed.")] = None,
+    total_timesteps: Annotated[
+        int | None, typer.Option(help="Override the config's budget.")
+    ] = None,
+    resume: Annotated[bool, typer.Option(help="Continue from the run's last checkpoint.")] = False,
+    progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+) -> None:
+    """Train a policy from a run config; writes model, checkpoints, logs and metrics."""
+    from boxpush2d.training.config import load_run_config
+    from boxpush2d.training.train import train
+
+    cfg = load_run_config(config, {"seed": seed, "total_timesteps": total_timesteps})
+    out_dir = run_dir or Path("runs") / config.stem
+    train(cfg, out_dir, resume=resume, progress=progress)
+    summary = json.loads((out_dir / "summary.json").read_text())
+    final = summary["final_eval"]
+    out.print(
+        f"{out_dir}: {summary['timesteps']:,} steps in {summary['wall_seconds']:.0f} s; "
+        f"success rate {float(final['success_rate']):.2f}",
+        highlight=False,
+        soft_wrap=True,
+    )
+
+
+@app.command("eval")
+@user_errors
+def eval_cmd(
+    models: Annotated[list[Path], typer.Argument(help="Run directories or model .zip files.")],
+    env: Annotated[str | None, typer.Option(help="Env id (default: the run's).")] = None,
+    scene: Annotated[
+        str | None, typer.Option(help="Scene for the evaluation (default: the run's).")
+    ] = None,
+    episodes: Annotated[int, typer.Option(help="Episodes per model.")] = 50,
+    seed: Annotated[int, typer.Option(help="Seed of the first evaluation scene.")] = 10_000,
+    wall: Annotated[float | None, typer.Option(help="Simulated seconds for CPM/TPM/CPT.")] = None,
+    json_out: Annotated[Path | None, typer.Option("--json", help="Write results as JSON.")] = None,
+    csv_out: Annotated[
+        Path | None, typer.Option("--csv", help="Write per-episode rows as CSV.")
+    ] = None,
+    algo: Annotated[
+        str | None, typer.Option(help="Algorithm of a bare .zip (ppo, sac, dqn, recurrent_ppo).")
+    ] = None,
+) -> None:
+    """Task metrics of one or more policies on the same scenes and seeds, side by side."""
+    from boxpush2d.training.evaluate import evaluate, format_value, load_policy, write_csv
+
+    results, all_rows = {}, []
+    for path in models:
+        env_id, kwargs, policy = load_policy(path, env, algo)
+        if scene is not None:
+            kwargs = {**kwargs, "scene": scene}
+            kwargs.pop("scene_params", None)
+        rows, agg, _ = evaluate(env_id, kwargs, policy, episodes, seed, wall)
+        results[str(path)] = {"env": env_id, "aggregate": agg, "episodes": rows}
+        all_rows += [{"model": str(path), **r} for r in rows]
+    keys = list(next(iter(results.values()))["aggregate"])
+    table = Table("metric", *[Path(m).name or m for m in results])
+    for k in keys:
+        table.add_row(k, *[format_value(r["aggregate"].get(k)) for r in results.values()])
+    out.print(table)
+    if json_out is not None:
+        from boxpush2d.scenes.io import write_text_atomic
+
+        write_text_atomic(json_out, json.dumps(results, indent=2, default=lambda v: None))
+    if csv_out is not None:
+        write_csv(csv_out, all_rows)
+
+
 def main() -> None:
     app()
 

@@ -10,8 +10,13 @@ from scipy.sparse.csgraph import dijkstra
 
 from boxpush2d.scenes.occupancy import OccupancyGrid
 
-# 8-connected moves: (di, dj, length in cells)
-_MOVES = [(0, 1, 1.0), (1, 0, 1.0), (1, 1, math.sqrt(2)), (1, -1, math.sqrt(2))]
+# 16-connected moves (the knight's moves too): an 8-connected path overestimates a straight line
+# by up to 8 %, a 16-connected one by under 3 %. Each move lists the cells it sweeps through.
+_MOVES = [
+    (0, 1, ()), (1, 0, ()), (1, 1, ()), (1, -1, ()),
+    (1, 2, ((0, 1), (1, 1))), (2, 1, ((1, 0), (1, 1))),
+    (1, -2, ((0, -1), (1, -1))), (2, -1, ((1, 0), (1, -1))),
+]  # fmt: skip
 
 
 def free_graph(free: np.ndarray, cell: float):
@@ -19,17 +24,17 @@ def free_graph(free: np.ndarray, cell: float):
     rows, cols = free.shape
     idx = np.arange(rows * cols).reshape(rows, cols)
     src, dst, w = [], [], []
-    for di, dj, length in _MOVES:
+    for di, dj, swept in _MOVES:
         i0, i1 = max(0, -di), rows - max(0, di)
         j0, j1 = max(0, -dj), cols - max(0, dj)
-        a = free[i0:i1, j0:j1]
-        b = free[i0 + di : i1 + di, j0 + dj : j1 + dj]
-        both = a & b
-        s = idx[i0:i1, j0:j1][both]
-        d = idx[i0 + di : i1 + di, j0 + dj : j1 + dj][both]
-        src.append(s)
-        dst.append(d)
-        w.append(np.full(s.size, length * cell))
+        if i1 <= i0 or j1 <= j0:
+            continue
+        ok = free[i0:i1, j0:j1] & free[i0 + di : i1 + di, j0 + dj : j1 + dj]
+        for si, sj in swept:
+            ok &= free[i0 + si : i1 + si, j0 + sj : j1 + sj]
+        src.append(idx[i0:i1, j0:j1][ok])
+        dst.append(idx[i0 + di : i1 + di, j0 + dj : j1 + dj][ok])
+        w.append(np.full(int(ok.sum()), math.hypot(di, dj) * cell))
     src, dst, w = np.concatenate(src), np.concatenate(dst), np.concatenate(w)
     n = rows * cols
     return coo_matrix((w, (src, dst)), shape=(n, n)).tocsr()

@@ -201,8 +201,8 @@ class SceneSpec(Closed):
         return self.box(self.goal.box)
 
     def replace(self, **changes: Any) -> SceneSpec:
-        """A copy with top-level fields replaced (models stay frozen)."""
-        return self.model_copy(update=changes)
+        """A validated copy with top-level fields replaced."""
+        return SceneSpec.model_validate({**dict(self), **changes})
 
 
 def _non_finite(value: Any, where: str) -> str | None:

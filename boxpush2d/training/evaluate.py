@@ -1,0 +1,159 @@
+"""Run a policy on a shared evaluation environment and measure the task, episode by episode."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from boxpush2d.training.metrics import EpisodeRecord, aggregate, episode_metrics
+
+Policy = Callable[[np.ndarray], Any]
+
+
+def record_episode(env: gym.Env, policy: Policy, seed: int | None) -> EpisodeRecord:
+    """Play one episode and keep what the metrics need."""
+    obs, info = env.reset(seed=seed)
+    u = env.unwrapped
+    agent, box = u.agent_name, u.box_name
+    times, agents, boxes = (
+        [u.world.time],
+        [u.world.pose(agent)],
+        [u.world.pose(box)] if box else None,
+    )
+    collisions, targets, energy = [], [], []
+    total = 0.0
+    done = False
+    prev_collisions = prev_targets = 0
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
+        total += reward
+        done = terminated or truncated
+        times.append(u.world.time)
+        agents.append(u.world.pose(agent))
+        if boxes is not None:
+            boxes.append(u.world.pose(box))
+        collisions.append(info["collisions"] - prev_collisions)
+        targets.append(info["targets"] - prev_targets)
+        prev_collisions, prev_targets = info["collisions"], info["targets"]
+        energy.append(info["energy"])
+    return EpisodeRecord(
+        scene=u.scene,
+        time=np.array(times),
+        agent=np.array(agents),
+        box=np.array(boxes) if boxes is not None else None,
+        collisions=np.array(collisions),
+        targets=np.array(targets),
+        energy=np.array(energy),
+        success=bool(info["is_success"]),
+        goal_distance=info["goal_distance"],
+        orientation_error=info["orientation_error"],
+        episode_return=total,
+        box_outside=info.get("box_outside"),
+    )
+
+
+def model_policy(model, deterministic: bool = True) -> Policy:
+    """A stateless policy from an SB3 model; recurrent models keep their state per episode."""
+    state = {"h": None, "start": True}
+
+    def act(obs):
+        action, state["h"] = model.predict(
+            obs,
+            state=state["h"],
+            episode_start=np.array([state["start"]]),
+            deterministic=deterministic,
+        )
+        state["start"] = False
+        return action
+
+    def reset():
+        state["h"], state["start"] = None, True
+
+    act.reset = reset  # type: ignore[attr-defined]
+    return act
+
+
+def random_policy(space: gym.Space, seed: int) -> Policy:
+    space.seed(seed)
+    return lambda obs: space.sample()
+
+
+def evaluate(
+    env_id: str,
+    env_kwargs: dict[str, Any],
+    policy: Policy,
+    episodes: int,
+    seed: int = 10_000,
+    wall: float | None = None,
+) -> tuple[list[dict], dict[str, float], list[EpisodeRecord]]:
+    """Episodes on seeds seed, seed + 1, ... so that every policy meets the same scenes."""
+    env = gym.make(env_id, **env_kwargs)
+    records, rows = [], []
+    try:
+        for i in range(episodes):
+            if hasattr(policy, "reset"):
+                policy.reset()
+            rec = record_episode(env, policy, seed + i)
+            records.append(rec)
+            rows.append({"episode": i, "seed": seed + i, **episode_metrics(rec)})
+    finally:
+        env.close()
+    return rows, aggregate(rows, records, wall), records
+
+
+def format_value(v: Any) -> str:
+    if isinstance(v, bool) or v is None or isinstance(v, str):
+        return str(v)
+    if isinstance(v, float) and math.isnan(v):
+        return "-"
+    return f"{v:.3g}" if isinstance(v, float) else str(v)
+
+
+def write_csv(path: Path, rows: list[dict]) -> None:
+    import csv
+    import io
+
+    from boxpush2d.scenes.io import write_text_atomic
+
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=keys)
+    w.writeheader()
+    w.writerows(rows)
+    write_text_atomic(Path(path), buf.getvalue())
+
+
+def load_policy(path: Path, env_id: str | None, algo: str | None):
+    """(env id, env kwargs, policy) from a run directory or a bare model file."""
+    from boxpush2d.config import unknown_name_message
+    from boxpush2d.errors import BoxPushError
+    from boxpush2d.training.config import ALGOS, algo_class, load_run_config
+
+    path = Path(path)
+    if path.is_dir():
+        cfg = load_run_config(path / "config.yaml")
+        model_file = path / "model.zip"
+        if not model_file.exists():
+            raise BoxPushError(f"{path}: no model.zip (is the run finished?)")
+        return (
+            env_id or cfg.env.id,
+            cfg.env_kwargs(),
+            model_policy(algo_class(cfg.algo).load(model_file, device="cpu")),
+        )
+    if not path.exists():
+        raise BoxPushError(f"{path}: no such run directory or model file")
+    if env_id is None:
+        raise BoxPushError(f"{path}: a bare model file needs --env")
+    if algo is not None and algo not in ALGOS:
+        raise BoxPushError(unknown_name_message("algorithm", algo, list(ALGOS)))
+    for name in [algo] if algo else list(ALGOS):
+        try:
+            return env_id, {}, model_policy(algo_class(name).load(path, device="cpu"))
+        except Exception:  # noqa: BLE001 - try the next algorithm's file layout
+            continue
+    raise BoxPushError(f"{path}: not a model file of {', '.join(ALGOS)}")
