@@ -1,0 +1,1 @@
+"""Training: learners, intrinsic rewards and task metrics."""
