@@ -75,6 +75,7 @@ def model_policy(model, deterministic: bool = True) -> Policy:
         state["h"], state["start"] = None, True
 
     act.reset = reset  # type: ignore[attr-defined]
+    act.model = model  # type: ignore[attr-defined]
     return act
 
 
@@ -93,6 +94,7 @@ def evaluate(
 ) -> tuple[list[dict], dict[str, float], list[EpisodeRecord]]:
     """Episodes on seeds seed, seed + 1, ... so that every policy meets the same scenes."""
     env = gym.make(env_id, **env_kwargs)
+    _check_spaces(env, policy)
     records, rows = [], []
     try:
         for i in range(episodes):
@@ -129,22 +131,22 @@ def write_csv(path: Path, rows: list[dict]) -> None:
 
 
 def load_policy(path: Path, env_id: str | None, algo: str | None):
-    """(env id, env kwargs, policy) from a run directory or a bare model file."""
+    """(env id, env kwargs, policy) from a run directory or a model file (inside a run or bare)."""
     from boxpush2d.config import unknown_name_message
     from boxpush2d.errors import BoxPushError
     from boxpush2d.training.config import ALGOS, algo_class, load_run_config
 
     path = Path(path)
-    if path.is_dir():
-        cfg = load_run_config(path / "config.yaml")
-        model_file = path / "model.zip"
+    run_dir = path if path.is_dir() else path.parent
+    if (run_dir / "config.yaml").exists():  # the run's config holds the env's settings
+        cfg = load_run_config(run_dir / "config.yaml")
+        model_file = path if path.is_file() else run_dir / "model.zip"
         if not model_file.exists():
             raise BoxPushError(f"{path}: no model.zip (is the run finished?)")
-        return (
-            env_id or cfg.env.id,
-            cfg.env_kwargs(),
-            model_policy(algo_class(cfg.algo).load(model_file, device="cpu")),
-        )
+        model = algo_class(cfg.algo).load(model_file, device="cpu")
+        return env_id or cfg.env.id, cfg.env_kwargs(), model_policy(model)
+    if path.is_dir():
+        raise BoxPushError(f"{path}: not a run directory (no config.yaml)")
     if not path.exists():
         raise BoxPushError(f"{path}: no such run directory or model file")
     if env_id is None:
@@ -157,3 +159,17 @@ def load_policy(path: Path, env_id: str | None, algo: str | None):
         except Exception:  # noqa: BLE001 - try the next algorithm's file layout
             continue
     raise BoxPushError(f"{path}: not a model file of {', '.join(ALGOS)}")
+
+
+def _check_spaces(env: gym.Env, policy: Policy) -> None:
+    model = getattr(policy, "model", None)
+    if model is None:
+        return
+    want, got = model.observation_space.shape, env.observation_space.shape
+    if want != got:
+        from boxpush2d.errors import BoxPushError
+
+        raise BoxPushError(
+            f"the model expects observations of shape {want} but this env gives {got}: evaluate the "
+            "model's run directory (it holds the env's settings) or an env configured like it"
+        )

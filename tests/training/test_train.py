@@ -1,0 +1,146 @@
+"""`boxpush2d train` and `boxpush2d eval` end to end: learning, determinism, resume, errors."""
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from boxpush2d.cli import app
+from boxpush2d.errors import ConfigError
+from boxpush2d.training.config import load_run_config
+
+ROOT = Path(__file__).resolve().parents[2]
+EASY = ROOT / "configs" / "push_easy.yaml"
+runner = CliRunner()
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def tiny_config(tmp_path, **changes) -> Path:
+    raw = yaml.safe_load(EASY.read_text())
+    raw.update(
+        total_timesteps=1024, n_envs=2, eval={"every": 512, "episodes": 3}, checkpoint_every=512
+    )
+    raw["hyperparameters"].update(n_steps=128, batch_size=128)
+    raw.update(changes)
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return path
+
+
+def test_ppo_through_train_reaches_080_success_on_an_easy_push(tmp_path):
+    """Budget: 60k timesteps (about a minute here); the test reads the run's own eval.csv."""
+    result = runner.invoke(
+        app, ["train", str(EASY), "--run-dir", str(tmp_path / "run"), "--no-progress"]
+    )
+    assert result.exit_code == 0, result.output
+    run = tmp_path / "run"
+    rows = read_csv(run / "eval.csv")
+    assert int(rows[-1]["timesteps"]) <= 61_000
+    assert float(rows[-1]["success_rate"]) >= 0.8, rows
+    assert float(rows[0]["success_rate"]) < float(rows[-1]["success_rate"])
+    progress = read_csv(run / "progress.csv")
+    assert {
+        "reward/forward",
+        "reward/success",
+        "rollout/success_rate",
+        "rollout/ep_rew_mean",
+    } <= set(progress[0])
+    assert any(run.glob("events.out.tfevents.*")) and (run / "model.zip").exists()
+    assert yaml.safe_load((run / "config.yaml").read_text())["seed"] == 0
+
+
+def test_same_config_and_seed_give_the_same_run(tmp_path):
+    cfg = tiny_config(tmp_path)
+    for name in ("a", "b"):
+        result = runner.invoke(
+            app, ["train", str(cfg), "--run-dir", str(tmp_path / name), "--no-progress"]
+        )
+        assert result.exit_code == 0, result.output
+    assert (tmp_path / "a" / "eval.csv").read_text() == (tmp_path / "b" / "eval.csv").read_text()
+    pa, pb = read_csv(tmp_path / "a" / "progress.csv"), read_csv(tmp_path / "b" / "progress.csv")
+    for key in ("train/loss", "rollout/ep_rew_mean", "reward/forward"):
+        assert [r[key] for r in pa] == [r[key] for r in pb]
+
+
+def test_resume_continues_from_the_last_checkpoint(tmp_path):
+    cfg = tiny_config(tmp_path)
+    run = tmp_path / "run"
+    assert (
+        runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code
+        == 0
+    )
+    again = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
+    assert again.exit_code == 2 and "--resume" in again.output
+    result = runner.invoke(
+        app,
+        [
+            "train",
+            str(cfg),
+            "--run-dir",
+            str(run),
+            "--resume",
+            "--total-timesteps",
+            "2048",
+            "--no-progress",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["timesteps"] == 2048
+    steps = [int(r["timesteps"]) for r in read_csv(run / "eval.csv")]
+    assert steps == sorted(steps) and steps[-1] == 2048 and 1024 in steps
+    assert (run / "progress.until_1024.csv").exists()
+
+
+def test_eval_compares_models_on_the_same_scenes(tmp_path):
+    cfg = tiny_config(tmp_path)
+    run = tmp_path / "run"
+    assert (
+        runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code
+        == 0
+    )
+    out = tmp_path / "eval.json"
+    result = runner.invoke(app, ["eval", str(run), str(run / "model.zip"), "--env", "boxpush2d/Push-v0",
+                                 "--episodes", "3", "--json", str(out)])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert "success_rate" in result.output and "path_optimality" in result.output
+    data = json.loads(out.read_text())
+    first, second = data.values()
+    assert [e["seed"] for e in first["episodes"]] == [e["seed"] for e in second["episodes"]]
+
+
+def test_run_config_errors_name_the_field():
+    with pytest.raises(
+        ConfigError,
+        match="unknown ppo hyperparameter 'learning_rat' \\(did you mean 'learning_rate'\\?\\)",
+    ):
+        load_run_config_from({"hyperparameters": {"learning_rat": 1e-3}})
+    with pytest.raises(ConfigError, match="unknown key 'n_env'"):
+        load_run_config_from({"n_env": 3})
+    with pytest.raises(ConfigError, match="algo"):
+        load_run_config_from({"algo": "a2c"})
+
+
+def load_run_config_from(raw):
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "run.yaml"
+        path.write_text(yaml.safe_dump(raw))
+        return load_run_config(path)
+
+
+def test_train_cli_reports_a_bad_config_without_traceback(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("env: {id: boxpush2d/Push-v0}\nalgo: ppo\nhyperparameters: {n_step: 3}\n")
+    result = runner.invoke(app, ["train", str(bad), "--run-dir", str(tmp_path / "r")])
+    assert result.exit_code == 2
+    assert "n_step" in result.output and "Traceback" not in result.output
+    assert not (tmp_path / "r").exists()
