@@ -51,6 +51,9 @@ class TermStats(BaseCallback):
         return True
 
     def _on_rollout_end(self) -> None:
+        if hasattr(self.training_env, "stats"):  # intrinsic curiosity: its losses and mean reward
+            for k, v in self.training_env.stats().items():
+                self.logger.record(f"curiosity/{k}", v)
         for k, v in self._sums.items():
             self.logger.record(k, v / max(1, self._count))
         if self._success:
@@ -81,7 +84,7 @@ class TaskEval(BaseCallback):
 
     def run(self) -> dict[str, float]:
         ev = self.cfg.eval
-        _, agg, _ = evaluate(
+        self.last_episodes, agg, _ = evaluate(
             self.cfg.env.id,
             self.cfg.env_kwargs(),
             model_policy(self.model, ev.deterministic),
@@ -274,6 +277,8 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
         if not evaluator.rows or int(evaluator.rows[-1]["timesteps"]) != model.num_timesteps
         else evaluator.rows[-1]
     )
+    if getattr(evaluator, "last_episodes", None):
+        write_csv(run_dir / "final_episodes.csv", evaluator.last_episodes)
     summary = {
         "timesteps": int(model.num_timesteps),
         "wall_seconds": time.perf_counter() - started,
