@@ -53,7 +53,7 @@ class TermStats(BaseCallback):
     def _on_rollout_end(self) -> None:
         if hasattr(self.training_env, "stats"):  # intrinsic curiosity: its losses and mean reward
             for k, v in self.training_env.stats().items():
-                self.logger.record(f"curiosity/{k}", v)
+                self.logger.record(k, v)
         for k, v in self._sums.items():
             self.logger.record(k, v / max(1, self._count))
         if self._success:

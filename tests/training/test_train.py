@@ -144,3 +144,18 @@ def test_train_cli_reports_a_bad_config_without_traceback(tmp_path):
     assert result.exit_code == 2
     assert "n_step" in result.output and "Traceback" not in result.output
     assert not (tmp_path / "r").exists()
+
+
+def test_curiosity_is_logged_apart_from_the_extrinsic_terms(tmp_path):
+    cfg = tiny_config(
+        tmp_path, intrinsic={"curiosity": {"strength": 0.05, "train_every": 64, "batch_size": 64}}
+    )
+    run = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    progress = read_csv(run / "progress.csv")
+    assert {"reward/curiosity", "curiosity/intrinsic_mean", "curiosity/forward_loss"} <= set(
+        progress[-1]
+    )
+    assert float(progress[-1]["reward/curiosity"]) > 0.0
+    assert any((run / "checkpoints").glob("*.curiosity.pt"))
