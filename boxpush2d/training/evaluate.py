@@ -10,51 +10,20 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from boxpush2d.render.trajectory import Episode, RecordEpisodes
 from boxpush2d.training.metrics import EpisodeRecord, aggregate, episode_metrics
 
 Policy = Callable[[np.ndarray], Any]
 
 
-def record_episode(env: gym.Env, policy: Policy, seed: int | None) -> EpisodeRecord:
-    """Play one episode and keep what the metrics need."""
-    obs, info = env.reset(seed=seed)
-    u = env.unwrapped
-    agent, box = u.agent_name, u.box_name
-    times, agents, boxes = (
-        [u.world.time],
-        [u.world.pose(agent)],
-        [u.world.pose(box)] if box else None,
-    )
-    collisions, targets, energy = [], [], []
-    total = 0.0
+def play(env: RecordEpisodes, policy: Policy, seed: int | None) -> Episode:
+    """Play one episode through a recording wrapper and return what it recorded."""
+    obs, _ = env.reset(seed=seed)
     done = False
-    prev_collisions = prev_targets = 0
     while not done:
-        obs, reward, terminated, truncated, info = env.step(policy(obs))
-        total += reward
+        obs, _, terminated, truncated, _ = env.step(policy(obs))
         done = terminated or truncated
-        times.append(u.world.time)
-        agents.append(u.world.pose(agent))
-        if boxes is not None:
-            boxes.append(u.world.pose(box))
-        collisions.append(info["collisions"] - prev_collisions)
-        targets.append(info["targets"] - prev_targets)
-        prev_collisions, prev_targets = info["collisions"], info["targets"]
-        energy.append(info["energy"])
-    return EpisodeRecord(
-        scene=u.scene,
-        time=np.array(times),
-        agent=np.array(agents),
-        box=np.array(boxes) if boxes is not None else None,
-        collisions=np.array(collisions),
-        targets=np.array(targets),
-        energy=np.array(energy),
-        success=bool(info["is_success"]),
-        goal_distance=info["goal_distance"],
-        orientation_error=info["orientation_error"],
-        episode_return=total,
-        box_outside=info.get("box_outside"),
-    )
+    return env.episodes[-1]
 
 
 def model_policy(model, deterministic: bool = True) -> Policy:
@@ -91,21 +60,24 @@ def evaluate(
     episodes: int,
     seed: int = 10_000,
     wall: float | None = None,
-) -> tuple[list[dict], dict[str, float], list[EpisodeRecord]]:
+    rays: bool = False,
+) -> tuple[list[dict], dict[str, float], list[Episode]]:
     """Episodes on seeds seed, seed + 1, ... so that every policy meets the same scenes."""
-    env = gym.make(env_id, **env_kwargs)
+    env = RecordEpisodes(
+        gym.make(env_id, **env_kwargs), rays=rays, env_id=env_id, env_kwargs=env_kwargs
+    )
     _check_spaces(env, policy)
     records, rows = [], []
     try:
         for i in range(episodes):
             if hasattr(policy, "reset"):
                 policy.reset()
-            rec = record_episode(env, policy, seed + i)
+            rec = EpisodeRecord.from_episode(play(env, policy, seed + i))
             records.append(rec)
             rows.append({"episode": i, "seed": seed + i, **episode_metrics(rec)})
     finally:
         env.close()
-    return rows, aggregate(rows, records, wall), records
+    return rows, aggregate(rows, records, wall), env.episodes
 
 
 def format_value(v: Any) -> str:

@@ -34,6 +34,26 @@ class EpisodeRecord:
     box_outside: str | None = None  # variable mass: the box that left the circle
     extra: dict = field(default_factory=dict)
 
+    @classmethod
+    def from_episode(cls, ep) -> EpisodeRecord:
+        """From a recorded trajectory episode (boxpush2d.render.trajectory.Episode)."""
+        m = ep.meta
+        box = ep.path(m["box"]) if m.get("box") else None
+        return cls(
+            scene=ep.scene,
+            time=ep.time,
+            agent=ep.path(m["agent"]),
+            box=box,
+            collisions=np.diff(np.concatenate([[0], ep.collisions])),
+            targets=np.diff(np.concatenate([[0], ep.targets])),
+            energy=ep.energy,
+            success=ep.succeeded,
+            goal_distance=m["goal_distance"],
+            orientation_error=m["orientation_error"],
+            episode_return=m["return"],
+            box_outside=m.get("box_outside"),
+        )
+
     @property
     def duration(self) -> float:
         return float(self.time[-1] - self.time[0])

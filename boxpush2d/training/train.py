@@ -18,6 +18,7 @@ from stable_baselines3.common.utils import set_random_seed
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 from boxpush2d.errors import BoxPushError
+from boxpush2d.render.trajectory import save_trajectory
 from boxpush2d.scenes.io import write_text_atomic
 from boxpush2d.training.config import RunConfig, algo_class
 from boxpush2d.training.evaluate import evaluate, model_policy, write_csv
@@ -82,21 +83,25 @@ class TaskEval(BaseCallback):
             self._next += self.cfg.eval.every
         return True
 
-    def run(self) -> dict[str, float]:
+    def run(self, rays: bool = False) -> dict[str, float]:
         ev = self.cfg.eval
-        self.last_episodes, agg, _ = evaluate(
+        self.last_episodes, agg, self.last_trajectories = evaluate(
             self.cfg.env.id,
             self.cfg.env_kwargs(),
             model_policy(self.model, ev.deterministic),
             ev.episodes,
             ev.seed,
             ev.wall,
+            rays=rays,
         )
         row = {
             "timesteps": int(self.num_timesteps),
             **{k: agg.get(k, math.nan) for k in EVAL_COLUMNS},
         }
-        self.rows.append(row)
+        if self.rows and int(self.rows[-1]["timesteps"]) == row["timesteps"]:
+            self.rows[-1] = row  # the same policy evaluated again (the final, with rays)
+        else:
+            self.rows.append(row)
         write_csv(self.path, self.rows)
         for k in ("success_rate", "return", "collisions_per_minute", "path_optimality"):
             self.logger.record(f"eval/{k}", row[k])
@@ -272,13 +277,11 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     tmp = run_dir / ".model.tmp.zip"
     model.save(tmp)
     tmp.replace(run_dir / "model.zip")
-    final = (
-        evaluator.run()
-        if not evaluator.rows or int(evaluator.rows[-1]["timesteps"]) != model.num_timesteps
-        else evaluator.rows[-1]
+    final = evaluator.run(rays=True)
+    write_csv(run_dir / "final_episodes.csv", evaluator.last_episodes)
+    save_trajectory(
+        run_dir / "trajectories.npz", evaluator.last_trajectories, meta={"run": str(run_dir)}
     )
-    if getattr(evaluator, "last_episodes", None):
-        write_csv(run_dir / "final_episodes.csv", evaluator.last_episodes)
     summary = {
         "timesteps": int(model.num_timesteps),
         "wall_seconds": time.perf_counter() - started,

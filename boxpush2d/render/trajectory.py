@@ -1,0 +1,345 @@
+"""The trajectory file: what happened in one or many episodes, saved without pickle.
+
+Format `boxpush2d-trajectory`, version 1: one `.npz` archive (numpy, `allow_pickle=False`) holding
+a JSON header as a uint8 array under `header`, and per episode i the arrays `e{i}/<name>`:
+
+    time      (T+1,)        [s] simulated time; row 0 is the state after reset
+    pose      (T+1, B, 3)   x [m], y [m], angle [rad] of every body named in header `bodies`
+    velocity  (T+1, B, 3)   vx, vy [m/s], omega [rad/s]
+    action    (T, A)        the action as the policy gave it (float64)
+    reward    (T,)          the env's reward
+    terms     (T, K)        every weighted reward term, named in header `terms`
+    began     (T, C)        contacts that began in the decision, per kind in header `contact_kinds`
+    touching  (T, C)        1 where that kind of pair touched during the decision
+    energy    (T,)          [J] work against floor friction on the boxes in the decision
+    success   (T,)          1 on the decision that finished the goal
+    collisions, targets (T,) the episode's running counts of agent collisions and targets
+    rays      (T+1, R)      optional: hit fraction of each agent ray
+    ray_tags  (T+1, R)      optional: index into header `ray_tags` of the tag hit, -1 on a miss
+
+Each header episode carries the scene (a SceneSpec as data), the env id and kwargs, the seed, the
+ray angles [rad] relative to the heading and the ray length, and free-form `meta`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from boxpush2d.errors import BoxPushError
+from boxpush2d.scenes.spec import SceneSpec
+
+FORMAT = "boxpush2d-trajectory"
+VERSION = 1
+CONTACT_KINDS = (
+    "agent-box", "agent-obstacle", "agent-wall", "agent-agent", "box-box", "box-obstacle", "box-wall",
+)  # fmt: skip
+ARRAYS = ("time", "pose", "velocity", "action", "reward", "terms", "began", "touching", "energy", "success",
+          "collisions", "targets")  # fmt: skip
+
+
+class TrajectoryError(BoxPushError):
+    """A trajectory file that is missing, truncated, corrupt or of another version."""
+
+
+@dataclass
+class Episode:
+    scene: SceneSpec
+    bodies: list[str]
+    terms: list[str]
+    time: np.ndarray
+    pose: np.ndarray
+    velocity: np.ndarray
+    action: np.ndarray
+    reward: np.ndarray
+    term_values: np.ndarray
+    began: np.ndarray
+    touching: np.ndarray
+    energy: np.ndarray
+    success: np.ndarray
+    collisions: np.ndarray
+    targets: np.ndarray
+    rays: np.ndarray | None = None
+    ray_tags: np.ndarray | None = None
+    ray_tag_names: list[str] = field(default_factory=list)
+    ray_angles: list[float] = field(default_factory=list)
+    ray_length: float = 0.0
+    env_id: str = ""
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    seed: int | None = None
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def steps(self) -> int:
+        return len(self.reward)
+
+    @property
+    def succeeded(self) -> bool:
+        return bool(self.success.any())
+
+    def body_index(self, name: str) -> int:
+        return self.bodies.index(name)
+
+    def path(self, name: str) -> np.ndarray:
+        """(T+1, 3) poses of one body."""
+        return self.pose[:, self.body_index(name), :]
+
+    def term(self, name: str) -> np.ndarray:
+        return self.term_values[:, self.terms.index(name)]
+
+    def header(self) -> dict[str, Any]:
+        return {
+            "scene": self.scene.to_dict(),
+            "bodies": self.bodies,
+            "terms": self.terms,
+            "contact_kinds": list(CONTACT_KINDS),
+            "ray_tags": self.ray_tag_names,
+            "ray_angles": self.ray_angles,
+            "ray_length": self.ray_length,
+            "env_id": self.env_id,
+            "env_kwargs": self.env_kwargs,
+            "seed": self.seed,
+            "steps": self.steps,
+            "meta": self.meta,
+        }
+
+
+def _arrays(ep: Episode) -> dict[str, np.ndarray]:
+    out = {
+        "time": ep.time, "pose": ep.pose, "velocity": ep.velocity, "action": ep.action, "reward": ep.reward,
+        "terms": ep.term_values, "began": ep.began, "touching": ep.touching, "energy": ep.energy,
+        "success": ep.success, "collisions": ep.collisions, "targets": ep.targets,
+    }  # fmt: skip
+    if ep.rays is not None:
+        out["rays"], out["ray_tags"] = ep.rays, ep.ray_tags
+    return out
+
+
+def save_trajectory(
+    path: str | os.PathLike, episodes: list[Episode], meta: dict[str, Any] | None = None
+) -> Path:
+    """Write atomically: a reader never sees half a file."""
+    path = Path(path)
+    header = {
+        "format": FORMAT,
+        "version": VERSION,
+        "meta": meta or {},
+        "episodes": [e.header() for e in episodes],
+    }
+    arrays = {
+        "header": np.frombuffer(json.dumps(header, default=_json_default).encode(), dtype=np.uint8)
+    }
+    for i, ep in enumerate(episodes):
+        for name, arr in _arrays(ep).items():
+            arrays[f"e{i}/{name}"] = np.asarray(arr)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".npz")
+    os.close(fd)
+    try:
+        np.savez_compressed(tmp, **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _json_default(v):
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, SceneSpec):
+        return v.to_dict()
+    raise TypeError(f"cannot store {type(v).__name__} in a trajectory header")
+
+
+def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, Any]]:
+    """Episodes and the file's meta; a clear TrajectoryError for anything that is not a valid file."""
+    path = Path(path)
+    if not path.exists():
+        raise TrajectoryError(f"{path}: file not found")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            files = dict(data.items())
+    except (zipfile.BadZipFile, EOFError, OSError, ValueError) as err:
+        raise TrajectoryError(
+            f"{path}: not a readable trajectory file (truncated or corrupt: {err})"
+        ) from None
+    if "header" not in files:
+        raise TrajectoryError(f"{path}: no header; not a {FORMAT} file")
+    try:
+        header = json.loads(files["header"].tobytes().decode())
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise TrajectoryError(f"{path}: corrupt header ({err})") from None
+    if header.get("format") != FORMAT:
+        raise TrajectoryError(f"{path}: format '{header.get('format')}', expected '{FORMAT}'")
+    if header.get("version") != VERSION:
+        raise TrajectoryError(
+            f"{path}: trajectory version {header.get('version')}; this boxpush2d reads version {VERSION}"
+        )
+    episodes = []
+    for i, h in enumerate(header.get("episodes", [])):
+        missing = [n for n in ARRAYS if f"e{i}/{n}" not in files]
+        if missing:
+            raise TrajectoryError(f"{path}: episode {i} lacks arrays {', '.join(missing)}")
+        a = {n: files[f"e{i}/{n}"] for n in ARRAYS}
+        t = len(a["reward"])
+        bad = [n for n in ("time", "pose", "velocity") if len(a[n]) != t + 1]
+        bad += [
+            n
+            for n in ("action", "terms", "began", "touching", "energy", "success")
+            if len(a[n]) != t
+        ]
+        if (
+            bad
+            or a["pose"].shape[1:] != (len(h["bodies"]), 3)
+            or a["terms"].shape[1:] != (len(h["terms"]),)
+        ):
+            raise TrajectoryError(
+                f"{path}: episode {i} has arrays of inconsistent length: {', '.join(bad) or 'pose/terms'}"
+            )
+        if not all(np.isfinite(a[n]).all() for n in ("time", "pose", "velocity", "reward")):
+            raise TrajectoryError(f"{path}: episode {i} holds non-finite values")
+        try:
+            scene = SceneSpec.model_validate(h["scene"])
+        except Exception as err:  # noqa: BLE001 - any schema problem means a corrupt header
+            raise TrajectoryError(f"{path}: episode {i} has an invalid scene ({err})") from None
+        rays = files.get(f"e{i}/rays")
+        episodes.append(
+            Episode(
+                scene=scene,
+                bodies=list(h["bodies"]),
+                terms=list(h["terms"]),
+                time=a["time"],
+                pose=a["pose"],
+                velocity=a["velocity"],
+                action=a["action"],
+                reward=a["reward"],
+                term_values=a["terms"],
+                began=a["began"],
+                touching=a["touching"],
+                energy=a["energy"],
+                success=a["success"],
+                collisions=a["collisions"],
+                targets=a["targets"],
+                rays=rays,
+                ray_tags=files.get(f"e{i}/ray_tags"),
+                ray_tag_names=list(h.get("ray_tags", [])),
+                ray_angles=list(h.get("ray_angles", [])),
+                ray_length=float(h.get("ray_length", 0.0)),
+                env_id=h.get("env_id", ""),
+                env_kwargs=h.get("env_kwargs", {}),
+                seed=h.get("seed"),
+                meta=h.get("meta", {}),
+            )  # fmt: skip
+        )
+    return episodes, header.get("meta", {})
+
+
+class RecordEpisodes(gym.Wrapper):
+    """Records every finished episode of a boxpush2d env into `self.episodes` (Episode objects)."""
+
+    def __init__(
+        self, env: gym.Env, rays: bool = True, env_id: str = "", env_kwargs: dict | None = None
+    ):
+        super().__init__(env)
+        self.record_rays = rays
+        self.env_id = env_id or (env.spec.id if env.spec is not None else "")
+        self.env_kwargs = env_kwargs or {}
+        self.episodes: list[Episode] = []
+        self._rows: dict[str, list] | None = None
+        self._seed: int | None = None
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        self._seed = seed
+        u = self.env.unwrapped
+        self._bodies = list(u.world.names)
+        self._terms: list[str] = list(u.weights)
+        self._rows = {k: [] for k in ("action", "reward", "terms", "began", "touching", "energy", "success",
+                                      "collisions", "targets")}  # fmt: skip
+        self._states = [self._state()]
+        return obs, info
+
+    def _state(self):
+        u = self.env.unwrapped
+        w = u.world
+        pose = [w.pose(n) for n in self._bodies]
+        vel = [w.velocity(n) for n in self._bodies]
+        rays = tags = None
+        sensor = u.sensors.get("agent") if self.record_rays else None
+        if sensor is not None:
+            rays = np.array(sensor.last_fractions, dtype=np.float32)
+            names = list(sensor.config.detectable_tags)
+            tags = np.array(
+                [names.index(t) if t in names else -1 for t in sensor.last_tags], dtype=np.int8
+            )
+        return w.time, pose, vel, rays, tags
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        r = self._rows
+        r["action"].append(np.atleast_1d(np.asarray(action, dtype=float)))
+        r["reward"].append(float(reward))
+        r["terms"].append([info.get(f"reward/{t}", 0.0) for t in self._terms])
+        r["began"].append([info["contacts_began"].count(k) for k in CONTACT_KINDS])
+        r["touching"].append([float(k in info["touching"]) for k in CONTACT_KINDS])
+        r["energy"].append(info["energy"])
+        r["success"].append(bool(info["is_success"]))
+        r["collisions"].append(info["collisions"])
+        r["targets"].append(info["targets"])
+        self._states.append(self._state())
+        if terminated or truncated:
+            self.episodes.append(self._finish(info))
+        return obs, reward, terminated, truncated, info
+
+    def _finish(self, info) -> Episode:
+        u = self.env.unwrapped
+        r, states = self._rows, self._states
+        sensor = u.sensors.get("agent") if self.record_rays else None
+        rays = np.stack([s[3] for s in states]) if sensor is not None else None
+        tags = np.stack([s[4] for s in states]) if sensor is not None else None
+        return Episode(
+            scene=u.scene,
+            bodies=self._bodies,
+            terms=self._terms,
+            time=np.array([s[0] for s in states]),
+            pose=np.array([s[1] for s in states]),
+            velocity=np.array([s[2] for s in states]),
+            action=np.array(r["action"], dtype=float),
+            reward=np.array(r["reward"]),
+            term_values=np.array(r["terms"], dtype=float).reshape(
+                len(r["reward"]), len(self._terms)
+            ),
+            began=np.array(r["began"], dtype=np.int16).reshape(-1, len(CONTACT_KINDS)),
+            touching=np.array(r["touching"], dtype=np.int8).reshape(-1, len(CONTACT_KINDS)),
+            energy=np.array(r["energy"]),
+            success=np.array(r["success"], dtype=bool),
+            collisions=np.array(r["collisions"], dtype=np.int32),
+            targets=np.array(r["targets"], dtype=np.int32),
+            rays=rays,
+            ray_tags=tags,
+            ray_tag_names=list(sensor.config.detectable_tags) if sensor is not None else [],
+            ray_angles=[float(a) for a in sensor.angles] if sensor is not None else [],
+            ray_length=float(sensor.config.ray_length) if sensor is not None else 0.0,
+            env_id=self.env_id,
+            env_kwargs=self.env_kwargs,
+            seed=self._seed,
+            meta={
+                "goal_distance": info["goal_distance"],
+                "orientation_error": info["orientation_error"],
+                "box_outside": info.get("box_outside"),
+                "agent": u.agent_name,
+                "box": u.box_name,
+                "return": float(np.sum(r["reward"])),
+            },  # fmt: skip
+        )

@@ -1,0 +1,102 @@
+"""The trajectory format: round trips, and clear errors for missing, truncated, corrupt or foreign files."""
+
+import json
+import zipfile
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import boxpush2d  # noqa: F401
+from boxpush2d.render.trajectory import (
+    CONTACT_KINDS,
+    RecordEpisodes,
+    TrajectoryError,
+    load_trajectory,
+    save_trajectory,
+)
+
+
+def recorded(env_id="boxpush2d/Push-v0", episodes=2, **kwargs):
+    env = RecordEpisodes(gym.make(env_id, max_steps=40, **kwargs), rays=True)
+    env.action_space.seed(0)
+    for i in range(episodes):
+        env.reset(seed=i)
+        done = False
+        while not done:
+            *_, te, tr, _ = env.step(env.action_space.sample())
+            done = te or tr
+    return env.episodes
+
+
+def test_recorded_episodes_hold_every_step():
+    (ep,) = recorded(episodes=1)
+    t = ep.steps
+    assert t == 40 and ep.time.shape == (t + 1,) and ep.pose.shape == (t + 1, len(ep.bodies), 3)
+    assert ep.term_values.shape == (t, len(ep.terms)) and set(ep.terms) >= {"forward", "collision"}
+    np.testing.assert_allclose(ep.term_values.sum(axis=1), ep.reward)
+    assert ep.rays.shape == (t + 1, 12) and ep.ray_tags.dtype == np.int8
+    assert ep.began.shape == (t, len(CONTACT_KINDS))
+    assert ep.scene.name == "sparse" and ep.seed == 0 and ep.env_id == "boxpush2d/Push-v0"
+
+
+@pytest.mark.parametrize(
+    "env_id", ["boxpush2d/Push-v0", "boxpush2d/Explore-v0", "boxpush2d/VariableMass-v0"]
+)
+def test_round_trip(tmp_path, env_id):
+    episodes = recorded(env_id)
+    path = save_trajectory(tmp_path / "t.npz", episodes, meta={"note": "probe"})
+    loaded, meta = load_trajectory(path)
+    assert meta == {"note": "probe"} and len(loaded) == len(episodes)
+    for a, b in zip(episodes, loaded, strict=True):
+        assert (
+            a.scene == b.scene and a.bodies == b.bodies and a.terms == b.terms and a.seed == b.seed
+        )
+        for name in ("time", "pose", "velocity", "action", "reward", "term_values", "began", "touching",
+                     "energy", "success", "collisions", "targets", "rays", "ray_tags"):  # fmt: skip
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    with zipfile.ZipFile(path) as z:  # no pickled objects anywhere
+        assert all(n.endswith(".npy") for n in z.namelist())
+
+
+def test_missing_truncated_and_corrupt_files_are_named(tmp_path):
+    path = save_trajectory(tmp_path / "t.npz", recorded(episodes=1))
+    with pytest.raises(TrajectoryError, match="file not found"):
+        load_trajectory(tmp_path / "nope.npz")
+    data = path.read_bytes()
+    (tmp_path / "cut.npz").write_bytes(data[: len(data) // 2])
+    with pytest.raises(TrajectoryError, match="cut.npz: not a readable trajectory file"):
+        load_trajectory(tmp_path / "cut.npz")
+    (tmp_path / "junk.npz").write_bytes(b"not a zip at all")
+    with pytest.raises(TrajectoryError, match="truncated or corrupt"):
+        load_trajectory(tmp_path / "junk.npz")
+    np.savez(tmp_path / "other.npz", x=np.zeros(3))
+    with pytest.raises(TrajectoryError, match="no header"):
+        load_trajectory(tmp_path / "other.npz")
+
+
+def _rewrite(src, dst, header_change=None, drop=None):
+    with np.load(src, allow_pickle=False) as d:
+        files = dict(d.items())
+    header = json.loads(files["header"].tobytes())
+    if header_change:
+        header_change(header)
+    files["header"] = np.frombuffer(json.dumps(header).encode(), dtype=np.uint8)
+    for k in drop or ():
+        files.pop(k)
+    np.savez(dst, **files)
+    return dst
+
+
+def test_wrong_version_format_and_missing_arrays(tmp_path):
+    src = save_trajectory(tmp_path / "t.npz", recorded(episodes=1))
+    with pytest.raises(TrajectoryError, match="version 99; this boxpush2d reads version 1"):
+        load_trajectory(_rewrite(src, tmp_path / "v.npz", lambda h: h.update(version=99)))
+    with pytest.raises(TrajectoryError, match="format 'movie'"):
+        load_trajectory(_rewrite(src, tmp_path / "f.npz", lambda h: h.update(format="movie")))
+    with pytest.raises(TrajectoryError, match="episode 0 lacks arrays pose"):
+        load_trajectory(_rewrite(src, tmp_path / "m.npz", drop=["e0/pose"]))
+    with pytest.raises(TrajectoryError, match="invalid scene"):
+        load_trajectory(
+            _rewrite(src, tmp_path / "s.npz", lambda h: h["episodes"][0]["scene"].pop("arena"))
+        )
