@@ -267,6 +267,30 @@ def eval_cmd(
         write_csv(csv_out, all_rows)
 
 
+@app.command("record")
+@user_errors
+def record_cmd(
+    model: Annotated[Path, typer.Argument(help="Run directory or model .zip.")],
+    out_file: Annotated[Path, typer.Option("--out", help="Trajectory file (.npz) to write.")],
+    episodes: Annotated[int, typer.Option(help="Episodes to record.")] = 5,
+    env: Annotated[str | None, typer.Option(help="Env id (default: the run's).")] = None,
+    seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 10_000,
+    algo: Annotated[str | None, typer.Option(help="Algorithm of a bare .zip.")] = None,
+) -> None:
+    """Record a policy's episodes (poses, actions, reward terms, contacts, energy, rays) to a file."""
+    from boxpush2d.render.trajectory import save_trajectory
+    from boxpush2d.training.evaluate import evaluate, load_policy
+
+    env_id, kwargs, policy = load_policy(model, env, algo)
+    _, agg, trajectories = evaluate(env_id, kwargs, policy, episodes, seed, rays=True)
+    save_trajectory(out_file, trajectories, meta={"model": str(model)})
+    out.print(
+        f"wrote {out_file}: {episodes} episodes, success rate {agg['success_rate']:.2f}",
+        highlight=False,
+        soft_wrap=True,
+    )
+
+
 def main() -> None:
     app()
 

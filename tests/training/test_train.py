@@ -159,3 +159,22 @@ def test_curiosity_is_logged_apart_from_the_extrinsic_terms(tmp_path):
     )
     assert float(progress[-1]["reward/curiosity"]) > 0.0
     assert any((run / "checkpoints").glob("*.curiosity.pt"))
+
+
+def test_record_writes_a_trajectory_file_and_train_saves_the_final_one(tmp_path):
+    from boxpush2d.render.trajectory import load_trajectory
+
+    cfg = tiny_config(tmp_path)
+    run = tmp_path / "run"
+    assert (
+        runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code
+        == 0
+    )
+    final, _ = load_trajectory(run / "trajectories.npz")
+    assert len(final) == 3 and final[0].rays is not None
+    out = tmp_path / "rec.npz"
+    result = runner.invoke(app, ["record", str(run), "--episodes", "2", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    episodes, meta = load_trajectory(out)
+    assert len(episodes) == 2 and meta["model"] == str(run)
+    assert [e.seed for e in episodes] == [e.seed for e in final[:2]]
