@@ -291,6 +291,61 @@ def record_cmd(
     )
 
 
+@app.command("video")
+@user_errors
+def video_cmd(
+    inputs: Annotated[list[Path], typer.Argument(help="Trajectory files or run directories.")],
+    out_file: Annotated[Path, typer.Option("--out", help="Output .mp4 (H.264) or .gif.")],
+    episodes: Annotated[
+        str | None, typer.Option(help="Episode indices, e.g. 0,2,3 (default: all).")
+    ] = None,
+    fps: Annotated[float, typer.Option(help="Frames per second.")] = 10.0,
+    size: Annotated[str, typer.Option(help="Frame size WIDTHxHEIGHT of one episode.")] = "512x512",
+    grid: Annotated[
+        bool, typer.Option(help="Episodes (or runs) side by side instead of one after another.")
+    ] = False,
+    progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+) -> None:
+    """Render recorded episodes to a video without a screen."""
+    import itertools
+
+    from boxpush2d.render.trajectory import load_trajectory, trajectory_path
+    from boxpush2d.render.video import episode_frames, grid_frames, parse_size, write_video
+
+    wh = parse_size(size)
+    chosen = []
+    for path in inputs:
+        eps, _ = load_trajectory(trajectory_path(path))
+        index = _parse_indices(episodes, len(eps), path)
+        label = path.name if len(inputs) > 1 else None
+        chosen += [
+            (e, f"{label} #{i}" if label else f"episode {i}")
+            for i, e in zip(index, [eps[i] for i in index], strict=True)
+        ]
+    streams = [episode_frames(e, wh, title=t) for e, t in chosen]
+    if grid:
+        frames, total = grid_frames(streams), max(len(e.time) for e, _ in chosen)
+    else:
+        frames, total = itertools.chain(*streams), sum(len(e.time) for e, _ in chosen)
+    info = write_video(frames, out_file, fps, total=total, progress=progress)
+    note = " (padded by one pixel to even sides for H.264)" if info["padded"] else ""
+    out.print(f"wrote {out_file}: {info['frames']} frames of {info['size'][0]}x{info['size'][1]}{note}",
+              highlight=False, soft_wrap=True)  # fmt: skip
+
+
+def _parse_indices(text: str | None, count: int, source: Path) -> list[int]:
+    if text is None:
+        return list(range(count))
+    try:
+        index = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise BoxPushError(f"--episodes '{text}': expected indices like 0,2,3") from None
+    bad = [i for i in index if not 0 <= i < count]
+    if bad:
+        raise BoxPushError(f"--episodes: {source} has episodes 0..{count - 1}; no episode {bad[0]}")
+    return index
+
+
 def main() -> None:
     app()
 

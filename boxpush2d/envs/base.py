@@ -371,13 +371,18 @@ class BoxPushEnv(gym.Env):
         return info
 
     def render(self):
-        from boxpush2d.render.frames import render_scene
+        from boxpush2d.render.frames import FrameRenderer
 
+        size = tuple(self.config.render_size)
+        renderer = getattr(self, "_renderer", None)
+        if renderer is None or renderer.spec is not self.scene or renderer.size != size:
+            renderer = self._renderer = FrameRenderer(
+                self.scene, size
+            )  # static layer once per scene
         poses = {n: self.world.pose(n) for n in self.world.names}
-        rays = []
-        for s in self.sensors.values():
-            rays += s.segments()
-        return render_scene(self.scene, poses, size=tuple(self.config.render_size), rays=rays)
+        rays = [seg for s in self.sensors.values() for seg in s.segments()]
+        hud = [f"t {self.world.time:5.1f} s  return {self.episode_return:+.2f}"]
+        return renderer.draw(poses, rays, hud=hud)
 
 
 def behind_box_goal(spec: SceneSpec, margin: float = 0.3) -> SceneSpec:

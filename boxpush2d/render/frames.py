@@ -74,48 +74,95 @@ def _arrow(img, view: View, x, y, angle, length, color, thickness=2) -> None:
     cv2.arrowedLine(img, a, b, color, thickness, line_type=cv2.LINE_AA, tipLength=0.3)
 
 
+TRAIL_COLORS = {"agent": (40, 110, 220), "box": (200, 110, 30)}
+HUD_INK = (20, 20, 20)
+
+
+class FrameRenderer:
+    """Draws frames of one scene; the static layer (floor, zones, goal, obstacles) is drawn once."""
+
+    def __init__(self, spec: SceneSpec, size: tuple[int, int] = (512, 512)):
+        self.spec = spec
+        self.size = (int(size[0]), int(size[1]))
+        self.view = View.fit(spec, self.size)
+        self.background = self._static()
+
+    def _static(self) -> np.ndarray:
+        spec, view = self.spec, self.view
+        img = np.full((self.size[1], self.size[0], 3), 255, dtype=np.uint8)
+        w, h, t = spec.arena.width, spec.arena.height, spec.arena.wall_thickness
+        _poly(img, view, [(-t, -t), (w + t, -t), (w + t, h + t), (-t, h + t)], WALL)
+        _poly(img, view, [(0, 0), (w, 0), (w, h), (0, h)], friction_shade(spec.floor.friction))
+        for z in spec.floor.zones:
+            _poly(img, view, z.polygon, friction_shade(z.friction))
+        if spec.goal is not None:
+            _draw_goal(img, view, spec)
+        for ob in spec.obstacles:
+            _poly(img, view, obstacle_polygon(ob), ob.color)
+        return img
+
+    def draw(
+        self,
+        poses: Mapping[str, tuple[float, float, float]] | None = None,
+        rays: Sequence[tuple[tuple[float, float], tuple[float, float], str | None]] = (),
+        trails: Mapping[str, np.ndarray] | None = None,
+        hud: Sequence[str] = (),
+        title: str | None = None,
+    ) -> np.ndarray:
+        """A frame: bodies at `poses` (default: the scene's), rays as (start, end, tag hit) coloured
+        by what they hit, `trails` as past (x, y) points per body name, and HUD text lines."""
+        spec, view = self.spec, self.view
+        img = self.background.copy()
+        poses = poses or {}
+        for name, pts in (trails or {}).items():
+            if len(pts) > 1:
+                kind = "agent" if any(a.name == name for a in spec.agents) else "box"
+                cv2.polylines(
+                    img, [view.px(pts)], False, TRAIL_COLORS[kind], 1, cv2.LINE_AA, shift=_SHIFT
+                )
+        for start, end, tag in rays:
+            color = RAY_COLORS.get(tag, (90, 160, 230))
+            cv2.line(img, view.pt(start), view.pt(end), color, 1, lineType=cv2.LINE_AA)
+        for b in spec.boxes:
+            x, y, a = poses.get(b.name, (*b.position, b.angle))
+            _poly(img, view, rect_polygon((x, y), b.size, a), b.color)
+            _poly(img, view, rect_polygon((x, y), b.size, a), (80, 50, 20), filled=False)
+            _arrow(img, view, x, y, a, 0.45 * b.size[0], (80, 50, 20))
+        for ag in spec.agents:
+            x, y, a = poses.get(ag.name, (*ag.position, ag.angle))
+            r = max(2, round(ag.radius * view.scale))
+            cv2.circle(img, view.pt((x, y)), r, ag.color, -1, lineType=cv2.LINE_AA)
+            _arrow(img, view, x, y, a, ag.radius * 1.2, (255, 255, 255))
+        lines = ([title] if title else []) + list(hud)
+        if lines:
+            _hud_panel(img, lines, scale=max(0.35, min(0.5, self.size[0] / 1000)))
+        return img
+
+
+def _hud_panel(img: np.ndarray, lines: Sequence[str], scale: float) -> None:
+    """Text on a translucent white panel in the top-left corner, legible over any floor."""
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    step = int(34 * scale)
+    width = max(cv2.getTextSize(line, font, scale, 1)[0][0] for line in lines) + 12
+    height = step * len(lines) + 6
+    h, w = img.shape[:2]
+    region = img[: min(height, h), : min(width, w)]
+    region[:] = (0.35 * region + 0.65 * 255).astype(np.uint8)
+    for k, line in enumerate(lines):
+        cv2.putText(img, line, (6, step * (k + 1) - 2), font, scale, HUD_INK, 1, cv2.LINE_AA)
+
+
 def render_scene(
     spec: SceneSpec,
     poses: Mapping[str, tuple[float, float, float]] | None = None,
     size: tuple[int, int] = (512, 512),
     rays: Sequence[tuple[tuple[float, float], tuple[float, float], str | None]] = (),
     title: str | None = None,
+    trails: Mapping[str, np.ndarray] | None = None,
+    hud: Sequence[str] = (),
 ) -> np.ndarray:
-    """An RGB frame of the scene; `poses` overrides bodies' (x, y, angle); `rays` are segments
-    (start, end, tag hit or None) coloured by what they hit."""
-    view = View.fit(spec, size)
-    poses = poses or {}
-    img = np.full((size[1], size[0], 3), 255, dtype=np.uint8)
-    w, h = spec.arena.width, spec.arena.height
-    border = [(0, 0), (w, 0), (w, h), (0, h)]
-    t = spec.arena.wall_thickness
-    _poly(img, view, [(-t, -t), (w + t, -t), (w + t, h + t), (-t, h + t)], WALL)
-    _poly(img, view, border, friction_shade(spec.floor.friction))
-    for z in spec.floor.zones:
-        _poly(img, view, z.polygon, friction_shade(z.friction))
-    g = spec.goal
-    if g is not None:
-        _draw_goal(img, view, spec)
-    for ob in spec.obstacles:
-        _poly(img, view, obstacle_polygon(ob), ob.color)
-    for start, end, tag in rays:
-        color = RAY_COLORS.get(tag, (90, 160, 230))
-        cv2.line(img, view.pt(start), view.pt(end), color, 1, lineType=cv2.LINE_AA)
-    for b in spec.boxes:
-        x, y, a = poses.get(b.name, (*b.position, b.angle))
-        _poly(img, view, rect_polygon((x, y), b.size, a), b.color)
-        _poly(img, view, rect_polygon((x, y), b.size, a), (80, 50, 20), filled=False)
-        _arrow(img, view, x, y, a, 0.45 * b.size[0], (80, 50, 20))
-    for ag in spec.agents:
-        x, y, a = poses.get(ag.name, (*ag.position, ag.angle))
-        r = max(2, round(ag.radius * view.scale))
-        cv2.circle(img, view.pt((x, y)), r, ag.color, -1, lineType=cv2.LINE_AA)
-        _arrow(img, view, x, y, a, ag.radius * 1.2, (255, 255, 255))
-    if title:
-        cv2.putText(
-            img, title, (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1, cv2.LINE_AA
-        )
-    return img
+    """One frame of a scene (see FrameRenderer.draw); for many frames keep a FrameRenderer."""
+    return FrameRenderer(spec, size).draw(poses, rays, trails, hud, title)
 
 
 def _tolerance_circle(img, view: View, goal, thickness: int) -> None:

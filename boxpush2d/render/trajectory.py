@@ -162,6 +162,19 @@ def _json_default(v):
     raise TypeError(f"cannot store {type(v).__name__} in a trajectory header")
 
 
+def trajectory_path(path: str | os.PathLike) -> Path:
+    """A trajectory file itself, or the final evaluation's trajectories of a run directory."""
+    path = Path(path)
+    if path.is_dir():
+        found = path / "trajectories.npz"
+        if not found.exists():
+            raise TrajectoryError(
+                f"{path}: a folder without trajectories.npz (is it a finished run?)"
+            )
+        return found
+    return path
+
+
 def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, Any]]:
     """Episodes and the file's meta; a clear TrajectoryError for anything that is not a valid file."""
     path = Path(path)
