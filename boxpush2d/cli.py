@@ -52,9 +52,7 @@ def parse_params(pairs: list[str] | None) -> dict[str, Any]:
     return params
 
 
-Params = Annotated[
-    list[str] | None, typer.Option("--param", "-p", help="Generator parameter key=value.")
-]
+Params = Annotated[list[str] | None, typer.Option("--param", "-p", help="Generator parameter key=value.")]
 Seed = Annotated[int, typer.Option(help="Seed of the generator's RNG.")]
 
 
@@ -119,9 +117,7 @@ def scenes_validate(files: Annotated[list[Path], typer.Argument(help="Scene YAML
 @scenes_app.command("schema")
 @user_errors
 def scenes_schema(
-    out_file: Annotated[
-        Path | None, typer.Option("--out", help="Write to a file instead of stdout.")
-    ] = None,
+    out_file: Annotated[Path | None, typer.Option("--out", help="Write to a file instead of stdout.")] = None,
 ) -> None:
     """The scene file's JSON Schema, for editor completion."""
     from boxpush2d.scenes.spec import SceneSpec
@@ -141,9 +137,7 @@ def scenes_generate(
     family: Annotated[str, typer.Argument(help="Scene family.")],
     seed: Seed = 0,
     param: Params = None,
-    out_file: Annotated[
-        Path | None, typer.Option("--out", help="Write YAML here (default: stdout).")
-    ] = None,
+    out_file: Annotated[Path | None, typer.Option("--out", help="Write YAML here (default: stdout).")] = None,
 ) -> None:
     """Generate one scene of a family and print or save it as YAML."""
     from boxpush2d.scenes import generate, save
@@ -173,9 +167,7 @@ def demo(
         specs = [generate(name, seed + i * 1000 + k) for k in range(per_family)]
         bad = sum(bool(check_scene(s)) for s in specs)
         if bad:
-            raise BoxPushError(
-                f"family '{name}': {bad} of {per_family} generated scenes are invalid"
-            )
+            raise BoxPushError(f"family '{name}': {bad} of {per_family} generated scenes are invalid")
         save(specs[0], out_dir / "scenes" / f"{name}.yaml")
         frames.append(render_scene(specs[0], size=(360, 360), title=name))
         table.add_row(name, "family", f"{per_family}/{per_family}", str(len(specs[0].obstacles)))
@@ -196,13 +188,9 @@ def demo(
 @user_errors
 def train_cmd(
     config: Annotated[Path, typer.Argument(help="Run config YAML.")],
-    run_dir: Annotated[
-        Path | None, typer.Option(help="Run directory (default runs/<config name>).")
-    ] = None,
+    run_dir: Annotated[Path | None, typer.Option(help="Run directory (default runs/<config name>).")] = None,
     seed: Annotated[int | None, typer.Option(help="Override the config's seed.")] = None,
-    total_timesteps: Annotated[
-        int | None, typer.Option(help="Override the config's budget.")
-    ] = None,
+    total_timesteps: Annotated[int | None, typer.Option(help="Override the config's budget.")] = None,
     resume: Annotated[bool, typer.Option(help="Continue from the run's last checkpoint.")] = False,
     progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
 ) -> None:
@@ -228,19 +216,13 @@ def train_cmd(
 def eval_cmd(
     models: Annotated[list[Path], typer.Argument(help="Run directories or model .zip files.")],
     env: Annotated[str | None, typer.Option(help="Env id (default: the run's).")] = None,
-    scene: Annotated[
-        str | None, typer.Option(help="Scene for the evaluation (default: the run's).")
-    ] = None,
+    scene: Annotated[str | None, typer.Option(help="Scene for the evaluation (default: the run's).")] = None,
     episodes: Annotated[int, typer.Option(help="Episodes per model.")] = 50,
     seed: Annotated[int, typer.Option(help="Seed of the first evaluation scene.")] = 10_000,
     wall: Annotated[float | None, typer.Option(help="Simulated seconds for CPM/TPM/CPT.")] = None,
     json_out: Annotated[Path | None, typer.Option("--json", help="Write results as JSON.")] = None,
-    csv_out: Annotated[
-        Path | None, typer.Option("--csv", help="Write per-episode rows as CSV.")
-    ] = None,
-    algo: Annotated[
-        str | None, typer.Option(help="Algorithm of a bare .zip (ppo, sac, dqn, recurrent_ppo).")
-    ] = None,
+    csv_out: Annotated[Path | None, typer.Option("--csv", help="Write per-episode rows as CSV.")] = None,
+    algo: Annotated[str | None, typer.Option(help="Algorithm of a bare .zip (ppo, sac, dqn, recurrent_ppo).")] = None,
 ) -> None:
     """Task metrics of one or more policies on the same scenes and seeds, side by side."""
     from boxpush2d.training.evaluate import evaluate, format_value, load_policy, write_csv
@@ -296,14 +278,10 @@ def record_cmd(
 def video_cmd(
     inputs: Annotated[list[Path], typer.Argument(help="Trajectory files or run directories.")],
     out_file: Annotated[Path, typer.Option("--out", help="Output .mp4 (H.264) or .gif.")],
-    episodes: Annotated[
-        str | None, typer.Option(help="Episode indices, e.g. 0,2,3 (default: all).")
-    ] = None,
+    episodes: Annotated[str | None, typer.Option(help="Episode indices, e.g. 0,2,3 (default: all).")] = None,
     fps: Annotated[float, typer.Option(help="Frames per second.")] = 10.0,
     size: Annotated[str, typer.Option(help="Frame size WIDTHxHEIGHT of one episode.")] = "512x512",
-    grid: Annotated[
-        bool, typer.Option(help="Episodes (or runs) side by side instead of one after another.")
-    ] = False,
+    grid: Annotated[bool, typer.Option(help="Episodes (or runs) side by side instead of one after another.")] = False,
     progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
 ) -> None:
     """Render recorded episodes to a video without a screen."""

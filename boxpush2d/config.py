@@ -73,12 +73,7 @@ def format_validation_error(err: ValidationError, raw: Any) -> list[str]:
     """One line per problem: `<location>: <message>` with pydantic's boilerplate trimmed."""
     errors = err.errors()
     item_locs = {tuple(e["loc"][:-1]) for e in errors if e["loc"] and isinstance(e["loc"][-1], int)}
-    item_locs |= {
-        tuple(e["loc"][:i])
-        for e in errors
-        for i in range(len(e["loc"]))
-        if isinstance(e["loc"][i], int)
-    }
+    item_locs |= {tuple(e["loc"][:i]) for e in errors for i in range(len(e["loc"])) if isinstance(e["loc"][i], int)}
     lines = []
     for e in errors:
         # A list whose item failed also reports being too short; the item's error says it all.

@@ -35,9 +35,7 @@ CSV_COLUMNS = ("timesteps", "parameter", "lesson", "lesson_name", "measure", "va
 
 
 class CurriculumCallback(BaseCallback):
-    def __init__(
-        self, curriculum: Curriculum, log_path: Path | None = None, seed: int = 0, verbose: int = 0
-    ):
+    def __init__(self, curriculum: Curriculum, log_path: Path | None = None, seed: int = 0, verbose: int = 0):
         super().__init__(verbose)
         self.curriculum = curriculum
         self.csv_path = Path(log_path) / CSV_NAME if log_path is not None else None
@@ -63,9 +61,7 @@ class CurriculumCallback(BaseCallback):
     def _on_step(self) -> bool:
         changed = False
         finished = []
-        for i, (done, info) in enumerate(
-            zip(self.locals["dones"], self.locals["infos"], strict=True)
-        ):
+        for i, (done, info) in enumerate(zip(self.locals["dones"], self.locals["infos"], strict=True)):
             if not done:
                 continue
             episode = info.get("episode")
@@ -79,9 +75,7 @@ class CurriculumCallback(BaseCallback):
                     self._warned = True
                 continue
             success = bool(info.get("is_success", False))
-            if self.curriculum.update(
-                float(episode["r"]), success, self.num_timesteps, self._total
-            ):
+            if self.curriculum.update(float(episode["r"]), success, self.num_timesteps, self._total):
                 changed = True
                 self._log_changes(self.curriculum.last_changes)
             finished.append(i)
@@ -119,15 +113,11 @@ class CurriculumCallback(BaseCallback):
         self._must_reset |= any(c.require_reset for c in changes)
         for c in changes:
             if self.verbose:
-                print(
-                    f"curriculum: {c.parameter} -> lesson {c.lesson} ({c.lesson_name}) at {self.num_timesteps}"
-                )
+                print(f"curriculum: {c.parameter} -> lesson {c.lesson} ({c.lesson_name}) at {self.num_timesteps}")
         if self.csv_path is None:
             return
         with self.csv_path.open("a", newline="") as f:
             writer = csv.writer(f)
             for c in changes:
                 measure = "" if c.measure is None else c.measure
-                writer.writerow(
-                    [self.num_timesteps, c.parameter, c.lesson, c.lesson_name, measure, c.value]
-                )
+                writer.writerow([self.num_timesteps, c.parameter, c.lesson, c.lesson_name, measure, c.value])

@@ -83,9 +83,7 @@ class Curriculum:
     def parameters(self) -> tuple[str, ...]:
         return tuple(self.tracks)
 
-    def update(
-        self, episode_return: float, success: bool, timesteps: int, total_timesteps: int
-    ) -> bool:
+    def update(self, episode_return: float, success: bool, timesteps: int, total_timesteps: int) -> bool:
         """Record a finished episode; True when any lesson changed (see `last_changes`)."""
         self.timesteps = int(timesteps)
         self._returns.append(float(episode_return))
@@ -124,15 +122,11 @@ class Curriculum:
     def load_state_dict(self, state: dict[str, Any]) -> None:
         source = "curriculum state"
         if state.get("version") != STATE_VERSION:
-            raise ConfigError(
-                [f"version: expected {STATE_VERSION}, got {state.get('version')}"], source
-            )
+            raise ConfigError([f"version: expected {STATE_VERSION}, got {state.get('version')}"], source)
         tracks = state.get("tracks", {})
         problems = [f"tracks: no state for '{p}'" for p in self.tracks if p not in tracks]
         problems += [
-            f"tracks: {unknown_name_message('parameter', p, list(self.tracks))}"
-            for p in tracks
-            if p not in self.tracks
+            f"tracks: {unknown_name_message('parameter', p, list(self.tracks))}" for p in tracks if p not in self.tracks
         ]
         for p, t in self.tracks.items():
             if p in tracks:
@@ -158,9 +152,7 @@ def load_curriculum(path: str | os.PathLike) -> Curriculum:
 
 def _parse(raw: Any, source: str | None) -> tuple[dict[str, ParameterCurriculum], list[Schedule]]:
     if not isinstance(raw, dict):
-        raise ConfigError(
-            [f"a curriculum file must be a mapping of parameters, got {type(raw).__name__}"], source
-        )
+        raise ConfigError([f"a curriculum file must be a mapping of parameters, got {type(raw).__name__}"], source)
     problems: list[str] = []
     if any(k in raw for k in SECTIONS):
         allowed = SECTIONS + MLAGENTS_SECTIONS
@@ -206,9 +198,7 @@ def _parse(raw: Any, source: str | None) -> tuple[dict[str, ParameterCurriculum]
         except ConfigError as err:
             problems += [f"{where}: {p}" for p in err.problems]
             continue
-        if schedule.parameter in parameters or any(
-            s.parameter == schedule.parameter for s in schedules
-        ):
+        if schedule.parameter in parameters or any(s.parameter == schedule.parameter for s in schedules):
             problems.append(f"{where}: parameter '{schedule.parameter}' is already scheduled")
             continue
         schedules.append(schedule)

@@ -72,9 +72,7 @@ class CompletionCriteria(Closed):
     @model_validator(mode="after")
     def _fraction_threshold(self) -> CompletionCriteria:
         if self.measure != "reward" and not 0.0 <= self.threshold <= 1.0:
-            raise ValueError(
-                f"threshold: must lie in [0, 1] for measure '{self.measure}' (got {self.threshold})"
-            )
+            raise ValueError(f"threshold: must lie in [0, 1] for measure '{self.measure}' (got {self.threshold})")
         return self
 
     def need_increment(self, ep: EpisodeEnd, smoothed: float) -> tuple[bool, float, float | None]:
@@ -107,15 +105,9 @@ class ParameterCurriculum(Closed):
     @model_validator(mode="after")
     def _chain(self) -> ParameterCurriculum:
         *body, last = self.curriculum
-        missing = [
-            f"curriculum[{i}] ({x.name})"
-            for i, x in enumerate(body)
-            if x.completion_criteria is None
-        ]
+        missing = [f"curriculum[{i}] ({x.name})" for i, x in enumerate(body) if x.completion_criteria is None]
         if missing:
-            raise ValueError(
-                f"{', '.join(missing)}: completion_criteria is required on every lesson but the last"
-            )
+            raise ValueError(f"{', '.join(missing)}: completion_criteria is required on every lesson but the last")
         if last.completion_criteria is not None:
             # ML-Agents warns and ignores it; so do we.
             warnings.warn(
@@ -126,9 +118,7 @@ class ParameterCurriculum(Closed):
 
     @property
     def max_lesson_length(self) -> int:
-        return max(
-            (x.completion_criteria.min_lesson_length for x in self.curriculum[:-1]), default=0
-        )
+        return max((x.completion_criteria.min_lesson_length for x in self.curriculum[:-1]), default=0)
 
 
 class LessonTrack:

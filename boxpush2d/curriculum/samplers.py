@@ -34,9 +34,7 @@ def _check_plain(v: Any) -> Any:
     items = v if isinstance(v, list | tuple) else [v]
     for x in items:
         if not isinstance(x, _SCALARS):
-            raise ValueError(
-                f"must be a number, string, bool or a list of them (got {type(x).__name__})"
-            )
+            raise ValueError(f"must be a number, string, bool or a list of them (got {type(x).__name__})")
         if isinstance(x, float) and not math.isfinite(x):
             raise ValueError("must be a finite number (got NaN or infinity)")
     return list(v) if isinstance(v, list | tuple) else v
@@ -91,8 +89,7 @@ class Sampler(Closed):
         wrong = sorted(self.sampler_parameters.model_fields_set - {*keys, "seed"})
         if wrong:
             raise ValueError(
-                f"sampler_parameters: a {self.sampler_type} sampler takes {', '.join(keys)}, "
-                f"not {', '.join(wrong)}"
+                f"sampler_parameters: a {self.sampler_type} sampler takes {', '.join(keys)}, not {', '.join(wrong)}"
             )
         if self.sampler_type == "uniform" and self.param("min_value") > self.param("max_value"):
             raise ValueError(

@@ -49,9 +49,7 @@ class SequenceSchedule(Closed):
     @model_validator(mode="after")
     def _names_fit(self) -> SequenceSchedule:
         if self.names is not None and len(self.names) != len(self.levels):
-            raise ValueError(
-                f"names: give one per level ({len(self.levels)}), got {len(self.names)}"
-            )
+            raise ValueError(f"names: give one per level ({len(self.levels)}), got {len(self.names)}")
         return self
 
     def phase(self, timesteps: int) -> int:
@@ -78,9 +76,7 @@ class AdaptiveSchedule(Closed):
     @model_validator(mode="after")
     def _consistent(self) -> AdaptiveSchedule:
         if not self.min <= self.start <= self.max:
-            raise ValueError(
-                f"start: {self.start} must lie in [min, max] = [{self.min}, {self.max}]"
-            )
+            raise ValueError(f"start: {self.start} must lie in [min, max] = [{self.min}, {self.max}]")
         if self.step == 0:
             raise ValueError("step: must not be 0")
         low, high = self.band
@@ -124,9 +120,7 @@ class SequenceTrack:
 
     def value(self, rng: np.random.Generator, timesteps: int) -> Any:
         levels = self.spec.levels
-        return (
-            levels[self.lesson] if self.lesson < len(levels) else levels[rng.integers(len(levels))]
-        )
+        return levels[self.lesson] if self.lesson < len(levels) else levels[rng.integers(len(levels))]
 
     def update(self, ep: EpisodeEnd) -> LessonChange | None:
         phase = self.spec.phase(ep.timesteps)

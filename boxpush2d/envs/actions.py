@@ -54,9 +54,7 @@ class Continuous(ActionMode):
     def command(self, action, dt):
         k_phi, k_v = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
         accel = self.max_speed / self.ACCEL_TIME
-        self.speed = float(
-            np.clip(self.speed + k_v * accel * dt, -0.5 * self.max_speed, self.max_speed)
-        )
+        self.speed = float(np.clip(self.speed + k_v * accel * dt, -0.5 * self.max_speed, self.max_speed))
         return self.speed, 0.0, k_phi * self.max_angular_speed
 
     def normalised(self, action):
@@ -133,11 +131,7 @@ ACTION_MODES: dict[str, Callable[..., ActionMode]] = {
 }
 
 
-def make_action_mode(
-    name: str, max_speed: float, max_angular_speed: float, radius: float
-) -> ActionMode:
+def make_action_mode(name: str, max_speed: float, max_angular_speed: float, radius: float) -> ActionMode:
     if name not in ACTION_MODES:
-        raise ConfigError(
-            ["action_mode: " + unknown_name_message("action mode", name, list(ACTION_MODES))]
-        )
+        raise ConfigError(["action_mode: " + unknown_name_message("action mode", name, list(ACTION_MODES))])
     return ACTION_MODES[name](max_speed, max_angular_speed, radius)

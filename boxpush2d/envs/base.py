@@ -63,11 +63,7 @@ class EnvConfig(Closed):
 def deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     out = copy.deepcopy(base)
     for k, v in over.items():
-        if (
-            isinstance(v, dict)
-            and isinstance(out.get(k), dict)
-            and k not in ("rewards", "scene_params")
-        ):
+        if isinstance(v, dict) and isinstance(out.get(k), dict) and k not in ("rewards", "scene_params"):
             out[k] = deep_merge(out[k], v)
         else:
             out[k] = v
@@ -86,16 +82,11 @@ class BoxPushEnv(gym.Env):
         raw = deep_merge(self.DEFAULTS, kwargs)
         self._raw_config = raw
         self._pending: dict[str, Any] | None = None
-        self.config = parse_model(
-            EnvConfig, raw, source=f"{self.ENV_ID or type(self).__name__} kwargs"
-        )
+        self.config = parse_model(EnvConfig, raw, source=f"{self.ENV_ID or type(self).__name__} kwargs")
         cfg = self.config
         problems = []
         for part in cfg.observation:
-            if (
-                part in ("agent_rays", "box_rays")
-                and getattr(cfg.sensors, part.split("_")[0]) is None
-            ):
+            if part in ("agent_rays", "box_rays") and getattr(cfg.sensors, part.split("_")[0]) is None:
                 problems.append(f"observation: '{part}' needs sensors.{part.split('_')[0]}")
         if problems:
             raise ConfigError(problems, f"{self.ENV_ID} kwargs")
@@ -104,22 +95,14 @@ class BoxPushEnv(gym.Env):
         self.reward_fn = RewardFn(self.weights)
         self.render_mode = cfg.render_mode
         self._family = isinstance(cfg.scene, str) and cfg.scene in FAMILIES
-        self._fixed_scene = (
-            None if self._family else resolve(cfg.scene, None, cfg.scene_params or None)
-        )
+        self._fixed_scene = None if self._family else resolve(cfg.scene, None, cfg.scene_params or None)
         # One scene now fixes the observation and action spaces (a generated family keeps them).
         self._new_episode(self._draw_scene(np.random.default_rng(0)))
         self.action_space = self.mode.space
         sizes = [PARTS[p].size(self) for p in cfg.observation]
-        low = np.concatenate(
-            [np.full(n, PARTS[p].low) for p, n in zip(cfg.observation, sizes, strict=True)]
-        )
-        high = np.concatenate(
-            [np.full(n, PARTS[p].high) for p, n in zip(cfg.observation, sizes, strict=True)]
-        )
-        self.observation_space = spaces.Box(
-            low.astype(np.float32), high.astype(np.float32), dtype=np.float32
-        )
+        low = np.concatenate([np.full(n, PARTS[p].low) for p, n in zip(cfg.observation, sizes, strict=True)])
+        high = np.concatenate([np.full(n, PARTS[p].high) for p, n in zip(cfg.observation, sizes, strict=True)])
+        self.observation_space = spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
         self._low, self._high = low, high
 
     # --- scene and episode ------------------------------------------------------------------
@@ -136,20 +119,12 @@ class BoxPushEnv(gym.Env):
     def _randomize(self, spec: SceneSpec, rng: np.random.Generator) -> SceneSpec:
         r = self.config.randomize
         if r.box_angle and spec.boxes:
-            boxes = tuple(
-                b.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))})
-                for b in spec.boxes
-            )
+            boxes = tuple(b.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))}) for b in spec.boxes)
             spec = spec.replace(boxes=boxes)
         if r.goal_angle and spec.goal is not None and spec.goal.kind == "box_pose":
-            spec = spec.replace(
-                goal=spec.goal.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))})
-            )
+            spec = spec.replace(goal=spec.goal.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))}))
         if r.agent_angle:
-            agents = tuple(
-                a.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))})
-                for a in spec.agents
-            )
+            agents = tuple(a.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))}) for a in spec.agents)
             spec = spec.replace(agents=agents)
         return spec
 
@@ -172,9 +147,7 @@ class BoxPushEnv(gym.Env):
         if cfg.sensors.box is not None and self.box_name is not None:
             self.sensors["box"] = RaySensor(cfg.sensors.box, self.world, self.box_name)
         agent = spec.agent(self.agent_name)
-        self.mode = make_action_mode(
-            cfg.action_mode, agent.max_speed, agent.max_angular_speed, agent.radius
-        )
+        self.mode = make_action_mode(cfg.action_mode, agent.max_speed, agent.max_angular_speed, agent.radius)
         self.diagonal = math.hypot(spec.arena.width, spec.arena.height)
         self.steps = 0
         self.episode_return = 0.0
@@ -214,9 +187,7 @@ class BoxPushEnv(gym.Env):
         for key, value in params.items():
             head, _, rest = key.partition(".")
             if head not in TUNABLE:
-                problems.append(
-                    f"{key}: " + unknown_name_message("tunable parameter", head, list(TUNABLE))
-                )
+                problems.append(f"{key}: " + unknown_name_message("tunable parameter", head, list(TUNABLE)))
                 continue
             if head == "rewards" and not isinstance(raw.get("rewards"), dict):
                 preset = raw.get("rewards") or self.DEFAULT_PRESET
@@ -292,9 +263,7 @@ class BoxPushEnv(gym.Env):
                 if contact.began:
                     began.append(contact.kind)
             energy += sum(self.world.step_energy.values())
-            if self.scene.goal.kind == "touch_target" and self.world.touching_target(
-                self.agent_name
-            ):
+            if self.scene.goal.kind == "touch_target" and self.world.touching_target(self.agent_name):
                 touched = True
         self.steps += 1
         self.episode_collisions += agent_began
@@ -328,9 +297,7 @@ class BoxPushEnv(gym.Env):
         reward, parts = self.reward_fn(ctx)
         self.episode_return += reward
         obs = self._observe()
-        terminated = success or (
-            cfg.reward_floor is not None and self.episode_return < cfg.reward_floor
-        )
+        terminated = success or (cfg.reward_floor is not None and self.episode_return < cfg.reward_floor)
         truncated = not terminated and self.steps >= cfg.max_steps
         info = self._info(parts, began, sorted(touching), energy, success)
         return obs, float(reward), bool(terminated), bool(truncated), info
@@ -343,11 +310,7 @@ class BoxPushEnv(gym.Env):
     def _nearest_obstacle(self, sensor: RaySensor | None) -> float:
         if sensor is None:
             return math.inf
-        hits = [
-            f
-            for f, t in zip(sensor.last_fractions, sensor.last_tags, strict=True)
-            if t in ("obstacle", "wall")
-        ]
+        hits = [f for f, t in zip(sensor.last_fractions, sensor.last_tags, strict=True) if t in ("obstacle", "wall")]
         return min(hits) * sensor.config.ray_length if hits else math.inf
 
     def _info(self, parts, began, touching, energy, success) -> dict[str, Any]:
@@ -376,9 +339,7 @@ class BoxPushEnv(gym.Env):
         size = tuple(self.config.render_size)
         renderer = getattr(self, "_renderer", None)
         if renderer is None or renderer.spec is not self.scene or renderer.size != size:
-            renderer = self._renderer = FrameRenderer(
-                self.scene, size
-            )  # static layer once per scene
+            renderer = self._renderer = FrameRenderer(self.scene, size)  # static layer once per scene
         poses = {n: self.world.pose(n) for n in self.world.names}
         rays = [seg for s in self.sensors.values() for seg in s.segments()]
         hud = [f"t {self.world.time:5.1f} s  return {self.episode_return:+.2f}"]
@@ -390,11 +351,7 @@ def behind_box_goal(spec: SceneSpec, margin: float = 0.3) -> SceneSpec:
     from boxpush2d.scenes.spec import Goal
 
     box = spec.box(spec.goal.box if spec.goal is not None else None)
-    gx, gy = (
-        goals.goal_point(spec)
-        if spec.goal is not None
-        else (spec.arena.width / 2, spec.arena.height / 2)
-    )
+    gx, gy = goals.goal_point(spec) if spec.goal is not None else (spec.arena.width / 2, spec.arena.height / 2)
     ang = math.atan2(gy - box.position[1], gx - box.position[0])
     back = 0.5 * math.hypot(*box.size) + spec.agent().radius + margin
     pos = (box.position[0] - back * math.cos(ang), box.position[1] - back * math.sin(ang))

@@ -41,10 +41,7 @@ def goal_distance(spec: SceneSpec, world: World, agent: str) -> float:
         x, y, _ = world.pose(agent)
         return math.dist((x, y), goal_point(spec))
     if g.kind == "box_outside_circle":
-        return min(
-            max(0.0, g.radius - math.dist(world.pose(n)[:2], g.center))
-            for n in _eligible_boxes(spec)
-        )
+        return min(max(0.0, g.radius - math.dist(world.pose(n)[:2], g.center)) for n in _eligible_boxes(spec))
     x, y, _ = world.pose(spec.box(g.box).name)
     return math.dist((x, y), goal_point(spec))
 
@@ -82,8 +79,4 @@ def is_finished(spec: SceneSpec, world: World, agent: str, touched_target: bool)
         return point_in_polygon(x, y, g.polygon)
     if goal_distance(spec, world, agent) > g.tolerance.position:
         return False
-    return (
-        g.kind == "agent_reach"
-        or g.angle is None
-        or abs(orientation_error(spec, world)) <= g.tolerance.angle
-    )
+    return g.kind == "agent_reach" or g.angle is None or abs(orientation_error(spec, world)) <= g.tolerance.angle

@@ -157,11 +157,7 @@ PARTS: dict[str, Part] = {
 
 
 def check_parts(names) -> list[str]:
-    return [
-        "observation: " + unknown_name_message("observation part", n, list(PARTS))
-        for n in names
-        if n not in PARTS
-    ]
+    return ["observation: " + unknown_name_message("observation part", n, list(PARTS)) for n in names if n not in PARTS]
 
 
 def require_parts(names) -> None:

@@ -22,11 +22,7 @@ class ContactLedger:
     contacts: list[Contact] = field(default_factory=list)
 
     def touching(self, kind: str | None = None, name: str | None = None) -> list[Contact]:
-        return [
-            c
-            for c in self.contacts
-            if (kind is None or c.kind == kind) and (name is None or name in (c.a, c.b))
-        ]
+        return [c for c in self.contacts if (kind is None or c.kind == kind) and (name is None or name in (c.a, c.b))]
 
     def began(self, kind: str | None = None, name: str | None = None) -> list[Contact]:
         return [c for c in self.touching(kind, name) if c.began]

@@ -112,9 +112,7 @@ class RaySensor:
         hx, hy = (0.5 * s for s in spec.box(self.owner).size)
         c, s = np.abs(np.cos(self.angles)), np.abs(np.sin(self.angles))
         with np.errstate(divide="ignore"):
-            return np.minimum(
-                np.where(c > 1e-12, hx / c, np.inf), np.where(s > 1e-12, hy / s, np.inf)
-            )
+            return np.minimum(np.where(c > 1e-12, hx / c, np.inf), np.where(s > 1e-12, hy / s, np.inf))
 
     def cast(self) -> np.ndarray:
         """One frame of encodings, shape (n_rays, n_tags + 2)."""
@@ -147,9 +145,7 @@ class RaySensor:
         """(start, end, tag) of each ray as last cast, for drawing."""
         x, y, heading = self.world.pose(self.owner)
         out = []
-        for a, off, f, tag in zip(
-            self.angles, self._offsets, self.last_fractions, self.last_tags, strict=True
-        ):
+        for a, off, f, tag in zip(self.angles, self._offsets, self.last_fractions, self.last_tags, strict=True):
             dx, dy = math.cos(heading + a), math.sin(heading + a)
             start = (x + off * dx, y + off * dy)
             reach = f * self.config.ray_length

@@ -59,10 +59,7 @@ class World:
         self._bodies: dict[str, _Body] = {}
         self._energy: dict[str, float] = {}
         self.step_energy: dict[str, float] = {}
-        self._zones = [
-            (np.asarray(z.polygon, dtype=float).tolist(), z.friction)
-            for z in reversed(spec.floor.zones)
-        ]
+        self._zones = [(np.asarray(z.polygon, dtype=float).tolist(), z.friction) for z in reversed(spec.floor.zones)]
         self._build_static()
         for i, a in enumerate(spec.agents):
             self._add_agent(a, group=i + 1)
@@ -72,9 +69,7 @@ class World:
         self.max_dt = self._max_safe_dt()
 
     # --- construction -----------------------------------------------------------------------
-    def _static_poly(
-        self, verts, kind: str, name: str, tag: str, friction: float = 0.5, sensor: bool = False
-    ):
+    def _static_poly(self, verts, kind: str, name: str, tag: str, friction: float = 0.5, sensor: bool = False):
         shape = pymunk.Poly(self.space.static_body, [tuple(v) for v in verts])
         shape.friction = friction
         shape.sensor = sensor
@@ -99,9 +94,7 @@ class World:
         if g is None:
             return
         if g.target is not None:
-            self._static_poly(
-                target_polygon(g.target), "target", "target", g.target.tag, sensor=True
-            )
+            self._static_poly(target_polygon(g.target), "target", "target", g.target.tag, sensor=True)
         if g.kind in ("box_pose", "agent_reach"):
             shape = pymunk.Circle(self.space.static_body, g.tolerance.position, tuple(g.position))
         elif g.kind == "box_in_region":
@@ -164,9 +157,7 @@ class World:
     def _max_safe_dt(self) -> float:
         """The largest step at which the fastest body moves at most half of the thinnest feature."""
         v = max([a.max_speed for a in self.spec.agents]) * MAX_SPEED_FACTOR
-        features = [a.radius for a in self.spec.agents] + [
-            0.5 * min(b.size) for b in self.spec.boxes
-        ]
+        features = [a.radius for a in self.spec.agents] + [0.5 * min(b.size) for b in self.spec.boxes]
         features.append(0.5 * self.spec.arena.wall_thickness)
         return TUNNEL_FRACTION * min(features) / v
 
@@ -220,10 +211,7 @@ class World:
 
     def touching_target(self, agent: str) -> bool:
         shape = self._record(agent).shape
-        return any(
-            self._kind_of.get(q.shape, ("", ""))[1] == "target"
-            for q in self.space.shape_query(shape)
-        )
+        return any(self._kind_of.get(q.shape, ("", ""))[1] == "target" for q in self.space.shape_query(shape))
 
     # --- actions ----------------------------------------------------------------------------
     def apply_force(self, name: str, force: tuple[float, float]) -> None:
@@ -289,12 +277,7 @@ class World:
         def visit(arb: pymunk.Arbiter) -> None:
             sa, sb = arb.shapes
             ia, ib = self._kind_of.get(sa), self._kind_of.get(sb)
-            if (
-                ia is None
-                or ib is None
-                or ia[1] in cat.SENSOR_CATEGORIES
-                or ib[1] in cat.SENSOR_CATEGORIES
-            ):
+            if ia is None or ib is None or ia[1] in cat.SENSOR_CATEGORIES or ib[1] in cat.SENSOR_CATEGORIES:
                 return
             a, b, kind = pair_key(ia[0], ia[1], ib[0], ib[1])
             if (a, b) not in seen:
@@ -316,9 +299,7 @@ class World:
             vx, vy = rec.body.velocity
             values = (x, y, rec.body.angle, vx, vy, rec.body.angular_velocity)
             if not all(math.isfinite(v) for v in values):
-                out.append(
-                    f"{rec.kind} '{rec.name}' has a non-finite state {values} at t={self.time:.3f} s"
-                )
+                out.append(f"{rec.kind} '{rec.name}' has a non-finite state {values} at t={self.time:.3f} s")
             elif not (0.0 <= x <= w and 0.0 <= y <= h):
                 out.append(
                     f"{rec.kind} '{rec.name}' left the arena: centre ({x:.3f}, {y:.3f}) "

@@ -117,9 +117,7 @@ class FrameRenderer:
         for name, pts in (trails or {}).items():
             if len(pts) > 1:
                 kind = "agent" if any(a.name == name for a in spec.agents) else "box"
-                cv2.polylines(
-                    img, [view.px(pts)], False, TRAIL_COLORS[kind], 1, cv2.LINE_AA, shift=_SHIFT
-                )
+                cv2.polylines(img, [view.px(pts)], False, TRAIL_COLORS[kind], 1, cv2.LINE_AA, shift=_SHIFT)
         for start, end, tag in rays:
             color = RAY_COLORS.get(tag, (90, 160, 230))
             cv2.line(img, view.pt(start), view.pt(end), color, 1, lineType=cv2.LINE_AA)

@@ -123,9 +123,7 @@ def _arrays(ep: Episode) -> dict[str, np.ndarray]:
     return out
 
 
-def save_trajectory(
-    path: str | os.PathLike, episodes: list[Episode], meta: dict[str, Any] | None = None
-) -> Path:
+def save_trajectory(path: str | os.PathLike, episodes: list[Episode], meta: dict[str, Any] | None = None) -> Path:
     """Write atomically: a reader never sees half a file."""
     path = Path(path)
     header = {
@@ -134,9 +132,7 @@ def save_trajectory(
         "meta": meta or {},
         "episodes": [e.header() for e in episodes],
     }
-    arrays = {
-        "header": np.frombuffer(json.dumps(header, default=_json_default).encode(), dtype=np.uint8)
-    }
+    arrays = {"header": np.frombuffer(json.dumps(header, default=_json_default).encode(), dtype=np.uint8)}
     for i, ep in enumerate(episodes):
         for name, arr in _arrays(ep).items():
             arrays[f"e{i}/{name}"] = np.asarray(arr)
@@ -168,9 +164,7 @@ def trajectory_path(path: str | os.PathLike) -> Path:
     if path.is_dir():
         found = path / "trajectories.npz"
         if not found.exists():
-            raise TrajectoryError(
-                f"{path}: a folder without trajectories.npz (is it a finished run?)"
-            )
+            raise TrajectoryError(f"{path}: a folder without trajectories.npz (is it a finished run?)")
         return found
     return path
 
@@ -184,9 +178,7 @@ def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, A
         with np.load(path, allow_pickle=False) as data:
             files = dict(data.items())
     except (zipfile.BadZipFile, EOFError, OSError, ValueError) as err:
-        raise TrajectoryError(
-            f"{path}: not a readable trajectory file (truncated or corrupt: {err})"
-        ) from None
+        raise TrajectoryError(f"{path}: not a readable trajectory file (truncated or corrupt: {err})") from None
     if "header" not in files:
         raise TrajectoryError(f"{path}: no header; not a {FORMAT} file")
     try:
@@ -207,16 +199,8 @@ def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, A
         a = {n: files[f"e{i}/{n}"] for n in ARRAYS}
         t = len(a["reward"])
         bad = [n for n in ("time", "pose", "velocity") if len(a[n]) != t + 1]
-        bad += [
-            n
-            for n in ("action", "terms", "began", "touching", "energy", "success")
-            if len(a[n]) != t
-        ]
-        if (
-            bad
-            or a["pose"].shape[1:] != (len(h["bodies"]), 3)
-            or a["terms"].shape[1:] != (len(h["terms"]),)
-        ):
+        bad += [n for n in ("action", "terms", "began", "touching", "energy", "success") if len(a[n]) != t]
+        if bad or a["pose"].shape[1:] != (len(h["bodies"]), 3) or a["terms"].shape[1:] != (len(h["terms"]),):
             raise TrajectoryError(
                 f"{path}: episode {i} has arrays of inconsistent length: {', '.join(bad) or 'pose/terms'}"
             )
@@ -261,9 +245,7 @@ def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, A
 class RecordEpisodes(gym.Wrapper):
     """Records every finished episode of a boxpush2d env into `self.episodes` (Episode objects)."""
 
-    def __init__(
-        self, env: gym.Env, rays: bool = True, env_id: str = "", env_kwargs: dict | None = None
-    ):
+    def __init__(self, env: gym.Env, rays: bool = True, env_id: str = "", env_kwargs: dict | None = None):
         super().__init__(env)
         self.record_rays = rays
         self.env_id = env_id or (env.spec.id if env.spec is not None else "")
@@ -293,9 +275,7 @@ class RecordEpisodes(gym.Wrapper):
         if sensor is not None:
             rays = np.array(sensor.last_fractions, dtype=np.float32)
             names = list(sensor.config.detectable_tags)
-            tags = np.array(
-                [names.index(t) if t in names else -1 for t in sensor.last_tags], dtype=np.int8
-            )
+            tags = np.array([names.index(t) if t in names else -1 for t in sensor.last_tags], dtype=np.int8)
         return w.time, pose, vel, rays, tags
 
     def step(self, action):
@@ -330,9 +310,7 @@ class RecordEpisodes(gym.Wrapper):
             velocity=np.array([s[2] for s in states]),
             action=np.array(r["action"], dtype=float),
             reward=np.array(r["reward"]),
-            term_values=np.array(r["terms"], dtype=float).reshape(
-                len(r["reward"]), len(self._terms)
-            ),
+            term_values=np.array(r["terms"], dtype=float).reshape(len(r["reward"]), len(self._terms)),
             began=np.array(r["began"], dtype=np.int16).reshape(-1, len(CONTACT_KINDS)),
             touching=np.array(r["touching"], dtype=np.int8).reshape(-1, len(CONTACT_KINDS)),
             energy=np.array(r["energy"]),

@@ -56,9 +56,7 @@ def _hud(ep: Episode, t: int) -> list[str]:
     lines = [f"t {ep.time[t]:5.1f} s   step {t}/{ep.steps}"]
     if t > 0:
         lines.append(f"reward {ep.reward[t - 1]:+.3f}   return {ep.reward[:t].sum():+.2f}")
-        terms = "  ".join(
-            f"{n} {v:+.2f}" for n, v in zip(ep.terms, ep.term_values[t - 1], strict=True) if v
-        )
+        terms = "  ".join(f"{n} {v:+.2f}" for n, v in zip(ep.terms, ep.term_values[t - 1], strict=True) if v)
         if terms:
             lines.append(terms)
         if ep.success[:t].any():
@@ -66,9 +64,7 @@ def _hud(ep: Episode, t: int) -> list[str]:
     return lines
 
 
-def grid_frames(
-    streams: Sequence[Iterator[np.ndarray]], cols: int | None = None
-) -> Iterator[np.ndarray]:
+def grid_frames(streams: Sequence[Iterator[np.ndarray]], cols: int | None = None) -> Iterator[np.ndarray]:
     """Tile several frame streams side by side; a stream that ends holds its last frame."""
     cols = cols or min(len(streams), 4)
     last: list[np.ndarray | None] = [None] * len(streams)
@@ -98,9 +94,7 @@ def write_video(frames: Iterable[np.ndarray], out: str | Path, fps: float = 10.0
     """Encode frames; returns {'frames', 'size': (w, h), 'padded': bool}."""
     out = Path(out)
     if out.suffix.lower() not in FORMATS:
-        raise BoxPushError(
-            f"{out}: unknown video format '{out.suffix}'; allowed: {', '.join(FORMATS)}"
-        )
+        raise BoxPushError(f"{out}: unknown video format '{out.suffix}'; allowed: {', '.join(FORMATS)}")
     if fps <= 0:
         raise BoxPushError(f"--fps must be positive, got {fps}")
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -144,9 +138,7 @@ def _bar(total: int | None):
         TimeRemainingColumn,
     )
 
-    p = Progress(
-        TextColumn("[bold]video"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn()
-    )
+    p = Progress(TextColumn("[bold]video"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
     task = p.add_task("video", total=total)
     p.start()
     return p, task

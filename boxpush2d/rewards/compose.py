@@ -24,9 +24,7 @@ def resolve_weights(spec: dict[str, Any] | str | None, default_preset: str) -> d
     weights: dict[str, float] = {}
     if preset is not None:
         if preset not in PRESETS:
-            problems.append(
-                "rewards.preset: " + unknown_name_message("preset", preset, list(PRESETS))
-            )
+            problems.append("rewards.preset: " + unknown_name_message("preset", preset, list(PRESETS)))
         else:
             weights.update(PRESETS[preset])
     for name, w in spec.items():
@@ -84,11 +82,7 @@ class RewardFn:
         if not success:
             return 0.0
         self.episode_energy.update(episode_energy)
-        return (
-            self.episode_energy.normalise(episode_energy)
-            if self.episode_energy.hi > self.episode_energy.lo
-            else 0.0
-        )
+        return self.episode_energy.normalise(episode_energy) if self.episode_energy.hi > self.episode_energy.lo else 0.0
 
     def __call__(self, ctx: StepContext) -> tuple[float, dict[str, float]]:
         parts = {name: w * fn(ctx) for name, fn, w in self._terms}

@@ -34,9 +34,7 @@ class SceneBuilder:
 
     # --- adding objects ---------------------------------------------------------------------
     def zone(self, name: str, polygon, friction: float) -> None:
-        self.zones.append(
-            Zone(name=name, polygon=[tuple(map(float, p)) for p in polygon], friction=friction)
-        )
+        self.zones.append(Zone(name=name, polygon=[tuple(map(float, p)) for p in polygon], friction=friction))
 
     def wall(
         self,
@@ -55,12 +53,8 @@ class SceneBuilder:
             tag=tag,
         )
 
-    def obstacle(
-        self, name: str, position, size, angle: float = 0.0, tag: str = "obstacle"
-    ) -> None:
-        self.obstacles.append(
-            Obstacle(name=name, position=_v(position), size=_v(size), angle=float(angle), tag=tag)
-        )
+    def obstacle(self, name: str, position, size, angle: float = 0.0, tag: str = "obstacle") -> None:
+        self.obstacles.append(Obstacle(name=name, position=_v(position), size=_v(size), angle=float(angle), tag=tag))
 
     def agent(self, position, angle: float = 0.0, **props: Any) -> None:
         self.agents.append(Agent(position=_v(position), angle=float(angle), **props))

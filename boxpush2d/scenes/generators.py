@@ -91,17 +91,12 @@ def _box_scene(name: str, anchors, obstacle_size, p: BoxSceneParams, rng) -> Sce
     for i, (pos, f) in enumerate(zip(positions, _scales(p, len(positions), rng), strict=True)):
         b.obstacle(f"obstacle_{i}", pos, (obstacle_size[0] * f, obstacle_size[1] * f))
     lo, hi = p.agent_spawn_radius
-    back = math.atan2(
-        p.box_position[1] - p.goal_position[1], p.box_position[0] - p.goal_position[0]
-    )
+    back = math.atan2(p.box_position[1] - p.goal_position[1], p.box_position[0] - p.goal_position[0])
     for _ in range(200):
         r, a = rng.uniform(lo, hi), back + rng.uniform(-p.agent_spawn_arc, p.agent_spawn_arc)
         pos = (p.box_position[0] + r * math.cos(a), p.box_position[1] + r * math.sin(a))
         w, h = p.arena
-        inside = (
-            p.agent_radius <= pos[0] <= w - p.agent_radius
-            and p.agent_radius <= pos[1] <= h - p.agent_radius
-        )
+        inside = p.agent_radius <= pos[0] <= w - p.agent_radius and p.agent_radius <= pos[1] <= h - p.agent_radius
         if inside and b.circle_free(pos, p.agent_radius, gap=0.1):
             b.agent(pos, float(rng.uniform(-math.pi, math.pi)), radius=p.agent_radius)
             break
@@ -109,9 +104,7 @@ def _box_scene(name: str, anchors, obstacle_size, p: BoxSceneParams, rng) -> Sce
         b.agent((p.agent_radius * 2, p.agent_radius * 2), radius=p.agent_radius)
     goal_angle = None
     if not p.ignore_orientation:
-        goal_angle = (
-            p.goal_angle if p.goal_angle is not None else float(rng.uniform(-math.pi, math.pi))
-        )
+        goal_angle = p.goal_angle if p.goal_angle is not None else float(rng.uniform(-math.pi, math.pi))
     b.set_goal(
         kind="box_pose",
         box="box",
@@ -169,9 +162,7 @@ def explore(rng: np.random.Generator, p: ExploreParams) -> SceneSpec:
         radius=p.agent_radius,
         max_speed=p.agent_max_speed,
     )
-    b.set_goal(
-        kind="touch_target", target={"position": (tx, ty), "size": (p.target_size, p.target_size)}
-    )
+    b.set_goal(kind="touch_target", target={"position": (tx, ty), "size": (p.target_size, p.target_size)})
     side = p.obstacle_size
     for i in range(p.n_obstacles):
         for _ in range(200):
@@ -206,9 +197,7 @@ def _corridor(name: str, rng, p: CorridorParams) -> SceneSpec:
         max_speed=p.agent_max_speed,
     )
     t = min(p.target_size, p.width - 0.2)
-    b.set_goal(
-        kind="touch_target", target={"position": (p.length - t / 2 - 0.5, y), "size": (t, t)}
-    )
+    b.set_goal(kind="touch_target", target={"position": (p.length - t / 2 - 0.5, y), "size": (t, t)})
     return b.build()
 
 
@@ -263,9 +252,7 @@ def turn(rng: np.random.Generator, p: TurnParams) -> SceneSpec:
     y = p.width / 2
     b.agent((2.0, y + rng.uniform(-1, 1)), 0.0, radius=p.agent_radius, max_speed=p.agent_max_speed)
     t = min(p.target_size, p.width - 0.2)
-    b.set_goal(
-        kind="touch_target", target={"position": (w - p.width / 2, h - t / 2 - 0.5), "size": (t, t)}
-    )
+    b.set_goal(kind="touch_target", target={"position": (w - p.width / 2, h - t / 2 - 0.5), "size": (t, t)})
     return b.build()
 
 

@@ -32,9 +32,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 mark = key_node.start_mark
-                raise DuplicateKeyError(
-                    f"line {mark.line + 1}, column {mark.column + 1}: key '{key}' is given twice"
-                )
+                raise DuplicateKeyError(f"line {mark.line + 1}, column {mark.column + 1}: key '{key}' is given twice")
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
 
@@ -62,9 +60,7 @@ def read_yaml(path: str | os.PathLike) -> Any:
 def parse_scene(raw: Any, source: str | None = None) -> SceneSpec:
     """Schema plus semantic validation of a scene given as plain data."""
     if not isinstance(raw, dict):
-        raise ConfigError(
-            [f"a scene file must be a mapping of keys, got {type(raw).__name__}"], source
-        )
+        raise ConfigError([f"a scene file must be a mapping of keys, got {type(raw).__name__}"], source)
     spec = parse_model(SceneSpec, raw, source)
     return validate_scene(spec, source)
 

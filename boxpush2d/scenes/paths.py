@@ -40,9 +40,7 @@ def free_graph(free: np.ndarray, cell: float):
     return coo_matrix((w, (src, dst)), shape=(n, n)).tocsr()
 
 
-def shortest_path_length(
-    grid: OccupancyGrid, clearance: float, start, goal_mask: np.ndarray
-) -> float:
+def shortest_path_length(grid: OccupancyGrid, clearance: float, start, goal_mask: np.ndarray) -> float:
     """Length [m] of the shortest path for a disc of radius `clearance` from `start` to any cell of
     `goal_mask`; inf when none exists. Start and goal cells count as free (they may lie near walls)."""
     free = grid.clearance() >= clearance

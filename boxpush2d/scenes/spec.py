@@ -137,9 +137,7 @@ class Goal(Closed):
         if not isinstance(data, dict):
             return data
         if "kind" in data and data["kind"] not in _GOAL_FIELDS:
-            raise ValueError(
-                "kind: " + unknown_name_message("goal kind", str(data["kind"]), GOAL_KINDS)
-            )
+            raise ValueError("kind: " + unknown_name_message("goal kind", str(data["kind"]), GOAL_KINDS))
         required, optional = _GOAL_FIELDS[data["kind"]]
         allowed = sorted(required | optional | {"kind"})
         missing = sorted(k for k in required if data.get(k) is None)
@@ -149,8 +147,7 @@ class Goal(Closed):
             problems.append(f"kind '{data['kind']}' needs {', '.join(missing)}")
         if extra:
             problems.append(
-                f"kind '{data['kind']}' does not use {', '.join(extra)}; "
-                f"its keys are: {', '.join(allowed)}"
+                f"kind '{data['kind']}' does not use {', '.join(extra)}; its keys are: {', '.join(allowed)}"
             )
         if problems:
             raise ValueError("; ".join(problems))
@@ -211,9 +208,7 @@ def _non_finite(value: Any, where: str) -> str | None:
     if isinstance(value, dict):
         return next((w for k, v in value.items() if (w := _non_finite(v, f"{where}.{k}"))), None)
     if isinstance(value, list | tuple):
-        return next(
-            (w for i, v in enumerate(value) if (w := _non_finite(v, f"{where}[{i}]"))), None
-        )
+        return next((w for i, v in enumerate(value) if (w := _non_finite(v, f"{where}[{i}]"))), None)
     return None
 
 

@@ -74,8 +74,7 @@ def _placement(spec: SceneSpec) -> list[str]:
     for i, b in enumerate(spec.boxes):
         if not inside_arena(box_polygon(b), spec):
             problems.append(
-                f"{_label('boxes', i, b.name)}.position: the box lies (partly) outside the "
-                f"arena [0, {w}] x [0, {h}]"
+                f"{_label('boxes', i, b.name)}.position: the box lies (partly) outside the arena [0, {w}] x [0, {h}]"
             )
     for i, o in enumerate(spec.obstacles):
         where = _label("obstacles", i, o.name)
@@ -102,14 +101,10 @@ def _placement(spec: SceneSpec) -> list[str]:
 
 def _overlaps(spec: SceneSpec) -> list[str]:
     problems = []
-    obstacles = [
-        (_label("obstacles", i, o.name), obstacle_polygon(o)) for i, o in enumerate(spec.obstacles)
-    ]
+    obstacles = [(_label("obstacles", i, o.name), obstacle_polygon(o)) for i, o in enumerate(spec.obstacles)]
     boxes = [(_label("boxes", i, b.name), box_polygon(b)) for i, b in enumerate(spec.boxes)]
-    if spec.goal is not None and spec.goal.target is not None:
-        solid_for_target = obstacles + boxes
-    else:
-        solid_for_target = []
+    has_target = spec.goal is not None and spec.goal.target is not None
+    solid_for_target = obstacles + boxes if has_target else []
     for i, a in enumerate(spec.agents):
         where = _label("agents", i, a.name)
         for j in range(i + 1, len(spec.agents)):
@@ -119,9 +114,7 @@ def _overlaps(spec: SceneSpec) -> list[str]:
         for other, poly in boxes + obstacles:
             if circle_polygon_overlap(a.position, a.radius, poly):
                 problems.append(f"{where}: overlaps {other}")
-        if solid_for_target and circle_polygon_overlap(
-            a.position, a.radius, target_polygon(spec.goal.target)
-        ):
+        if solid_for_target and circle_polygon_overlap(a.position, a.radius, target_polygon(spec.goal.target)):
             problems.append(f"{where}: starts on goal.target")
     for i, (where, poly) in enumerate(boxes):
         for other, opoly in boxes[i + 1 :] + obstacles:
@@ -145,9 +138,7 @@ def _goal_refs(spec: SceneSpec) -> list[str]:
     if g.kind in ("box_pose", "box_in_region", "box_outside_circle") and not box_names:
         problems.append(f"goal.kind: '{g.kind}' needs a box, but the scene has none")
     if g.box is not None and g.box not in box_names:
-        problems.append(
-            f"goal.box: no box named '{g.box}'; boxes: {', '.join(box_names) or 'none'}"
-        )
+        problems.append(f"goal.box: no box named '{g.box}'; boxes: {', '.join(box_names) or 'none'}")
     for name in g.boxes or ():
         if name not in box_names:
             problems.append(f"goal.boxes: no box named '{name}'; boxes: {', '.join(box_names)}")
@@ -155,22 +146,16 @@ def _goal_refs(spec: SceneSpec) -> list[str]:
         problems.append(f"goal.agent: no agent named '{g.agent}'; agents: {', '.join(agent_names)}")
     if not problems and g.kind == "box_pose":
         box = spec.box(g.box)
-        pose_poly = rect_polygon(
-            g.position, box.size, g.angle if g.angle is not None else box.angle
-        )
+        pose_poly = rect_polygon(g.position, box.size, g.angle if g.angle is not None else box.angle)
         if g.angle is not None and not inside_arena(pose_poly, spec):
             problems.append("goal: the box at its goal pose lies (partly) outside the arena")
         for i, o in enumerate(spec.obstacles):
             if g.angle is not None and polygons_overlap(pose_poly, obstacle_polygon(o)):
-                problems.append(
-                    f"goal: the box at its goal pose overlaps {_label('obstacles', i, o.name)}"
-                )
+                problems.append(f"goal: the box at its goal pose overlaps {_label('obstacles', i, o.name)}")
     return problems
 
 
-def box_clearance(
-    spec: SceneSpec, box_name: str | None = None, agent_name: str | None = None
-) -> float:
+def box_clearance(spec: SceneSpec, box_name: str | None = None, agent_name: str | None = None) -> float:
     """Half the narrowest gap a box passes through with its agent behind it [m]."""
     box = spec.box(box_name)
     return max(0.5 * min(box.size), spec.agent(agent_name).radius)
@@ -196,20 +181,17 @@ def dead_ends(spec: SceneSpec) -> list[str]:
         return []
     if g.kind == "touch_target":
         t = g.target
-        grown = rect_polygon(
-            t.position, (t.size[0] + 2 * agent.radius, t.size[1] + 2 * agent.radius)
-        )
+        grown = rect_polygon(t.position, (t.size[0] + 2 * agent.radius, t.size[1] + 2 * agent.radius))
         if not (walkable & walk.inside(grown)).any():
             return [f"goal.target: dead end — agent '{agent.name}' cannot reach the target"]
         return []
 
     static = OccupancyGrid.of(spec, cell, boxes=False)
     cmap = static.clearance()
-    names = list(g.boxes) if g.kind == "box_outside_circle" and g.boxes else None
     if g.kind == "box_outside_circle":
-        candidates = names or [b.name for b in spec.boxes]
+        candidates = list(g.boxes) if g.boxes else [b.name for b in spec.boxes]
     else:
-        candidates = [spec.box(g.box).name]
+        candidates = [spec.box(g.box).name]  # noqa: SIM108 (reads better as two cases)
     reasons = []
     for name in candidates:
         box = spec.box(name)
@@ -231,9 +213,7 @@ def dead_ends(spec: SceneSpec) -> list[str]:
             region = static.outside_circle(g.center, g.radius)
         if (labels == comp)[region].any():
             return []
-        reasons.append(
-            f"box '{name}' cannot reach the goal region through gaps at least {2 * clear:.2f} m wide"
-        )
+        reasons.append(f"box '{name}' cannot reach the goal region through gaps at least {2 * clear:.2f} m wide")
     return [f"goal: dead end — {'; '.join(reasons)}"]
 
 

@@ -87,9 +87,7 @@ class RunConfig(Closed):
     seed: int = 0
     eval: EvalConfig = EvalConfig()
     checkpoint_every: Annotated[int, Field(ge=1)] = 100_000  # [timesteps]
-    curriculum: str | dict[str, Any] | None = (
-        None  # ML-Agents environment_parameters file or inline
-    )
+    curriculum: str | dict[str, Any] | None = None  # ML-Agents environment_parameters file or inline
     intrinsic: IntrinsicConfig | None = None
     torch_threads: Annotated[int, Field(ge=1)] = 1  # per run, so parallel runs share the cores
 

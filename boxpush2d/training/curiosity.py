@@ -63,9 +63,7 @@ class CuriosityConfig(Closed):
     @model_validator(mode="after")
     def _batch_fits_buffer(self) -> CuriosityConfig:
         if self.batch_size > self.buffer_size:
-            raise ValueError(
-                f"batch_size ({self.batch_size}) must not exceed buffer_size ({self.buffer_size})"
-            )
+            raise ValueError(f"batch_size ({self.batch_size}) must not exceed buffer_size ({self.buffer_size})")
         return self
 
 
@@ -78,9 +76,7 @@ def _mlp(n_in: int, hidden: int, n_out: int, out_act: bool) -> torch.nn.Sequenti
     (torch.nn.init.kaiming_normal_ if out_act else torch.nn.init.xavier_uniform_)(last.weight)
     for layer in (first, last):
         torch.nn.init.zeros_(layer.bias)
-    return torch.nn.Sequential(
-        first, torch.nn.SiLU(), last, *([torch.nn.SiLU()] if out_act else [])
-    )
+    return torch.nn.Sequential(first, torch.nn.SiLU(), last, *([torch.nn.SiLU()] if out_act else []))
 
 
 class ICM(torch.nn.Module):
@@ -113,9 +109,7 @@ class ICM(torch.nn.Module):
             self.register_buffer("act_low", torch.as_tensor(np.where(bounded, low, -1.0)).float())
             self.register_buffer("act_high", torch.as_tensor(np.where(bounded, high, 1.0)).float())
         else:
-            raise ConfigError(
-                [f"action space: must be Discrete, MultiDiscrete or Box, got {action_space}"], "ICM"
-            )
+            raise ConfigError([f"action space: must be Discrete, MultiDiscrete or Box, got {action_space}"], "ICM")
         self.branches = branches
         if branches:
             self.register_buffer("act_start", torch.as_tensor(start, dtype=torch.long))
@@ -136,10 +130,7 @@ class ICM(torch.nn.Module):
             return 2.0 * (actions.float() - self.act_low) / (self.act_high - self.act_low) - 1.0
         index = actions.long() - self.act_start
         return torch.cat(
-            [
-                torch.nn.functional.one_hot(index[:, k], n).float()
-                for k, n in enumerate(self.branches)
-            ],
+            [torch.nn.functional.one_hot(index[:, k], n).float() for k, n in enumerate(self.branches)],
             dim=1,
         )
 
@@ -156,8 +147,7 @@ class ICM(torch.nn.Module):
             index = actions.reshape(len(actions), -1).long() - self.act_start
             logits = torch.split(out, self.branches, dim=1)
             inverse = sum(
-                torch.nn.functional.cross_entropy(lg, index[:, k], reduction="none")
-                for k, lg in enumerate(logits)
+                torch.nn.functional.cross_entropy(lg, index[:, k], reduction="none") for k, lg in enumerate(logits)
             )
         return forward, inverse
 
@@ -183,19 +173,14 @@ class CuriosityVecEnv(VecEnvWrapper):
     global torch RNG is left as it was and torch's thread count is never touched.
     """
 
-    def __init__(
-        self, venv: VecEnv, config: CuriosityConfig | dict[str, Any] | None = None, seed: int = 0
-    ):
+    def __init__(self, venv: VecEnv, config: CuriosityConfig | dict[str, Any] | None = None, seed: int = 0):
         super().__init__(venv)
         if not isinstance(config, CuriosityConfig):
             config = parse_model(CuriosityConfig, config or {}, source="curiosity config")
         self.config = config
         if config.buffer_size < venv.num_envs:
             raise ConfigError(
-                [
-                    f"buffer_size: {config.buffer_size} is below the {venv.num_envs} transitions "
-                    "of one step"
-                ],
+                [f"buffer_size: {config.buffer_size} is below the {venv.num_envs} transitions of one step"],
                 "curiosity config",
             )
         with torch.random.fork_rng(devices=[]):
@@ -267,9 +252,7 @@ class CuriosityVecEnv(VecEnvWrapper):
 
     def _remember(self, intrinsic: np.ndarray, obs, actions, next_obs) -> None:
         total = self._intrinsic_count + len(intrinsic)
-        self.intrinsic_mean += (
-            float(intrinsic.sum()) - len(intrinsic) * self.intrinsic_mean
-        ) / total
+        self.intrinsic_mean += (float(intrinsic.sum()) - len(intrinsic) * self.intrinsic_mean) / total
         self._intrinsic_count = total
         rows = (self._cursor + torch.arange(len(obs))) % self.config.buffer_size
         self._obs[rows], self._actions[rows], self._next_obs[rows] = obs, actions, next_obs
@@ -288,9 +271,7 @@ class CuriosityVecEnv(VecEnvWrapper):
         beta = cfg.forward_weight
         for _ in range(gradient_steps):
             idx = torch.randint(self._filled, (cfg.batch_size,), generator=self.generator)
-            forward, inverse = self.icm.losses(
-                self._obs[idx], self._actions[idx], self._next_obs[idx]
-            )
+            forward, inverse = self.icm.losses(self._obs[idx], self._actions[idx], self._next_obs[idx])
             loss = LOSS_MULTIPLIER * (beta * forward + (1.0 - beta) * inverse)
             self.optimizer.zero_grad()
             loss.backward()
@@ -328,15 +309,10 @@ class CuriosityVecEnv(VecEnvWrapper):
     def load_state_dict(self, state: dict[str, Any]) -> None:
         saved = parse_model(CuriosityConfig, state["config"], source="curiosity checkpoint")
         if saved != self.config:
-            differ = [
-                k
-                for k in CuriosityConfig.model_fields
-                if getattr(saved, k) != getattr(self.config, k)
-            ]
+            differ = [k for k in CuriosityConfig.model_fields if getattr(saved, k) != getattr(self.config, k)]
             raise ConfigError(
                 [
-                    f"{k}: checkpoint has {getattr(saved, k)!r}, "
-                    f"this wrapper {getattr(self.config, k)!r}"
+                    f"{k}: checkpoint has {getattr(saved, k)!r}, this wrapper {getattr(self.config, k)!r}"
                     for k in differ
                 ],
                 "curiosity checkpoint",

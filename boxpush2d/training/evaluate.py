@@ -61,11 +61,13 @@ def evaluate(
     seed: int = 10_000,
     wall: float | None = None,
     rays: bool = False,
+    parameters: dict[str, Any] | None = None,
 ) -> tuple[list[dict], dict[str, float], list[Episode]]:
-    """Episodes on seeds seed, seed + 1, ... so that every policy meets the same scenes."""
-    env = RecordEpisodes(
-        gym.make(env_id, **env_kwargs), rays=rays, env_id=env_id, env_kwargs=env_kwargs
-    )
+    """Episodes on seeds seed, seed + 1, ... so that every policy meets the same scenes;
+    `parameters` go through the env's curriculum channel first (e.g. the current lesson)."""
+    env = RecordEpisodes(gym.make(env_id, **env_kwargs), rays=rays, env_id=env_id, env_kwargs=env_kwargs)
+    if parameters:
+        env.unwrapped.set_parameters(parameters)
     _check_spaces(env, policy)
     records, rows = [], []
     try:

@@ -134,23 +134,15 @@ def optimal_length(scene: SceneSpec) -> float:
     if g.kind == "box_outside_circle":
         return math.inf  # any box may go: no single optimum; reported as NaN
     box = scene.box(g.box)
-    goal = (
-        grid.near(g.position, g.tolerance.position)
-        if g.kind == "box_pose"
-        else grid.inside(g.polygon)
-    )
-    return shortest_path_length(
-        grid, 0.98 * box_clearance(scene, g.box, g.agent), box.position, goal
-    )
+    goal = grid.near(g.position, g.tolerance.position) if g.kind == "box_pose" else grid.inside(g.polygon)
+    return shortest_path_length(grid, 0.98 * box_clearance(scene, g.box, g.agent), box.position, goal)
 
 
 def path_optimality(record: EpisodeRecord) -> float:
     """eta = L_optimal / L_actual for a successful episode (NaN otherwise)."""
     if not record.success:
         return math.nan
-    moving = (
-        record.agent if record.scene.goal.kind in ("agent_reach", "touch_target") else record.box
-    )
+    moving = record.agent if record.scene.goal.kind in ("agent_reach", "touch_target") else record.box
     actual = path_length(moving)
     best = optimal_length(record.scene)
     if not math.isfinite(best) or actual <= 0:
@@ -194,14 +186,10 @@ def episode_metrics(record: EpisodeRecord) -> dict[str, float | str | bool | Non
     return out
 
 
-def aggregate(
-    rows: list[dict], records: list[EpisodeRecord], wall: float | None = None
-) -> dict[str, float]:
+def aggregate(rows: list[dict], records: list[EpisodeRecord], wall: float | None = None) -> dict[str, float]:
     """Means over episodes (time to goal and eta over successes), plus CPM/TPM/CPT."""
     out: dict[str, float] = {"episodes": float(len(rows))}
-    numeric = [
-        k for k, v in rows[0].items() if isinstance(v, int | float) and not isinstance(v, bool)
-    ]
+    numeric = [k for k, v in rows[0].items() if isinstance(v, int | float) and not isinstance(v, bool)]
     for key in numeric:
         vals = np.array([r[key] for r in rows], dtype=float)
         vals = vals[np.isfinite(vals)]

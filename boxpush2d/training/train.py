@@ -68,6 +68,7 @@ class TaskEval(BaseCallback):
 
     def __init__(self, cfg: RunConfig, run_dir: Path):
         super().__init__()
+        self.curriculum = None  # set by train(): evaluation follows the current lesson
         self.cfg = cfg
         self.path = run_dir / "eval.csv"
         self.rows: list[dict[str, Any]] = _read_csv(self.path)
@@ -83,6 +84,11 @@ class TaskEval(BaseCallback):
             self._next += self.cfg.eval.every
         return True
 
+    def _lesson_values(self) -> dict[str, Any] | None:
+        if self.curriculum is None:
+            return None
+        return self.curriculum.values(np.random.default_rng(self.cfg.eval.seed))
+
     def run(self, rays: bool = False) -> dict[str, float]:
         ev = self.cfg.eval
         self.last_episodes, agg, self.last_trajectories = evaluate(
@@ -93,6 +99,7 @@ class TaskEval(BaseCallback):
             ev.seed,
             ev.wall,
             rays=rays,
+            parameters=self._lesson_values(),
         )
         row = {
             "timesteps": int(self.num_timesteps),
@@ -157,9 +164,7 @@ class Progress(BaseCallback):
             TextColumn("[bold]train"), BarColumn(), TextColumn("{task.completed:,}/{task.total:,} steps"),
             TextColumn("success {task.fields[success]}"), TimeRemainingColumn(),
         )  # fmt: skip
-        self.task = self.bar.add_task(
-            "train", total=self.total, completed=self.num_timesteps, success="-"
-        )
+        self.task = self.bar.add_task("train", total=self.total, completed=self.num_timesteps, success="-")
         self.bar.start()
 
     def _on_step(self) -> bool:
@@ -190,8 +195,10 @@ def latest_checkpoint(run_dir: Path) -> Path | None:
 
 
 def make_env(cfg: RunConfig):
+    # "module:id" makes each subprocess import boxpush2d, which registers the ids there too
+    env_id = f"boxpush2d:{cfg.env.id}" if cfg.env.id.startswith("boxpush2d/") else cfg.env.id
     venv = make_vec_env(
-        cfg.env.id,
+        env_id,
         n_envs=cfg.n_envs,
         seed=cfg.seed,
         env_kwargs=cfg.env_kwargs(),
@@ -228,17 +235,13 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     run_dir = Path(run_dir)
     checkpoint = latest_checkpoint(run_dir) if resume else None
     if not resume and (run_dir / "config.yaml").exists():
-        raise BoxPushError(
-            f"{run_dir} already holds a run; pass --resume to continue it or choose another --run-dir"
-        )
+        raise BoxPushError(f"{run_dir} already holds a run; pass --resume to continue it or choose another --run-dir")
     if resume and checkpoint is None and (run_dir / "model.zip").exists():
         raise BoxPushError(f"{run_dir} is finished and has no checkpoint to resume from")
     torch.set_num_threads(cfg.torch_threads)
     set_random_seed(cfg.seed)
     run_dir.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(
-        run_dir / "config.yaml", yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False)
-    )
+    write_text_atomic(run_dir / "config.yaml", yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
 
     venv = make_env(cfg)
     state: dict[str, Any] = {}
@@ -259,7 +262,8 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     callbacks: list[BaseCallback] = [stats, evaluator]
     curriculum_cb = _curriculum_callback(cfg, run_dir, state.get("curriculum"))
     if curriculum_cb is not None:
-        callbacks.append(curriculum_cb)
+        callbacks.insert(0, curriculum_cb)  # lessons move before the evaluation reads them
+        evaluator.curriculum = curriculum_cb.curriculum
     saver = Checkpoints(cfg.checkpoint_every, run_dir, curriculum_cb)
     callbacks.append(saver)
     if progress:
@@ -268,9 +272,7 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     started = time.perf_counter()
     remaining = max(0, cfg.total_timesteps - model.num_timesteps)
     try:
-        model.learn(
-            remaining, callback=CallbackList(callbacks), reset_num_timesteps=checkpoint is None
-        )
+        model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=checkpoint is None)
     finally:
         venv.close()
     saver.save()
@@ -279,9 +281,7 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     tmp.replace(run_dir / "model.zip")
     final = evaluator.run(rays=True)
     write_csv(run_dir / "final_episodes.csv", evaluator.last_episodes)
-    save_trajectory(
-        run_dir / "trajectories.npz", evaluator.last_trajectories, meta={"run": str(run_dir)}
-    )
+    save_trajectory(run_dir / "trajectories.npz", evaluator.last_trajectories, meta={"run": str(run_dir)})
     summary = {
         "timesteps": int(model.num_timesteps),
         "wall_seconds": time.perf_counter() - started,
@@ -294,12 +294,12 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
 def _curriculum_callback(cfg: RunConfig, run_dir: Path, state: dict | None):
     if cfg.curriculum is None:
         return None
-    from boxpush2d.curriculum import CurriculumCallback, load_curriculum, parse_curriculum
+    from boxpush2d.curriculum import Curriculum, CurriculumCallback, load_curriculum
 
     if isinstance(cfg.curriculum, str):
         curriculum = load_curriculum(cfg.curriculum)
     else:
-        curriculum = parse_curriculum(cfg.curriculum, source="run config curriculum")
+        curriculum = Curriculum.from_dict(cfg.curriculum, source="run config curriculum")
     if state is not None:
         curriculum.load_state_dict(state)
     return CurriculumCallback(curriculum, run_dir, seed=cfg.seed)

@@ -45,9 +45,7 @@ def main() -> None:
         model.learn(args.chunk, reset_num_timesteps=False)
         train_s += time.perf_counter() - t0
         t0 = time.perf_counter()
-        _, agg, _ = evaluate(
-            cfg.env.id, cfg.env_kwargs(), model_policy(model), args.episodes, cfg.eval.seed
-        )
+        _, agg, _ = evaluate(cfg.env.id, cfg.env_kwargs(), model_policy(model), args.episodes, cfg.eval.seed)
         eval_s += time.perf_counter() - t0
         curve.append(
             {

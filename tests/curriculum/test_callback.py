@@ -36,9 +36,7 @@ def n_obstacles(venv) -> list:
 
 @pytest.mark.parametrize("vec_env_cls", [DummyVecEnv, SubprocVecEnv])
 def test_env_method_reaches_the_env_through_the_wrappers(vec_env_cls):
-    venv = make_vec_env(
-        IDS[vec_env_cls], n_envs=2, vec_env_cls=vec_env_cls, env_kwargs={"max_steps": 20}
-    )
+    venv = make_vec_env(IDS[vec_env_cls], n_envs=2, vec_env_cls=vec_env_cls, env_kwargs={"max_steps": 20})
     try:
         venv.env_method("set_parameters", {P: 5}, indices=[1])
         assert n_obstacles(venv) == [None, None]  # in effect from the next reset

@@ -23,10 +23,7 @@ def curriculum(**criteria) -> Curriculum:
 
 def feed(c: Curriculum, returns, successes=None, t0=0, total=10**6) -> list[bool]:
     successes = successes or [False] * len(returns)
-    return [
-        c.update(r, s, t0 + i, total)
-        for i, (r, s) in enumerate(zip(returns, successes, strict=True))
-    ]
+    return [c.update(r, s, t0 + i, total) for i, (r, s) in enumerate(zip(returns, successes, strict=True))]
 
 
 def test_advances_when_met_and_reports_the_change():
@@ -95,9 +92,7 @@ def test_progress_measure():
 
 
 def test_success_rate_measure():
-    c = curriculum(
-        measure="success_rate", threshold=0.6, min_lesson_length=5, signal_smoothing=False
-    )
+    c = curriculum(measure="success_rate", threshold=0.6, min_lesson_length=5, signal_smoothing=False)
     successes = [True, True, False, True, False, True, True, True]
     # windows of 5 from episode 5: 0.6, 0.6, 0.6, then [T, F, T, T, T] = 0.8
     assert feed(c, [0.0] * 8, successes) == [False] * 7 + [True]

@@ -37,9 +37,7 @@ def test_exploration_files_hold_the_table(name, table):
         assert [x.value.draw(rng) for x in lessons] == column
         criteria = [x.completion_criteria for x in lessons[:-1]]
         assert [k.threshold for k in criteria] == THRESHOLDS
-        assert {(k.measure, k.min_lesson_length, k.signal_smoothing) for k in criteria} == {
-            ("reward", 100, True)
-        }
+        assert {(k.measure, k.min_lesson_length, k.signal_smoothing) for k in criteria} == {("reward", 100, True)}
         assert lessons[-1].completion_criteria is None
     header = [x for x in (EXPLORATION / name).read_text().splitlines() if x.startswith("#")]
     assert any("table" in x for x in header)

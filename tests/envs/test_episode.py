@@ -22,9 +22,7 @@ def corridor_scene(agent_x=1.2, angle=math.pi) -> SceneSpec:
 
 
 def test_driving_into_a_wall_costs_collision_and_zeroes_forward_progress():
-    env = gym.make(
-        "boxpush2d/Push-v0", scene=corridor_scene(), rewards={"forward": 1.0, "collision": -1.0}
-    )
+    env = gym.make("boxpush2d/Push-v0", scene=corridor_scene(), rewards={"forward": 1.0, "collision": -1.0})
     env.reset(seed=0)
     for _ in range(5):
         _, reward, *_, info = env.step(0)  # forward, i.e. west into the wall

@@ -40,11 +40,7 @@ EASY_PUSH = dict(
 )
 def test_sb3_learners_run_without_wrappers(algo, env_id, kwargs):
     env = gym.make(env_id, **kwargs)
-    extra = (
-        {"n_steps": 64, "batch_size": 64}
-        if algo is PPO
-        else {"learning_starts": 32, "batch_size": 32}
-    )
+    extra = {"n_steps": 64, "batch_size": 64} if algo is PPO else {"learning_starts": 32, "batch_size": 32}
     model = algo("MlpPolicy", env, seed=0, verbose=0, **extra)
     model.learn(160)
     obs, _ = env.reset(seed=0)
@@ -73,11 +69,7 @@ def success_rate(policy, episodes: int, seed: int) -> float:
         obs, _ = env.reset(seed=seed + i)
         done = False
         while not done:
-            action = (
-                env.action_space.sample()
-                if policy is None
-                else policy.predict(obs, deterministic=True)[0]
-            )
+            action = env.action_space.sample() if policy is None else policy.predict(obs, deterministic=True)[0]
             obs, _, te, tr, info = env.step(action)
             done = te or tr
         wins += info["is_success"]

@@ -69,9 +69,7 @@ def test_pickled_env_round_trips(env_id):
     # pymunk does not pickle its contact cache (solver warm start), so a pickled env is compared
     # from a reset: same seed, same rollout as the original, with the same cross-episode state.
     assert twin.reward_fn.step_energy.__dict__ == env.reward_fn.step_energy.__dict__
-    np.testing.assert_array_equal(
-        rollout(env, seed=11, steps=100), rollout(twin, seed=11, steps=100)
-    )
+    np.testing.assert_array_equal(rollout(env, seed=11, steps=100), rollout(twin, seed=11, steps=100))
 
 
 @pytest.mark.parametrize("env_id", ALL_IDS)
@@ -98,9 +96,7 @@ def test_reward_terms_in_info_sum_to_the_reward(env_id):
 
 
 def test_misspelled_keys_and_names_are_errors_that_list_the_known_ones():
-    with pytest.raises(
-        ConfigError, match="unknown key 'max_step' \\(did you mean 'max_steps'\\?\\)"
-    ):
+    with pytest.raises(ConfigError, match="unknown key 'max_step' \\(did you mean 'max_steps'\\?\\)"):
         gym.make("boxpush2d/Push-v0", max_step=10)
     with pytest.raises(ConfigError, match="unknown reward term 'colision'"):
         gym.make("boxpush2d/Push-v0", rewards={"colision": -1.0})
@@ -130,9 +126,7 @@ def test_catalog_and_yaml_scenes_with_randomized_orientations(tmp_path):
     from boxpush2d.scenes import catalog, save
 
     path = save(catalog("living_room"), tmp_path / "room.yaml")
-    env = gym.make(
-        "boxpush2d/Push-v0", scene=str(path), randomize={"box_angle": True, "goal_angle": True}
-    ).unwrapped
+    env = gym.make("boxpush2d/Push-v0", scene=str(path), randomize={"box_angle": True, "goal_angle": True}).unwrapped
     env.reset(seed=0)
     a = (env.scene.boxes[0].angle, env.scene.goal.angle)
     env.reset(seed=1)
@@ -141,9 +135,7 @@ def test_catalog_and_yaml_scenes_with_randomized_orientations(tmp_path):
 
 
 def test_box_size_can_be_an_observation_input():
-    env = gym.make(
-        "boxpush2d/Push-v0", observation=["goal_in_box", "box_size"], scene_params={"box_level": 11}
-    )
+    env = gym.make("boxpush2d/Push-v0", observation=["goal_in_box", "box_size"], scene_params={"box_level": 11})
     obs, _ = env.reset(seed=0)
     diag = np.hypot(24.0, 16.0)
     np.testing.assert_allclose(obs[2:], np.array([3.0, 2.0]) / diag, rtol=1e-6)

@@ -75,9 +75,7 @@ def test_rays_on_a_box_start_at_its_edge_and_never_hit_it():
 
 def test_agent_never_sees_itself_even_with_a_thick_cast():
     w = square_room(agents=[{"position": (5.0, 5.0), "radius": 0.5}])
-    out = sensor(
-        w, n_rays=30, ray_length=2.0, cast_radius=0.3, detectable_tags=("agent", "wall")
-    ).cast()
+    out = sensor(w, n_rays=30, ray_length=2.0, cast_radius=0.3, detectable_tags=("agent", "wall")).cast()
     assert out[:, 0].sum() == 0
     np.testing.assert_array_equal(out[:, -2], np.ones(30))
 

@@ -116,9 +116,7 @@ def test_force_limited_agent_pushes_heavy_box_on_rough_floor_slower():
 
 
 def test_drive_is_a_velocity_servo_clipped_to_the_limits():
-    w = World(
-        make_spec(agents=[{"position": (5.0, 5.0), "max_speed": 2.0, "max_angular_speed": 1.0}])
-    )
+    w = World(make_spec(agents=[{"position": (5.0, 5.0), "max_speed": 2.0, "max_angular_speed": 1.0}]))
     for _ in range(STEPS_1S):
         w.drive("agent", 10.0, 10.0, 5.0)
         w.step(DT)
@@ -131,16 +129,8 @@ def test_drive_is_a_velocity_servo_clipped_to_the_limits():
 
 @pytest.mark.parametrize("with_box", [False, True])
 def test_nothing_tunnels_through_a_wall_at_top_speed(with_box):
-    boxes = (
-        [{"name": "box", "position": (37.0, 5.0), "size": (1.0, 1.0), "mass": 1.0}]
-        if with_box
-        else []
-    )
-    w = World(
-        make_spec(
-            agents=[{"position": (35.0, 5.0), "max_speed": 8.0, "max_force": 5000.0}], boxes=boxes
-        )
-    )
+    boxes = [{"name": "box", "position": (37.0, 5.0), "size": (1.0, 1.0), "mass": 1.0}] if with_box else []
+    w = World(make_spec(agents=[{"position": (35.0, 5.0), "max_speed": 8.0, "max_force": 5000.0}], boxes=boxes))
     dt = w.max_dt
     for _ in range(int(3.0 / dt)):
         w.drive("agent", 8.0, 0.0, 0.0)

@@ -40,18 +40,14 @@ def test_recorded_episodes_hold_every_step():
     assert ep.scene.name == "sparse" and ep.seed == 0 and ep.env_id == "boxpush2d/Push-v0"
 
 
-@pytest.mark.parametrize(
-    "env_id", ["boxpush2d/Push-v0", "boxpush2d/Explore-v0", "boxpush2d/VariableMass-v0"]
-)
+@pytest.mark.parametrize("env_id", ["boxpush2d/Push-v0", "boxpush2d/Explore-v0", "boxpush2d/VariableMass-v0"])
 def test_round_trip(tmp_path, env_id):
     episodes = recorded(env_id)
     path = save_trajectory(tmp_path / "t.npz", episodes, meta={"note": "probe"})
     loaded, meta = load_trajectory(path)
     assert meta == {"note": "probe"} and len(loaded) == len(episodes)
     for a, b in zip(episodes, loaded, strict=True):
-        assert (
-            a.scene == b.scene and a.bodies == b.bodies and a.terms == b.terms and a.seed == b.seed
-        )
+        assert a.scene == b.scene and a.bodies == b.bodies and a.terms == b.terms and a.seed == b.seed
         for name in ("time", "pose", "velocity", "action", "reward", "term_values", "began", "touching",
                      "energy", "success", "collisions", "targets", "rays", "ray_tags"):  # fmt: skip
             np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
@@ -97,6 +93,4 @@ def test_wrong_version_format_and_missing_arrays(tmp_path):
     with pytest.raises(TrajectoryError, match="episode 0 lacks arrays pose"):
         load_trajectory(_rewrite(src, tmp_path / "m.npz", drop=["e0/pose"]))
     with pytest.raises(TrajectoryError, match="invalid scene"):
-        load_trajectory(
-            _rewrite(src, tmp_path / "s.npz", lambda h: h["episodes"][0]["scene"].pop("arena"))
-        )
+        load_trajectory(_rewrite(src, tmp_path / "s.npz", lambda h: h["episodes"][0]["scene"].pop("arena")))

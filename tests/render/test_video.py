@@ -37,9 +37,7 @@ def probe(path):
 
 def test_mp4_is_h264_with_one_frame_per_state(tmp_path, trajectory):
     out = tmp_path / "v.mp4"
-    result = runner.invoke(
-        app, ["video", str(trajectory), "--out", str(out), "--size", "320x240", "--no-progress"]
-    )
+    result = runner.invoke(app, ["video", str(trajectory), "--out", str(out), "--size", "320x240", "--no-progress"])
     assert result.exit_code == 0, result.output
     meta, count = probe(out)
     assert meta["codec"] == "h264" and meta["pix_fmt"].startswith("yuv420p")
@@ -93,9 +91,7 @@ def test_missing_and_corrupt_inputs_are_named(tmp_path):
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 
 
-@pytest.mark.skipif(
-    not shutil.which("chromium"), reason="Debian's chromium is not installed (.ci/run installs it)"
-)
+@pytest.mark.skipif(not shutil.which("chromium"), reason="Debian's chromium is not installed (.ci/run installs it)")
 def test_mp4_plays_in_headless_chromium(tmp_path, trajectory):
     from playwright.sync_api import sync_playwright
 
@@ -103,9 +99,7 @@ def test_mp4_plays_in_headless_chromium(tmp_path, trajectory):
     assert runner.invoke(app, ["video", str(trajectory), "--out", str(out), "--size", "320x240",
                                "--no-progress"]).exit_code == 0  # fmt: skip
     page_file = tmp_path / "page.html"
-    page_file.write_text(
-        '<html><body><video id="v" src="v.mp4" muted preload="auto"></video></body></html>'
-    )
+    page_file.write_text('<html><body><video id="v" src="v.mp4" muted preload="auto"></video></body></html>')
     args = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
             "--disable-component-update", "--disable-sync", "--no-first-run"]  # fmt: skip
     with sync_playwright() as p:

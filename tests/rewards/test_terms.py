@@ -60,13 +60,9 @@ def test_orientation_progress_four_cases():
     # 2: aligned within theta_alpha
     assert value("orientation", ctx(snap(1, 0.5), snap(1, 0.1), params=p)) == pytest.approx(tau)
     # 3: improving: |phi_prev| >= |phi|
-    assert value("orientation", ctx(snap(1, 0.9), snap(1, 0.6), params=p)) == pytest.approx(
-        tau * 0.3
-    )
+    assert value("orientation", ctx(snap(1, 0.9), snap(1, 0.6), params=p)) == pytest.approx(tau * 0.3)
     # 4: worsening
-    assert value("orientation", ctx(snap(1, -0.6), snap(1, -0.9), params=p)) == pytest.approx(
-        -tau * 0.3
-    )
+    assert value("orientation", ctx(snap(1, -0.6), snap(1, -0.9), params=p)) == pytest.approx(-tau * 0.3)
 
 
 def test_collision_and_time_are_costs_of_dt():
@@ -99,9 +95,7 @@ def test_success_energy_falls_with_relative_episode_energy():
     assert fn.episode_energy_cost(50.0, success=True) == 0.0  # first success: nothing to compare
     assert fn.episode_energy_cost(10.0, success=True) == 0.0  # the cheapest so far
     assert fn.episode_energy_cost(30.0, success=True) == pytest.approx(0.5)
-    assert value("success_energy", ctx(success=True, episode_energy_cost=0.5)) == pytest.approx(
-        0.75
-    )
+    assert value("success_energy", ctx(success=True, episode_energy_cost=0.5)) == pytest.approx(0.75)
     assert value("success_energy", ctx(success=True, episode_energy_cost=1.0)) == pytest.approx(0.5)
     assert value("success_energy", ctx(success=False, episode_energy_cost=0.0)) == 0.0
 
@@ -112,14 +106,8 @@ def test_exploration_terms():
     assert value("step", ctx()) == 1.0
     # escalating: the 3rd and 4th collisions of an episode cost (0.5 + 3) + (0.5 + 4)
     p = RewardParams(penalty_offset=0.5, penalty_growth=1.0)
-    assert (
-        value("collision_hard", ctx(agent_collisions_began=2, episode_collisions=4, params=p))
-        == 8.0
-    )
-    assert (
-        value("collision_hard", ctx(agent_collisions_began=0, episode_collisions=4, params=p))
-        == 0.0
-    )
+    assert value("collision_hard", ctx(agent_collisions_began=2, episode_collisions=4, params=p)) == 8.0
+    assert value("collision_hard", ctx(agent_collisions_began=0, episode_collisions=4, params=p)) == 0.0
     assert value("soft_collision", ctx(impact_speed=1.5)) == 1.5
 
 
@@ -132,18 +120,13 @@ def test_shaping_terms():
 
 
 def test_pushing_terms():
-    assert (
-        value("pushing", ctx(pushing=True)) == 1.0
-        and value("not_pushing", ctx(pushing=True)) == 0.0
-    )
+    assert value("pushing", ctx(pushing=True)) == 1.0 and value("not_pushing", ctx(pushing=True)) == 0.0
     assert value("not_pushing", ctx()) == 1.0
     assert value("wall_collision", ctx(collisions_began=3)) == 3.0
 
 
 def test_weighted_terms_sum_to_the_reward():
-    fn = RewardFn(
-        resolve_weights({"preset": "box_manipulation", "forward": 2.0}, "box_manipulation")
-    )
+    fn = RewardFn(resolve_weights({"preset": "box_manipulation", "forward": 2.0}, "box_manipulation"))
     total, parts = fn(ctx(prev=snap(3.0, 0.9), cur=snap(2.5, 0.6), success=True))
     assert parts["forward"] == pytest.approx(1.0)
     assert parts["time"] == pytest.approx(-0.1 * 0.1)
@@ -152,9 +135,7 @@ def test_weighted_terms_sum_to_the_reward():
 
 
 def test_unknown_terms_presets_and_bad_weights_are_named():
-    with pytest.raises(
-        ConfigError, match="unknown reward term 'forwrd' \\(did you mean 'forward'\\?\\)"
-    ):
+    with pytest.raises(ConfigError, match="unknown reward term 'forwrd' \\(did you mean 'forward'\\?\\)"):
         resolve_weights({"forwrd": 1.0}, "box_manipulation")
     with pytest.raises(ConfigError, match="unknown preset 'exploraton'"):
         resolve_weights("exploraton", "box_manipulation")

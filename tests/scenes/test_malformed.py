@@ -133,9 +133,7 @@ def test_all_catalog_files_validate():
 
 
 def test_validate_several_files_reports_each_bad_one():
-    bad = [
-        MALFORMED_DIR / n for n in ("negative_mass.yaml", "dead_end.yaml", "top_level_list.yaml")
-    ]
+    bad = [MALFORMED_DIR / n for n in ("negative_mass.yaml", "dead_end.yaml", "top_level_list.yaml")]
     good = CATALOG_DIR / "living_room.yaml"
     result = validate(bad[0], good, bad[1], bad[2])
     assert result.exit_code == 2, result.output

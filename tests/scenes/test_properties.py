@@ -264,9 +264,7 @@ def test_variable_mass_light_box_side(seed, configuration, facing, scene_file):
     low=st.floats(0.0, 0.95),
     high=st.floats(1.05, 2.0),
 )
-def test_friction_bands_box_starts_on_one_band_and_goal_lies_on_the_other(
-    seed, start_band, low, high, scene_file
-):
+def test_friction_bands_box_starts_on_one_band_and_goal_lies_on_the_other(seed, start_band, low, high, scene_file):
     params = {"start_band": start_band, "low_friction": low, "high_friction": high}
     spec = generate("friction_bands", seed, params)
     world = assert_valid(spec, scene_file)

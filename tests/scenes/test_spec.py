@@ -28,10 +28,7 @@ from boxpush2d.scenes.spec import GOAL_KINDS, Goal, Obstacle
 runner = CliRunner()
 
 SCENE_KEYS = "agents, arena, boxes, floor, goal, meta, name, obstacles"
-AGENT_KEYS = (
-    "angle, color, friction, mass, max_angular_speed, max_force, max_speed, name, position, "
-    "radius, tag"
-)
+AGENT_KEYS = "angle, color, friction, mass, max_angular_speed, max_force, max_speed, name, position, radius, tag"
 
 
 def raw_scene(**changes):
@@ -70,17 +67,13 @@ def test_unknown_top_level_key_names_the_key_suggests_and_lists_allowed():
 def test_unknown_nested_key_names_the_object_and_its_allowed_keys():
     raw = raw_scene(agents=[{"name": "robot", "position": [1.0, 1.0], "raduis": 0.3}])
     (problem,) = problems_of(raw)
-    assert problem == (
-        f"agents[0] (robot): unknown key 'raduis' (did you mean 'radius'?); allowed: {AGENT_KEYS}"
-    )
+    assert problem == (f"agents[0] (robot): unknown key 'raduis' (did you mean 'radius'?); allowed: {AGENT_KEYS}")
 
 
 def test_unknown_key_deep_inside_goal_tolerance():
     goal = {"kind": "box_pose", "position": [7.0, 7.0], "tolerance": {"positon": 1.0}}
     (problem,) = problems_of(raw_scene(goal=goal))
-    assert problem == (
-        "goal.tolerance: unknown key 'positon' (did you mean 'position'?); allowed: angle, position"
-    )
+    assert problem == ("goal.tolerance: unknown key 'positon' (did you mean 'position'?); allowed: angle, position")
 
 
 def test_unknown_key_without_a_close_match_gives_no_suggestion():
@@ -230,9 +223,7 @@ def test_obstacle_rejects_polygon_and_rectangle_together(fields):
 @pytest.mark.parametrize("fields", [{}, {"position": [5.5, 5.5]}, {"size": [1.0, 1.0]}])
 def test_obstacle_rectangle_needs_position_and_size(fields):
     (problem,) = problems_of(raw_scene(obstacles=[{"name": "o", **fields}]))
-    assert problem == (
-        "obstacles[0] (o): a rectangle needs both 'position' and 'size' (or give 'polygon')"
-    )
+    assert problem == ("obstacles[0] (o): a rectangle needs both 'position' and 'size' (or give 'polygon')")
 
 
 def test_obstacle_polygon_needs_three_points():
@@ -352,9 +343,7 @@ def test_resolve_missing_yaml_path_names_the_file(tmp_path):
     assert str(path) in str(info.value)
 
 
-@pytest.mark.parametrize(
-    ("name", "suggestion"), [("sprase", "sparse"), ("living_rom", "living_room")]
-)
+@pytest.mark.parametrize(("name", "suggestion"), [("sprase", "sparse"), ("living_rom", "living_room")])
 def test_resolve_unknown_name_suggests(name, suggestion):
     with pytest.raises(ConfigError) as info:
         resolve(name)

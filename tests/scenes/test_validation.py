@@ -70,9 +70,7 @@ def test_clearance_map_matches_the_distance_to_a_wall():
 def test_catalog_family_scenes_are_what_the_generator_command_makes():
     for name in FAMILIES:
         stored = catalog(f"{name}_0")
-        assert stored == generate(name, 0), (
-            f"regenerate {name}_0.yaml with `boxpush2d scenes generate`"
-        )
+        assert stored == generate(name, 0), f"regenerate {name}_0.yaml with `boxpush2d scenes generate`"
 
 
 def test_every_catalog_scene_is_valid_and_authored_scenes_have_box_goals():

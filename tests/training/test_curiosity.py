@@ -96,18 +96,10 @@ def test_rewards_are_env_rewards_plus_reported_curiosity(env_id, env_kwargs):
         np.testing.assert_array_equal(rew_w, rew_b + curiosity)  # exact, in the env's dtype
         # Episode ends score the transition into the terminal observation, not the reset one.
         next_obs = np.stack(
-            [
-                i["terminal_observation"] if d else o
-                for i, d, o in zip(info_w, done_w, obs_w, strict=True)
-            ]
+            [i["terminal_observation"] if d else o for i, d, o in zip(info_w, done_w, obs_w, strict=True)]
         )
         if trained:
-            expected = (
-                strength
-                * icm_before.intrinsic_reward(
-                    *wrapped._tensors(last_obs, actions, next_obs)
-                ).numpy()
-            )
+            expected = strength * icm_before.intrinsic_reward(*wrapped._tensors(last_obs, actions, next_obs)).numpy()
             np.testing.assert_allclose(curiosity, np.minimum(expected, 1.0), rtol=1e-5, atol=1e-7)
         dones_seen += int(done_w.sum())
         weighted += curiosity.tolist()
@@ -140,9 +132,7 @@ def test_ppo_learns_through_the_wrapper(env_id, env_kwargs):
 
 def test_same_seed_same_rewards_and_global_rng_untouched():
     def run(seed):
-        venv = CuriosityVecEnv(
-            make_vec_env("boxpush2d/Push-v0", n_envs=2, seed=0), SMALL, seed=seed
-        )
+        venv = CuriosityVecEnv(make_vec_env("boxpush2d/Push-v0", n_envs=2, seed=0), SMALL, seed=seed)
         venv.reset()
         rng = np.random.default_rng(0)
         return np.concatenate([venv.step(rng.integers(0, 6, 2))[1] for _ in range(24)])
@@ -176,9 +166,7 @@ def test_save_load_round_trip(tmp_path):
     b.train(5)
     np.testing.assert_array_equal(a.intrinsic_reward(*probe), b.intrinsic_reward(*probe))
 
-    other = CuriosityVecEnv(
-        make_vec_env("boxpush2d/Explore-v0", n_envs=2), {**SMALL, "encoding_size": 32}
-    )
+    other = CuriosityVecEnv(make_vec_env("boxpush2d/Explore-v0", n_envs=2), {**SMALL, "encoding_size": 32})
     with pytest.raises(ConfigError, match="encoding_size: checkpoint has 64"):
         other.load(tmp_path / "curiosity.pt")
 

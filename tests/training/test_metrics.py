@@ -55,9 +55,7 @@ def open_floor(**goal) -> SceneSpec:
 def test_cpm_tpm_cpt_over_a_fixed_wall_of_simulated_time():
     scene = generate("explore", 0)
     # two 60 s episodes at 1 s per decision: 3 collisions and 1 target, then 1 collision and 1 target
-    a = record(
-        scene, np.zeros((61, 3)), collisions=[1] * 3 + [0] * 57, targets=[0] * 59 + [1], dt=1.0
-    )
+    a = record(scene, np.zeros((61, 3)), collisions=[1] * 3 + [0] * 57, targets=[0] * 59 + [1], dt=1.0)
     b = record(
         scene,
         np.zeros((61, 3)),
@@ -84,16 +82,12 @@ def test_path_optimality_is_one_on_a_straight_free_path():
     assert path_optimality(record(scene, agent, box)) == pytest.approx(1.0, abs=0.02)
     # a detour twice as long halves it; a failed episode has none
     detour = np.concatenate([box, box[::-1], box])
-    assert path_optimality(record(scene, np.zeros((150, 3)), detour)) == pytest.approx(
-        1 / 3, abs=0.02
-    )
+    assert path_optimality(record(scene, np.zeros((150, 3)), detour)) == pytest.approx(1 / 3, abs=0.02)
     assert math.isnan(path_optimality(record(scene, agent, box, success=False)))
 
 
 def test_optimal_path_goes_around_a_wall():
-    scene = open_floor().replace(
-        obstacles=({"name": "wall", "position": (10.0, 4.0), "size": (1.0, 8.0)},)
-    )
+    scene = open_floor().replace(obstacles=({"name": "wall", "position": (10.0, 4.0), "size": (1.0, 8.0)},))
     scene = SceneSpec.model_validate(scene.to_dict())
     # over the wall's top end (y = 8) at 0.5 m clearance: to (9.5, 8.5), along the top, down to the
     # goal, less its 0.5 m tolerance
@@ -112,8 +106,7 @@ def test_low_band_fraction_of_a_path_crossing_the_bands():
     scene = generate("friction_bands", 0)  # low band y < 4, high band above, 16 m wide
     corners = np.array([[2.0, 2.0], [8.0, 2.0], [8.0, 6.0], [10.0, 6.0]])
     path = np.concatenate(
-        [np.linspace(a, b, 61)[:-1] for a, b in zip(corners[:-1], corners[1:], strict=True)]
-        + [corners[-1:]]
+        [np.linspace(a, b, 61)[:-1] for a, b in zip(corners[:-1], corners[1:], strict=True)] + [corners[-1:]]
     )
     # 6 m along the low band, 2 of the 4 m crossing on it, then 2 m on the high band
     assert low_band_fraction(scene, path) == pytest.approx((6.0 + 2.0) / 12.0, abs=0.01)

@@ -24,9 +24,7 @@ def read_csv(path):
 
 def tiny_config(tmp_path, **changes) -> Path:
     raw = yaml.safe_load(EASY.read_text())
-    raw.update(
-        total_timesteps=1024, n_envs=2, eval={"every": 512, "episodes": 3}, checkpoint_every=512
-    )
+    raw.update(total_timesteps=1024, n_envs=2, eval={"every": 512, "episodes": 3}, checkpoint_every=512)
     raw["hyperparameters"].update(n_steps=128, batch_size=128)
     raw.update(changes)
     path = tmp_path / "tiny.yaml"
@@ -36,9 +34,7 @@ def tiny_config(tmp_path, **changes) -> Path:
 
 def test_ppo_through_train_reaches_080_success_on_an_easy_push(tmp_path):
     """Budget: 60k timesteps (about a minute here); the test reads the run's own eval.csv."""
-    result = runner.invoke(
-        app, ["train", str(EASY), "--run-dir", str(tmp_path / "run"), "--no-progress"]
-    )
+    result = runner.invoke(app, ["train", str(EASY), "--run-dir", str(tmp_path / "run"), "--no-progress"])
     assert result.exit_code == 0, result.output
     run = tmp_path / "run"
     rows = read_csv(run / "eval.csv")
@@ -59,9 +55,7 @@ def test_ppo_through_train_reaches_080_success_on_an_easy_push(tmp_path):
 def test_same_config_and_seed_give_the_same_run(tmp_path):
     cfg = tiny_config(tmp_path)
     for name in ("a", "b"):
-        result = runner.invoke(
-            app, ["train", str(cfg), "--run-dir", str(tmp_path / name), "--no-progress"]
-        )
+        result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(tmp_path / name), "--no-progress"])
         assert result.exit_code == 0, result.output
     assert (tmp_path / "a" / "eval.csv").read_text() == (tmp_path / "b" / "eval.csv").read_text()
     pa, pb = read_csv(tmp_path / "a" / "progress.csv"), read_csv(tmp_path / "b" / "progress.csv")
@@ -72,10 +66,7 @@ def test_same_config_and_seed_give_the_same_run(tmp_path):
 def test_resume_continues_from_the_last_checkpoint(tmp_path):
     cfg = tiny_config(tmp_path)
     run = tmp_path / "run"
-    assert (
-        runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code
-        == 0
-    )
+    assert runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code == 0
     again = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
     assert again.exit_code == 2 and "--resume" in again.output
     result = runner.invoke(
@@ -102,10 +93,7 @@ def test_resume_continues_from_the_last_checkpoint(tmp_path):
 def test_eval_compares_models_on_the_same_scenes(tmp_path):
     cfg = tiny_config(tmp_path)
     run = tmp_path / "run"
-    assert (
-        runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code
-        == 0
-    )
+    assert runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code == 0
     out = tmp_path / "eval.json"
     result = runner.invoke(app, ["eval", str(run), str(run / "model.zip"), "--env", "boxpush2d/Push-v0",
                                  "--episodes", "3", "--json", str(out)])  # fmt: skip
@@ -147,16 +135,12 @@ def test_train_cli_reports_a_bad_config_without_traceback(tmp_path):
 
 
 def test_curiosity_is_logged_apart_from_the_extrinsic_terms(tmp_path):
-    cfg = tiny_config(
-        tmp_path, intrinsic={"curiosity": {"strength": 0.05, "train_every": 64, "batch_size": 64}}
-    )
+    cfg = tiny_config(tmp_path, intrinsic={"curiosity": {"strength": 0.05, "train_every": 64, "batch_size": 64}})
     run = tmp_path / "run"
     result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
     assert result.exit_code == 0, result.output
     progress = read_csv(run / "progress.csv")
-    assert {"reward/curiosity", "curiosity/intrinsic_mean", "curiosity/forward_loss"} <= set(
-        progress[-1]
-    )
+    assert {"reward/curiosity", "curiosity/intrinsic_mean", "curiosity/forward_loss"} <= set(progress[-1])
     assert float(progress[-1]["reward/curiosity"]) > 0.0
     assert any((run / "checkpoints").glob("*.curiosity.pt"))
 
@@ -166,10 +150,7 @@ def test_record_writes_a_trajectory_file_and_train_saves_the_final_one(tmp_path)
 
     cfg = tiny_config(tmp_path)
     run = tmp_path / "run"
-    assert (
-        runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code
-        == 0
-    )
+    assert runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code == 0
     final, _ = load_trajectory(run / "trajectories.npz")
     assert len(final) == 3 and final[0].rays is not None
     out = tmp_path / "rec.npz"
@@ -178,3 +159,29 @@ def test_record_writes_a_trajectory_file_and_train_saves_the_final_one(tmp_path)
     episodes, meta = load_trajectory(out)
     assert len(episodes) == 2 and meta["model"] == str(run)
     assert [e.seed for e in episodes] == [e.seed for e in final[:2]]
+
+
+def test_the_exploration_curriculum_example_runs_and_resumes_with_its_lessons(tmp_path):
+    raw = yaml.safe_load((ROOT / "configs" / "explore_curriculum.yaml").read_text())
+    curriculum = yaml.safe_load((ROOT / raw["curriculum"]).read_text())
+    # lesson 0 ends on a trivially met criterion so that the run shows a lesson change
+    for spec in curriculum["environment_parameters"].values():
+        spec["curriculum"][0]["completion_criteria"].update(measure="progress", threshold=0.05, min_lesson_length=1)
+    raw.update(curriculum=curriculum, total_timesteps=1024, n_envs=2, vec_env="subproc", checkpoint_every=512,
+               eval={"every": 512, "episodes": 2, "wall": 60.0})  # fmt: skip
+    raw["env"]["kwargs"]["max_steps"] = 60
+    raw["hyperparameters"].update(n_steps=128, batch_size=128)
+    cfg = tmp_path / "explore.yaml"
+    cfg.write_text(yaml.safe_dump(raw))
+    run = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    changes = read_csv(run / "curriculum.csv")
+    assert {r["parameter"] for r in changes} >= {"scene_params.n_obstacles"}
+    assert any(r["lesson"] == "1" for r in changes)
+    assert "curriculum/scene_params.n_obstacles" in read_csv(run / "progress.csv")[-1]
+    state = json.loads(sorted((run / "checkpoints").glob("*.json"))[-1].read_text())
+    assert state["curriculum"]
+    resumed = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--resume", "--total-timesteps", "1536",
+                                  "--no-progress"])  # fmt: skip
+    assert resumed.exit_code == 0, resumed.output
