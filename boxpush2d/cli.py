@@ -324,6 +324,51 @@ def _parse_indices(text: str | None, count: int, source: Path) -> list[int]:
     return index
 
 
+@app.command("ablate")
+@user_errors
+def ablate_cmd(
+    study: Annotated[Path, typer.Argument(help="Study YAML file.")],
+    out_dir: Annotated[Path | None, typer.Option("--out", help="Study directory (default studies/<name>).")] = None,
+    backend: Annotated[str, typer.Option(help="local (process pool) or ray.")] = "local",
+    workers: Annotated[int | None, typer.Option(help="Parallel runs (default: the cores).")] = None,
+    address: Annotated[str | None, typer.Option(help="Ray cluster address, e.g. auto.")] = None,
+    dry_run: Annotated[bool, typer.Option(help="List the runs and stop.")] = False,
+    progress: Annotated[bool, typer.Option(help="Show progress.")] = True,
+) -> None:
+    """Run a study: variants x seeds, resumable, results in SQLite; then `boxpush2d report`."""
+    from boxpush2d.ablation.study import expand, load_study
+
+    spec, base, _ = load_study(study)
+    runs = expand(spec, base)
+    if dry_run:
+        table = Table("run id", "variant", "seed", "timesteps")
+        for r in runs:
+            table.add_row(r.id, r.variant, str(r.seed), f"{r.config.total_timesteps:,}")
+        out.print(table)
+        out.print(f"{len(runs)} runs", highlight=False)
+        return
+    from boxpush2d.ablation.runner import run_study
+    from boxpush2d.ablation.store import Store
+
+    directory = run_study(study, out_dir, backend, workers, address, progress)
+    with Store(directory / "results.sqlite") as store:
+        counts = store.counts()
+    out.print(f"{directory}: {counts['done']} done, {counts['failed']} failed of {sum(counts.values())} runs",
+              highlight=False, soft_wrap=True)  # fmt: skip
+    if counts["failed"]:
+        raise typer.Exit(1)
+
+
+@app.command("report")
+@user_errors
+def report_cmd(study_dir: Annotated[Path, typer.Argument(help="A study directory made by `boxpush2d ablate`.")]):
+    """Statistics, figures, videos and a viewer export of a study: report.md and summary.json."""
+    from boxpush2d.ablation.report import report_main
+
+    path = report_main(study_dir)
+    out.print(f"wrote {path}", highlight=False, soft_wrap=True)
+
+
 def main() -> None:
     app()
 

@@ -189,7 +189,11 @@ def episode_metrics(record: EpisodeRecord) -> dict[str, float | str | bool | Non
 def aggregate(rows: list[dict], records: list[EpisodeRecord], wall: float | None = None) -> dict[str, float]:
     """Means over episodes (time to goal and eta over successes), plus CPM/TPM/CPT."""
     out: dict[str, float] = {"episodes": float(len(rows))}
-    numeric = [k for k, v in rows[0].items() if isinstance(v, int | float) and not isinstance(v, bool)]
+    numeric = [
+        k
+        for k, v in rows[0].items()
+        if isinstance(v, int | float) and not isinstance(v, bool) and k not in ("episode", "seed")
+    ]
     for key in numeric:
         vals = np.array([r[key] for r in rows], dtype=float)
         vals = vals[np.isfinite(vals)]

@@ -1,0 +1,226 @@
+"""Running a study: every pending run trained and evaluated by a local process pool or by Ray,
+results kept in the SQLite store by the study's main process alone (so a kill loses nothing that
+finished). Rerunning the same command resumes."""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import shutil
+import time
+import traceback
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
+from typing import Any
+
+from boxpush2d.ablation.store import Store
+from boxpush2d.ablation.study import Run, StudySpec, expand, load_study
+from boxpush2d.errors import BoxPushError
+
+CURVE_METRICS = ("success_rate", "return", "collisions", "path_optimality", "energy", "time_to_goal")
+
+
+def execute(run_id: str, config: dict[str, Any], run_dir: str, evaluation: dict[str, Any]) -> dict[str, Any]:
+    """Train and evaluate one run (in a worker). Never raises: errors come back as text."""
+    started = time.perf_counter()
+    try:
+        return {"ok": True, **_execute(config, Path(run_dir), evaluation), "seconds": time.perf_counter() - started}
+    except BaseException as err:  # noqa: BLE001 - a crashing run is recorded and the study goes on
+        if isinstance(err, KeyboardInterrupt):
+            raise
+        return {
+            "ok": False,
+            "error": "".join(traceback.format_exception(err)),
+            "seconds": time.perf_counter() - started,
+        }
+
+
+def _execute(config: dict[str, Any], run_dir: Path, evaluation: dict[str, Any]) -> dict[str, Any]:
+    import torch
+
+    from boxpush2d.scenes.generators import FAMILIES
+    from boxpush2d.training.config import RunConfig, algo_class
+    from boxpush2d.training.evaluate import evaluate, model_policy
+    from boxpush2d.training.train import latest_checkpoint, train
+
+    cfg = RunConfig.model_validate(config)
+    torch.set_num_threads(cfg.torch_threads)
+    if (run_dir / "config.yaml").exists() and latest_checkpoint(run_dir) is None:
+        shutil.rmtree(run_dir)  # interrupted before its first checkpoint: start again cleanly
+    train(cfg, run_dir, resume=(run_dir / "config.yaml").exists(), progress=False)
+    model = algo_class(cfg.algo).load(run_dir / "model.zip", device="cpu")
+    metrics: dict[str, dict[str, float]] = {}
+    own = cfg.env_kwargs()
+    for scene in evaluation.get("scenes") or [""]:
+        kwargs = dict(own)
+        if scene:
+            old = kwargs.get("scene")
+            kwargs["scene"] = scene
+            same_params = old in FAMILIES and scene in FAMILIES and FAMILIES[old].params is FAMILIES[scene].params
+            if not same_params:
+                kwargs.pop("scene_params", None)
+        _, agg, _ = evaluate(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"], evaluation["seed"],
+                             evaluation.get("wall"))  # fmt: skip
+        metrics[scene] = agg
+    curves = []
+    import csv
+
+    with (run_dir / "eval.csv").open() as f:
+        for row in csv.DictReader(f):
+            for k in CURVE_METRICS:
+                if k in row and row[k] not in ("", None):
+                    curves.append((int(row["timesteps"]), k, float(row[k])))
+    return {"metrics": metrics, "curves": curves}
+
+
+class Progress:
+    """done / running / failed and an ETA from the mean time of finished runs."""
+
+    def __init__(self, total: int, workers: int, show: bool):
+        self.total, self.workers, self.show = total, workers, show
+        self.durations: list[float] = []
+        self.live = None
+
+    def __enter__(self):
+        if self.show:
+            from rich.live import Live
+
+            self.live = Live(self.text({"done": 0, "running": 0, "failed": 0, "pending": self.total}), transient=False)
+            self.live.start()
+        return self
+
+    def text(self, counts: dict[str, int]) -> str:
+        left = counts["pending"] + counts["running"]
+        eta = "-"
+        if self.durations and left:
+            eta = f"{math.ceil(sum(self.durations) / len(self.durations) * left / self.workers)} s"
+        return (f"runs: {counts['done']} done, {counts['running']} running, {counts['failed']} failed, "
+                f"{counts['pending']} pending; ETA {eta}")  # fmt: skip
+
+    def update(self, counts: dict[str, int], seconds: float | None = None) -> None:
+        if seconds is not None:
+            self.durations.append(seconds)
+        if self.live is not None:
+            self.live.update(self.text(counts))
+
+    def __exit__(self, *exc):
+        if self.live is not None:
+            self.live.stop()
+
+
+def run_study(
+    study_file: str | Path,
+    out: str | Path | None = None,
+    backend: str = "local",
+    workers: int | None = None,
+    address: str | None = None,
+    progress: bool = True,
+    retry_failed: bool = True,
+) -> Path:
+    """Expand, register, run what is not done, and return the study directory."""
+    spec, base, _ = load_study(study_file)
+    runs = expand(spec, base)
+    out_dir = Path(out or Path("studies") / spec.name).resolve()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    workers = workers or max(1, multiprocessing.cpu_count())
+    with Store(out_dir / "results.sqlite") as store:
+        _register(store, spec, runs)
+        store.recover()
+        todo_status = ("pending", "failed") if retry_failed else ("pending",)
+        todo = [r for r in runs if _status(store, r.id) in todo_status]
+        evaluation = spec.eval.model_dump(mode="json")
+        with Progress(len(runs), workers, progress) as bar:
+            bar.update(store.counts())
+            if backend == "local":
+                _run_local(store, todo, out_dir, evaluation, workers, bar)
+            elif backend == "ray":
+                _run_ray(store, todo, out_dir, evaluation, workers, address, bar)
+            else:
+                raise BoxPushError(f"--backend '{backend}'; allowed: local, ray")
+    return out_dir
+
+
+def _status(store: Store, run_id: str) -> str:
+    row = store.db.execute("SELECT status FROM runs WHERE id = ?", (run_id,)).fetchone()
+    return row[0]
+
+
+def _register(store: Store, spec: StudySpec, runs: list[Run]) -> None:
+    variants = list(dict.fromkeys(r.variant for r in runs))
+    store.set_info("name", spec.name)
+    store.set_info("baseline", spec.baseline)
+    store.set_info("variants", variants)
+    store.set_info("metrics", spec.metrics)
+    store.set_info("eval_scenes", spec.eval.scenes or [""])
+    store.set_info("spec", spec.model_dump(mode="json"))
+    store.add_runs((r.id, r.variant, r.seed, r.config.model_dump(mode="json")) for r in runs)
+
+
+def _record(store: Store, run: Run, result: dict[str, Any], bar: Progress) -> None:
+    if result["ok"]:
+        store.finish(run.id, result["seconds"], result["metrics"], result["curves"])
+    else:
+        store.fail(run.id, result["seconds"], result["error"])
+    bar.update(store.counts(), result["seconds"])
+
+
+def _run_local(store, todo: list[Run], out_dir: Path, evaluation, workers: int, bar: Progress) -> None:
+    ctx = multiprocessing.get_context("spawn")  # a fresh interpreter per worker: no inherited torch state
+    queue = list(todo)
+    while queue:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            futures = {}
+            broken = False
+            while (queue or futures) and not broken:
+                while queue and len(futures) < workers:
+                    run = queue.pop(0)
+                    run_dir = out_dir / "runs" / run.id
+                    store.mark_running(run.id, str(run_dir))
+                    futures[pool.submit(execute, run.id, run.config.model_dump(mode="json"), str(run_dir),
+                                        evaluation)] = run  # fmt: skip
+                bar.update(store.counts())
+                done, _ = wait(futures, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    run = futures.pop(fut)
+                    try:
+                        result = fut.result()
+                    except BrokenProcessPool as err:
+                        result = {"ok": False, "error": f"the worker process died: {err}", "seconds": 0.0}
+                        broken = True
+                    _record(store, run, result, bar)
+            for fut, run in futures.items():  # a dead worker breaks the whole pool: these go again
+                queue.insert(0, run)
+                fut.cancel()
+
+
+def _run_ray(store, todo: list[Run], out_dir: Path, evaluation, workers: int, address: str | None, bar) -> None:
+    try:
+        import ray
+    except ImportError:
+        raise BoxPushError("the ray backend needs Ray: pip install 'boxpush2d[ray]'") from None
+    started_here = not ray.is_initialized()
+    if started_here:
+        if address:
+            ray.init(address=address, include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+    task = ray.remote(num_cpus=1, max_retries=0)(execute)
+    try:
+        pending = {}
+        for run in todo:
+            run_dir = out_dir / "runs" / run.id  # absolute: a worker's cwd is not the study's
+            store.mark_running(run.id, str(run_dir))
+            pending[task.remote(run.id, run.config.model_dump(mode="json"), str(run_dir), evaluation)] = run
+        bar.update(store.counts())
+        while pending:
+            done, _ = ray.wait(list(pending), num_returns=1)
+            run = pending.pop(done[0])
+            try:
+                result = ray.get(done[0])
+            except Exception as err:  # noqa: BLE001 - a worker that died
+                result = {"ok": False, "error": f"ray task failed: {err}", "seconds": 0.0}
+            _record(store, run, result, bar)
+    finally:
+        if started_here:
+            ray.shutdown()

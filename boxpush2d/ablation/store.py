@@ -1,0 +1,168 @@
+"""The results store: one SQLite file (WAL) per study, written only by the study's main process.
+
+Tables:
+    study(key TEXT PRIMARY KEY, value TEXT)                      name, spec (JSON), baseline, ...
+    runs(id TEXT PRIMARY KEY, variant TEXT, seed INT, config TEXT (JSON of the RunConfig),
+         status TEXT ('pending' | 'running' | 'done' | 'failed'), attempts INT,
+         started REAL, finished REAL, seconds REAL (wall time of the last attempt), error TEXT,
+         run_dir TEXT)
+    metrics(run_id TEXT, scene TEXT, metric TEXT, value REAL, PRIMARY KEY (run_id, scene, metric))
+    curves(run_id TEXT, timesteps INT, metric TEXT, value REAL, PRIMARY KEY (run_id, timesteps, metric))
+
+`scene` in metrics is the evaluation scene's name ('' for the run's own). A NaN metric is stored as NULL.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sqlite3
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS study (key TEXT PRIMARY KEY, value TEXT);
+CREATE TABLE IF NOT EXISTS runs (
+    id TEXT PRIMARY KEY, variant TEXT NOT NULL, seed INTEGER NOT NULL, config TEXT NOT NULL,
+    status TEXT NOT NULL DEFAULT 'pending', attempts INTEGER NOT NULL DEFAULT 0,
+    started REAL, finished REAL, seconds REAL, error TEXT, run_dir TEXT
+);
+CREATE TABLE IF NOT EXISTS metrics (
+    run_id TEXT NOT NULL REFERENCES runs(id), scene TEXT NOT NULL, metric TEXT NOT NULL, value REAL,
+    PRIMARY KEY (run_id, scene, metric)
+);
+CREATE TABLE IF NOT EXISTS curves (
+    run_id TEXT NOT NULL REFERENCES runs(id), timesteps INTEGER NOT NULL, metric TEXT NOT NULL, value REAL,
+    PRIMARY KEY (run_id, timesteps, metric)
+);
+"""
+
+
+@dataclass(frozen=True)
+class RunRow:
+    id: str
+    variant: str
+    seed: int
+    config: dict[str, Any]
+    status: str
+    attempts: int
+    seconds: float | None
+    error: str | None
+    run_dir: str | None
+
+
+class Store:
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
+        self.db.execute("PRAGMA journal_mode=WAL")
+        self.db.execute("PRAGMA synchronous=NORMAL")
+        self.db.executescript(SCHEMA)
+
+    def close(self) -> None:
+        self.db.close()
+
+    def __enter__(self) -> Store:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # --- study ------------------------------------------------------------------------------
+    def set_info(self, key: str, value: Any) -> None:
+        self.db.execute("INSERT OR REPLACE INTO study VALUES (?, ?)", (key, json.dumps(value)))
+
+    def info(self, key: str, default: Any = None) -> Any:
+        row = self.db.execute("SELECT value FROM study WHERE key = ?", (key,)).fetchone()
+        return json.loads(row[0]) if row else default
+
+    # --- runs -------------------------------------------------------------------------------
+    def add_runs(self, runs: Iterable[tuple[str, str, int, dict[str, Any]]]) -> None:
+        """Register runs (id, variant, seed, config); known ids keep their status and results."""
+        with self.db:
+            self.db.executemany(
+                "INSERT OR IGNORE INTO runs (id, variant, seed, config) VALUES (?, ?, ?, ?)",
+                [(i, v, s, json.dumps(c, sort_keys=True)) for i, v, s, c in runs],
+            )
+
+    def recover(self) -> int:
+        """Runs left 'running' by a study process that died go back to 'pending'; returns how many."""
+        cur = self.db.execute("UPDATE runs SET status = 'pending' WHERE status = 'running'")
+        return cur.rowcount
+
+    def runs(self, status: str | None = None) -> list[RunRow]:
+        q = "SELECT id, variant, seed, config, status, attempts, seconds, error, run_dir FROM runs"
+        rows = self.db.execute(q + (" WHERE status = ?" if status else "") + " ORDER BY variant, seed",
+                               (status,) if status else ()).fetchall()  # fmt: skip
+        return [RunRow(r[0], r[1], r[2], json.loads(r[3]), r[4], r[5], r[6], r[7], r[8]) for r in rows]
+
+    def counts(self) -> dict[str, int]:
+        out = {"pending": 0, "running": 0, "done": 0, "failed": 0}
+        for status, n in self.db.execute("SELECT status, COUNT(*) FROM runs GROUP BY status"):
+            out[status] = n
+        return out
+
+    def mark_running(self, run_id: str, run_dir: str) -> None:
+        self.db.execute(
+            "UPDATE runs SET status = 'running', attempts = attempts + 1, started = ?, error = NULL, run_dir = ? "
+            "WHERE id = ?",
+            (time.time(), run_dir, run_id),
+        )
+
+    def finish(self, run_id: str, seconds: float, metrics: dict[str, dict[str, float]],
+               curves: list[tuple[int, str, float]]) -> None:  # fmt: skip
+        """Results and the 'done' status in one transaction: a kill leaves all or nothing."""
+        with self.db:
+            self.db.execute("DELETE FROM metrics WHERE run_id = ?", (run_id,))
+            self.db.execute("DELETE FROM curves WHERE run_id = ?", (run_id,))
+            self.db.executemany(
+                "INSERT INTO metrics VALUES (?, ?, ?, ?)",
+                [(run_id, scene, k, _num(v)) for scene, ms in metrics.items() for k, v in ms.items()],
+            )
+            self.db.executemany("INSERT INTO curves VALUES (?, ?, ?, ?)",
+                                [(run_id, t, k, _num(v)) for t, k, v in curves])  # fmt: skip
+            self.db.execute(
+                "UPDATE runs SET status = 'done', finished = ?, seconds = ?, error = NULL WHERE id = ?",
+                (time.time(), seconds, run_id),
+            )
+
+    def fail(self, run_id: str, seconds: float, error: str) -> None:
+        self.db.execute(
+            "UPDATE runs SET status = 'failed', finished = ?, seconds = ?, error = ? WHERE id = ?",
+            (time.time(), seconds, error[-4000:], run_id),
+        )
+
+    # --- results ----------------------------------------------------------------------------
+    def metrics(self, scene: str | None = None) -> list[tuple[str, int, str, str, float | None]]:
+        """(variant, seed, scene, metric, value) of finished runs."""
+        q = (
+            "SELECT r.variant, r.seed, m.scene, m.metric, m.value FROM metrics m JOIN runs r ON r.id = m.run_id "
+            "WHERE r.status = 'done'"
+        )
+        args: tuple = ()
+        if scene is not None:
+            q += " AND m.scene = ?"
+            args = (scene,)
+        return self.db.execute(q + " ORDER BY r.variant, r.seed", args).fetchall()
+
+    def curves(self) -> list[tuple[str, int, int, str, float | None]]:
+        """(variant, seed, timesteps, metric, value) of finished runs."""
+        return self.db.execute(
+            "SELECT r.variant, r.seed, c.timesteps, c.metric, c.value FROM curves c JOIN runs r ON r.id = c.run_id "
+            "WHERE r.status = 'done' ORDER BY r.variant, r.seed, c.timesteps"
+        ).fetchall()
+
+    def integrity(self) -> str:
+        return self.db.execute("PRAGMA integrity_check").fetchone()[0]
+
+
+def _num(v: Any) -> float | None:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return None
+    return f if math.isfinite(f) else None

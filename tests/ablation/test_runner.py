@@ -1,0 +1,100 @@
+"""Running studies: results in the store, resume after SIGKILL, failing runs isolated, Ray backend."""
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+
+from boxpush2d.ablation.runner import run_study
+from boxpush2d.ablation.store import Store
+
+
+def records(store: Store):
+    return sorted((v, s, sc, m, val) for v, s, sc, m, val in store.metrics() if m in ("success_rate", "return"))
+
+
+def test_a_study_runs_and_rerunning_skips_what_is_done(tiny_study, tmp_path):
+    study = tiny_study()
+    out = run_study(study, tmp_path / "out", workers=2, progress=False)
+    with Store(out / "results.sqlite") as store:
+        assert store.counts()["done"] == 4
+        first = {r.id: r.seconds for r in store.runs()}
+        assert {m for *_, m, _ in store.metrics()} >= {"success_rate", "path_optimality", "collisions_per_minute"}
+        assert {m for *_, m, _ in store.curves()} >= {"success_rate"}
+    run_study(study, tmp_path / "out", workers=2, progress=False)
+    with Store(out / "results.sqlite") as store:
+        assert {r.id: r.seconds for r in store.runs()} == first and all(r.attempts == 1 for r in store.runs())
+
+
+def test_a_failing_run_is_recorded_and_the_study_goes_on(tiny_study, tmp_path):
+    study = tiny_study(variants={"full": {}, "broken": {"hyperparameters.batch_size": 1}}, seeds=(0,))
+    out = run_study(study, tmp_path / "out", workers=2, progress=False)
+    with Store(out / "results.sqlite") as store:
+        rows = {r.variant: r for r in store.runs()}
+        assert rows["full"].status == "done"
+        assert rows["broken"].status == "failed" and "batch_size" in rows["broken"].error
+
+
+def _counts(db_path):
+    try:
+        con = sqlite3.connect(f"file:{db_path}?mode=ro", uri=True, timeout=5)
+        try:
+            return dict(con.execute("SELECT status, COUNT(*) FROM runs GROUP BY status").fetchall())
+        finally:
+            con.close()
+    except sqlite3.Error:
+        return {}
+
+
+def test_resume_after_sigkill_loses_and_reruns_nothing_finished(tiny_study, tmp_path):
+    study = tiny_study(seeds=(0, 1, 2))
+    out = tmp_path / "out"
+    cmd = [
+        sys.executable,
+        "-m",
+        "boxpush2d",
+        "ablate",
+        str(study),
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 180
+    try:
+        while time.time() < deadline and _counts(out / "results.sqlite").get("done", 0) < 2:
+            time.sleep(0.3)
+        assert _counts(out / "results.sqlite").get("done", 0) >= 2, "the study did not get going"
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)  # the study process and its workers, mid-run
+        proc.wait(timeout=30)
+    with Store(out / "results.sqlite") as store:
+        assert store.integrity() == "ok"
+        before = {r.id: (r.seconds, r.attempts) for r in store.runs("done")}
+        assert 2 <= len(before) < 6
+    run_study(study, out, workers=2, progress=False)
+    with Store(out / "results.sqlite") as store:
+        assert store.counts()["done"] == 6 and store.integrity() == "ok"
+        after = {r.id: (r.seconds, r.attempts) for r in store.runs()}
+        assert all(after[k] == v for k, v in before.items())  # finished runs kept, not rerun
+
+
+def test_the_ray_backend_gives_the_same_records(tiny_study, tmp_path):
+    ray = pytest.importorskip("ray")
+    study = tiny_study(seeds=(0,))
+    local = run_study(study, tmp_path / "local", workers=2, progress=False)
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        remote = run_study(study, tmp_path / "ray", backend="ray", progress=False)
+    finally:
+        ray.shutdown()
+    with Store(local / "results.sqlite") as a, Store(remote / "results.sqlite") as b:
+        assert b.counts()["done"] == 2
+        assert records(a) == records(b)
+        assert [r.id for r in a.runs()] == [r.id for r in b.runs()]
