@@ -1,0 +1,1 @@
+"""Ablation studies: study files, runners (local, Ray), the results store, statistics and reports."""
