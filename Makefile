@@ -22,7 +22,7 @@ test: lint
 	$(BIN)/python -m pytest
 
 demo: setup
-	$(BIN)/boxpush2d demo --out out
+	$(BIN)/boxpush2d demo --out out --study experiments/demo/study.yaml
 
 clean:
 	rm -rf out .pytest_cache .ruff_cache .hypothesis

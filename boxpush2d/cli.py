@@ -154,10 +154,26 @@ def scenes_generate(
 @user_errors
 def demo(
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("out"),
+    study: Annotated[Path | None, typer.Option(help="A study to run (none: scenes only).")] = None,
+    workers: Annotated[int | None, typer.Option(help="Parallel runs (default: the cores).")] = None,
     seed: Seed = 0,
     per_family: Annotated[int, typer.Option(help="Scenes drawn per family for validation.")] = 20,
 ) -> None:
-    """The main job on embedded defaults: generate and validate every scene family, draw a sheet."""
+    """The main job: validate and draw every scene family, then run a small study and report it."""
+    scenes_sheet(out_dir, seed, per_family)
+    if study is None:
+        return
+    from boxpush2d.ablation.report import report_main
+    from boxpush2d.ablation.runner import run_study
+
+    study_dir = run_study(study, out_dir / "study", workers=workers)
+    report = report_main(study_dir)
+    out.print(f"study results: {study_dir / 'results.sqlite'}", highlight=False, soft_wrap=True)
+    out.print(f"report: {report} (figures, videos and viewer.html beside it)", highlight=False, soft_wrap=True)
+
+
+def scenes_sheet(out_dir: Path, seed: int, per_family: int) -> None:
+    """Generate and validate every scene family and draw them with the catalog on one sheet."""
     from boxpush2d.render.frames import render_scene, save_png, sheet
     from boxpush2d.scenes import FAMILIES, catalog, catalog_names, check_scene, generate, save
 
@@ -177,11 +193,7 @@ def demo(
         table.add_row(name, "catalog", "1/1", str(len(spec.obstacles)))
     save_png(sheet(frames, cols=5), out_dir / "scenes.png")
     out.print(table)
-    out.print(
-        f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml",
-        highlight=False,
-        soft_wrap=True,
-    )
+    out.print(f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml", highlight=False, soft_wrap=True)
 
 
 @app.command("train")
