@@ -231,6 +231,8 @@ def plot_curves(study: Study, out_dir: Path) -> dict[str, Path]:
         ax.set_ylabel(metric)
         ax.set_title(f"{study.name}: {metric} (mean, 95% CI over seeds)", fontsize=10)
         ax.grid(alpha=0.3)
+        if not ax.lines:  # no run logged this metric's curve: no empty figure
+            continue
         ax.legend(fontsize=8)
         out[metric] = _save(fig, out_dir / f"curves_{slug(metric)}.png")
     return out
