@@ -381,6 +381,20 @@ def report_cmd(study_dir: Annotated[Path, typer.Argument(help="A study directory
     out.print(f"wrote {path}", highlight=False, soft_wrap=True)
 
 
+@app.command("view")
+@user_errors
+def view_cmd(
+    input_path: Annotated[Path, typer.Argument(metavar="INPUT", help="Trajectory file, run or study directory.")],
+    host: Annotated[str, typer.Option(help="Address to bind (loopback unless told otherwise).")] = "127.0.0.1",
+    port: Annotated[int, typer.Option(help="Port (the next free one if taken).")] = 8080,
+    export: Annotated[Path | None, typer.Option(help="Write a self-contained HTML player instead.")] = None,
+) -> None:
+    """Browse recorded episodes in the browser (viser), or export them as one offline HTML file."""
+    from boxpush2d.render.viewer import view_main
+
+    view_main(input_path, host, port, export)
+
+
 def main() -> None:
     app()
 

@@ -36,8 +36,10 @@ AGENT_HEIGHT = 0.6  # [m]
 TARGET_HEIGHT = 0.05  # [m] a flat tile: the agent drives over it
 PATH_Z = 0.04  # [m] lines drawn on the floor sit just above the zones
 LINE_PX = 2.5  # screen pixels
+CAMERA_FOV = 40.0  # [deg] vertical; narrow, so the top-down view is nearly orthographic
 HEADING = (250, 250, 250)
 PATH_COLORS = {"agent": (40, 110, 220), "box": (200, 90, 20)}
+OVERLAY_COLORS = {"agent": (130, 170, 235), "box": (235, 165, 110)}  # paler: the current one stands out
 
 
 class ViewerError(BoxPushError):
@@ -91,11 +93,9 @@ def triangulate(poly) -> tuple[np.ndarray, np.ndarray]:
     while len(idx) > 3:
         for k in range(len(idx)):
             a, b, c = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
-            (ax, ay), (bx, by), (cx, cy) = p[a], p[b], p[c]
-            if (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) <= 1e-12:
+            if _cross(p[a], p[b], p[c]) <= 1e-12:
                 continue  # reflex or flat corner: not an ear
-            tri = np.array([p[a], p[b], p[c]])
-            if any(_in_triangle(p[i], tri) for i in idx if i not in (a, b, c)):
+            if any(_in_triangle(p[i], p[a], p[b], p[c]) for i in idx if i not in (a, b, c)):
                 continue
             tris.append((a, b, c))
             idx.pop(k)
@@ -107,12 +107,12 @@ def triangulate(poly) -> tuple[np.ndarray, np.ndarray]:
     return p, np.array(tris, dtype=np.uint32).reshape(-1, 3)
 
 
-def _in_triangle(q, tri) -> bool:
-    d = [
-        (tri[j][0] - q[0]) * (tri[(j + 1) % 3][1] - q[1]) - (tri[j][1] - q[1]) * (tri[(j + 1) % 3][0] - q[0])
-        for j in range(3)
-    ]
-    return min(d) >= 0.0
+def _cross(o, a, b) -> float:
+    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+
+
+def _in_triangle(q, a, b, c) -> bool:
+    return min(_cross(a, b, q), _cross(b, c, q), _cross(c, a, q)) >= 0.0
 
 
 def prism(poly, z0: float, z1: float) -> tuple[np.ndarray, np.ndarray]:
@@ -174,6 +174,18 @@ def has_rays(ep: Episode) -> bool:
     return ep.rays is not None and ep.ray_tags is not None and len(ep.ray_angles) > 0
 
 
+def paths(ep: Episode, kind: str, t: int | None = None, z: float = PATH_Z) -> np.ndarray:
+    """Segments of the paths of every agent (kind "agent") or box (kind "box") up to state t."""
+    objs = ep.scene.agents if kind == "agent" else ep.scene.boxes
+    segs = [path_segments(ep.path(o.name)[: None if t is None else t + 1, :2], z) for o in objs if o.name in ep.bodies]
+    segs = [s for s in segs if len(s)]
+    return np.concatenate(segs) if segs else np.zeros((1, 2, 3), np.float32)  # viser needs >= 1
+
+
+def decision_period(ep: Episode) -> float:
+    return float(np.mean(np.diff(ep.time))) if len(ep.time) > 1 else 0.1  # [s]
+
+
 # --- drawing into a viser scene ------------------------------------------------------------------
 class SceneDrawer:
     """Draws one episode's scene and bodies into a viser scene and moves them to state t."""
@@ -194,6 +206,17 @@ class SceneDrawer:
         v, f = mesh
         return self.scene.add_mesh_simple(name, v, f, color=color, **kw)
 
+    def _camera(self, spec: SceneSpec) -> None:
+        """Top-down onto the arena's centre, far enough to see it and its walls."""
+        w, h, t = spec.arena.width, spec.arena.height, spec.arena.wall_thickness
+        cam = self.server.initial_camera
+        cam.fov = math.radians(CAMERA_FOV)  # sent explicitly: the client has its own default
+        cam.look_at = (w / 2, h / 2, 0.0)
+        dist = 0.55 * (max(w, h) + 2 * t) / math.tan(0.5 * cam.fov) + WALL_HEIGHT
+        # Straight overhead is degenerate for orbit controls; a hair south keeps +y up on screen.
+        cam.position = (w / 2, h / 2 - 1e-3 * h, dist)
+        cam.up = (0.0, 0.0, 1.0)
+
     def draw(self, ep: Episode) -> None:
         """Replace the scene with this episode's: floor, walls, obstacles, goal and bodies."""
         for root in self._roots:
@@ -202,11 +225,7 @@ class SceneDrawer:
         self.ep, self._rays = ep, None
         spec = ep.scene
         w, h, t = spec.arena.width, spec.arena.height, spec.arena.wall_thickness
-        self.server.initial_camera.look_at = (w / 2, h / 2, 0.0)
-        # Straight overhead is degenerate for orbit controls; a hair south keeps +y up on screen.
-        dist = 0.55 * max(w, h) / math.tan(0.5 * self.server.initial_camera.fov) + OBSTACLE_HEIGHT
-        self.server.initial_camera.position = (w / 2, h / 2 - 1e-3 * h, dist)
-        self.server.initial_camera.up = (0.0, 0.0, 1.0)
+        self._camera(spec)
 
         floor = rect_polygon((w / 2, h / 2), (w, h))
         self._mesh("/scene/floor", flat(floor, 0.0), friction_shade(spec.floor.friction))
@@ -217,23 +236,16 @@ class SceneDrawer:
         for i, (c, size) in enumerate(walls):
             self._mesh(f"/scene/walls/{i}", prism(rect_polygon(c, size), 0, WALL_HEIGHT), WALL, flat_shading=True)
         for ob in spec.obstacles:
-            self._mesh(f"/scene/obstacles/{ob.name}", prism(obstacle_polygon(ob), 0, OBSTACLE_HEIGHT),
-                       ob.color, flat_shading=True)  # fmt: skip
+            mesh = prism(obstacle_polygon(ob), 0, OBSTACLE_HEIGHT)
+            self._mesh(f"/scene/obstacles/{ob.name}", mesh, ob.color, flat_shading=True)
         self._draw_goal(spec)
         self.bodies = {}
         for name in ep.bodies:
             self._draw_body(spec, name)
         self.trails = {
-            kind: self._lines(f"/scene/path/{kind}", self._path(ep, kind), PATH_COLORS[kind], visible=False)
+            kind: self._lines(f"/scene/path/{kind}", paths(ep, kind), PATH_COLORS[kind], visible=False)
             for kind in ("agent", "box")
         }
-
-    @staticmethod
-    def _path(ep: Episode, kind: str) -> np.ndarray:
-        names = [a.name for a in ep.scene.agents] if kind == "agent" else [b.name for b in ep.scene.boxes]
-        segs = [path_segments(ep.path(n)[:, :2], PATH_Z) for n in names if n in ep.bodies]
-        segs = [s for s in segs if len(s)]
-        return np.concatenate(segs) if segs else np.zeros((1, 2, 3), np.float32)
 
     def _draw_goal(self, spec: SceneSpec) -> None:
         g = spec.goal
@@ -269,8 +281,8 @@ class SceneDrawer:
             self._mesh(f"/bodies/{name}/heading", flat(mark, AGENT_HEIGHT + 0.01), HEADING)
         elif name in boxes:
             b = boxes[name]
-            self._mesh(f"/bodies/{name}/body", prism(rect_polygon((0, 0), b.size), 0, BOX_HEIGHT), b.color,
-                       flat_shading=True)  # fmt: skip
+            mesh = prism(rect_polygon((0, 0), b.size), 0, BOX_HEIGHT)
+            self._mesh(f"/bodies/{name}/body", mesh, b.color, flat_shading=True)
             arrow = np.array([[[0, 0, BOX_HEIGHT + 0.01], [0.45 * b.size[0], 0, BOX_HEIGHT + 0.01]]], np.float32)
             self._lines(f"/bodies/{name}/heading", arrow, (80, 50, 20))
 
@@ -289,15 +301,6 @@ class SceneDrawer:
         if self._rays is None:
             self._rays = self._lines("/scene/rays", seg, rgb)
         self._rays.points, self._rays.colors, self._rays.visible = seg, rgb, visible
-
-
-def overlay_segments(episodes: list[Episode]) -> dict[str, np.ndarray]:
-    """Every episode's agent and box paths, for the overlay of trajectory distributions."""
-    out = {}
-    for kind in ("agent", "box"):
-        segs = [SceneDrawer._path(ep, kind) for ep in episodes]
-        out[kind] = np.concatenate(segs)
-    return out
 
 
 # --- the live viewer ------------------------------------------------------------------------------
@@ -330,7 +333,7 @@ class ViewerHandle:
 
 
 def _url(host: str, port: int) -> str:
-    shown = "127.0.0.1" if host in ("0.0.0.0", "") else host  # a wildcard is no address to open
+    shown = "127.0.0.1" if host in ("0.0.0.0", "::", "") else host  # a wildcard is no address to open
     return f"http://{shown}:{port}"
 
 
@@ -342,6 +345,7 @@ class _Live:
         self.lock = threading.RLock()
         self.drawer = SceneDrawer(server)
         self.episodes: list[Episode] = []
+        self.labels: dict[str, int] = {}
         self.playing = False
         gui = server.gui
         self.run = gui.add_dropdown("Run", tuple(runs)) if len(runs) > 1 else None
@@ -373,20 +377,25 @@ class _Live:
     def load_run(self, label: str, episodes: list[Episode] | None = None) -> None:
         episodes = episodes or load_episodes(self.runs[label])
         with self.lock:
-            self.playing = False
             self.episodes = episodes
-            self.labels = {episode_label(i, ep): i for i, ep in enumerate(self.episodes)}
-            over = overlay_segments(self.episodes)
+            labels = {episode_label(i, ep): i for i, ep in enumerate(episodes)}
+            # Every episode's paths at once: the trajectory distributions of the physics-aware study.
             self.overlay = [
                 self.server.scene.add_line_segments(
-                    f"/overlay/{kind}", segs, PATH_COLORS[kind], thickness=1.5,
-                    thickness_units="screen", visible=self.show_paths.value,
+                    f"/overlay/{kind}",
+                    np.concatenate([paths(ep, kind, z=0.5 * PATH_Z) for ep in episodes]),
+                    OVERLAY_COLORS[kind],
+                    thickness=1.5,
+                    thickness_units="screen",
+                    visible=self.show_paths.value,
                 )
-                for kind, segs in over.items()
-            ]  # fmt: skip
-            first = next(iter(self.labels))
-            self.episode.options = tuple(self.labels)
+                for kind in ("agent", "box")
+            ]
+            first = next(iter(labels))
+            self.labels = {}  # the dropdown's callbacks find nothing to draw: we draw once, below
+            self.episode.options = tuple(labels)
             self.episode.value = first
+            self.labels = labels
             self.select(first)
 
     def select(self, label: str) -> None:
@@ -394,11 +403,10 @@ class _Live:
             if label not in self.labels:
                 return
             ep = self.episodes[self.labels[label]]
-            self.playing = False
-            self.play.label = "Play"
+            self._set_playing(False)
             self.drawer.draw(ep)
-            self.timestep.max = max(ep.steps, 1)
             self.timestep.value = 0
+            self.timestep.max = max(ep.steps, 1)
             self._plot(ep)
             self.show(0)
 
@@ -434,15 +442,8 @@ class _Live:
                 for kind, h in self.drawer.trails.items():
                     h.visible = self.show_trails.value
                     if self.show_trails.value:
-                        h.points = self._trail(ep, kind, t)
+                        h.points = paths(ep, kind, t)
             self.info.content = self._info(ep, t)
-
-    @staticmethod
-    def _trail(ep: Episode, kind: str, t: int) -> np.ndarray:
-        names = [a.name for a in ep.scene.agents] if kind == "agent" else [b.name for b in ep.scene.boxes]
-        segs = [path_segments(ep.path(n)[: t + 1, :2], PATH_Z) for n in names if n in ep.bodies]
-        segs = [s for s in segs if len(s)]
-        return np.concatenate(segs) if segs else np.zeros((1, 2, 3), np.float32)
 
     @staticmethod
     def _info(ep: Episode, t: int) -> str:
@@ -453,28 +454,31 @@ class _Live:
             lines.append(f"return so far {ep.reward[:t].sum():+.3f}")
         return "  \n".join(lines)
 
+    def _set_playing(self, playing: bool) -> None:
+        self.playing = playing
+        self.play.label = "Pause" if playing else "Play"
+        self.play.icon = viser.Icon.PLAYER_PAUSE if playing else viser.Icon.PLAYER_PLAY
+
     def toggle(self) -> None:
         with self.lock:
             ep = self.drawer.ep
             if ep is None:
                 return
-            self.playing = not self.playing
-            if self.playing and self.timestep.value >= ep.steps:
+            if not self.playing and self.timestep.value >= ep.steps:
                 self.timestep.value = 0  # play from the start again
-            self.play.label = "Pause" if self.playing else "Play"
-            self.play.icon = viser.Icon.PLAYER_PAUSE if self.playing else viser.Icon.PLAYER_PLAY
+            self._set_playing(not self.playing)
 
     def player(self, stop: threading.Event) -> None:
         """Advance the slider one decision at a time, at the recorded pace times the speed."""
         while not stop.is_set():
             ep = self.drawer.ep
-            dt = float(np.mean(np.diff(ep.time))) if ep is not None and len(ep.time) > 1 else 0.1
-            stop.wait(max(dt / max(self.speed.value, 1e-3), 1 / 60))
+            dt = decision_period(ep) if ep is not None else 0.1
+            stop.wait(max(dt / self.speed.value, 1 / 60))
             with self.lock:
                 if not self.playing or self.drawer.ep is None:
                     continue
                 if self.timestep.value >= self.drawer.ep.steps:
-                    self.toggle()  # stop at the end
+                    self._set_playing(False)  # stop at the end
                 else:
                     self.timestep.value = int(self.timestep.value) + 1
 
@@ -521,7 +525,7 @@ def export_html(input_path: str | Path, out_file: str | Path) -> Path:
                 drawer.draw(ep)
             for h in drawer.trails.values():
                 h.visible = True  # no GUI offline: show each episode's whole path
-            dt = float(np.mean(np.diff(ep.time))) if len(ep.time) > 1 else 0.1
+            dt = decision_period(ep)
             for t in range(len(ep.pose)):
                 drawer.pose(t)
                 drawer.rays(t)

@@ -29,6 +29,7 @@ from boxpush2d.render.viewer import (
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync", "--no-first-run"]  # fmt: skip
+pytestmark = pytest.mark.timeout(120)  # a hung browser or server fails the test, not CI
 TIMEOUT = 20.0  # [s] the bound on every wait; the client connects in a few seconds on SwiftShader
 
 
@@ -47,10 +48,10 @@ def run_dir(tmp_path_factory) -> Path:
     env = RecordEpisodes(gym.make("boxpush2d/Push-v0", max_steps=30))
     for seed in range(3):
         env.reset(seed=seed)
-        rng = np.random.default_rng(seed)
+        env.action_space.seed(seed)
         done = False
         while not done:
-            _, _, term, trunc, _ = env.step(rng.uniform(-1, 1, env.action_space.shape))
+            _, _, term, trunc, _ = env.step(env.action_space.sample())
             done = term or trunc
     env.close()
     run = tmp_path_factory.mktemp("run")
@@ -72,7 +73,7 @@ def browser():
 
 @pytest.fixture
 def page(browser):
-    context = browser.new_context(viewport={"width": 1280, "height": 800})
+    context = browser.new_context(viewport={"width": 1024, "height": 640})
     context.set_default_timeout(TIMEOUT * 1000)
     yield context.new_page()
     context.close()
@@ -83,6 +84,10 @@ def viewer(run_dir):
     handle = serve(run_dir, port=0)  # any free port: tests may run beside a real viewer
     yield handle
     handle.stop()
+
+
+def local(url: str) -> bool:
+    return url.startswith(("file:", "data:", "blob:"))
 
 
 def not_blank(png: bytes) -> float:
@@ -171,7 +176,7 @@ def test_view_main_prints_the_url_and_exports(run_dir, tmp_path, capsys):
     assert out.stat().st_size > 100_000 and str(out) in capsys.readouterr().out
 
 
-def test_live_viewer_in_chromium(viewer, page):
+def test_live_viewer_in_chromium(viewer, page, tmp_path):
     page.goto(viewer.url)
     wait_for(viewer.server.get_clients, what="the page's websocket")
     # The episode dropdown: choose the second episode in the page.
@@ -189,7 +194,7 @@ def test_live_viewer_in_chromium(viewer, page):
     canvas = page.locator("canvas").first
     time.sleep(0.5)  # let the renderer draw the last poses
     png = canvas.screenshot()
-    Path("/tmp/boxpush2d_viewer_live.png").write_bytes(png)  # for a person to look at
+    (tmp_path / "live.png").write_bytes(png)  # kept by pytest for a person to look at
     assert not_blank(png) > 10.0
 
 
@@ -198,14 +203,14 @@ def test_export_plays_offline_from_file(run_dir, tmp_path, page):
     requests, sockets = [], []
     page.on("request", lambda r: requests.append(r.url))
     page.on("websocket", lambda ws: sockets.append(ws.url))
-    page.route("**/*", lambda route: route.continue_() if route.request.url.startswith(("file:", "data:", "blob:")) else route.abort())  # fmt: skip
+    page.route("**/*", lambda route: route.continue_() if local(route.request.url) else route.abort())
     with page.expect_console_message(lambda m: "Embedded data loaded" in m.text, timeout=TIMEOUT * 1000):
         page.goto(html.as_uri())
     canvas = page.locator("canvas").first
     canvas.wait_for()
     time.sleep(2.0)  # the scene fades in and plays; any late fetch would show up here
     png = canvas.screenshot()
-    Path("/tmp/boxpush2d_viewer_export.png").write_bytes(png)
+    (tmp_path / "export.png").write_bytes(png)
     assert not_blank(png) > 10.0
-    offsite = [u for u in requests if not u.startswith(("file:", "data:", "blob:"))]
+    offsite = [u for u in requests if not local(u)]
     assert not offsite and not sockets, f"the export reached out: {offsite + sockets}"
