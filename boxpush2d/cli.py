@@ -395,6 +395,18 @@ def view_cmd(
     view_main(input_path, host, port, export)
 
 
+@app.command("bench")
+@user_errors
+def bench_cmd(
+    json_out: Annotated[Path | None, typer.Option("--json", help="Write the results as JSON here.")] = None,
+    quick: Annotated[bool, typer.Option(help="A ~20 s smoke run.")] = False,
+) -> None:
+    """Batched vs reference vector env, the physics-only limit, PPO throughput and memory, as ratios."""
+    from boxpush2d.bench import bench_main
+
+    bench_main(json_out, quick)
+
+
 def main() -> None:
     app()
 

@@ -11,7 +11,12 @@ ENV_IDS = tuple(t.ENV_ID for t in TASKS)
 def register_envs() -> None:
     for task in TASKS:
         if task.ENV_ID not in gym.registry:
-            gym.register(id=task.ENV_ID, entry_point=f"{task.__module__}:{task.__name__}")
+            gym.register(
+                id=task.ENV_ID,
+                entry_point=f"{task.__module__}:{task.__name__}",
+                # a string, so that importing boxpush2d pulls in neither numba nor torch
+                vector_entry_point=f"boxpush2d.envs.vector:make_{task.__name__}",
+            )
 
 
 __all__ = ["ENV_IDS", "BoxPushEnv", "EnvConfig", "register_envs"]

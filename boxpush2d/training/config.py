@@ -82,7 +82,7 @@ class RunConfig(Closed):
     hyperparameters: dict[str, Any] = {}
     network: NetworkConfig = NetworkConfig()
     n_envs: Annotated[int, Field(ge=1, le=256)] = 8
-    vec_env: Literal["dummy", "subproc"] = "dummy"
+    vec_env: Literal["dummy", "subproc", "batched"] = "dummy"  # batched: N worlds in one process
     total_timesteps: Annotated[int, Field(ge=1)] = 1_000_000
     seed: int = 0
     eval: EvalConfig = EvalConfig()

@@ -195,15 +195,20 @@ def latest_checkpoint(run_dir: Path) -> Path | None:
 
 
 def make_env(cfg: RunConfig):
-    # "module:id" makes each subprocess import boxpush2d, which registers the ids there too
-    env_id = f"boxpush2d:{cfg.env.id}" if cfg.env.id.startswith("boxpush2d/") else cfg.env.id
-    venv = make_vec_env(
-        env_id,
-        n_envs=cfg.n_envs,
-        seed=cfg.seed,
-        env_kwargs=cfg.env_kwargs(),
-        vec_env_cls=SubprocVecEnv if cfg.vec_env == "subproc" else DummyVecEnv,
-    )
+    if cfg.vec_env == "batched":
+        from boxpush2d.envs.vector import make_batched_vec_env
+
+        venv = make_batched_vec_env(cfg.env.id, cfg.n_envs, seed=cfg.seed, env_kwargs=cfg.env_kwargs())
+    else:
+        # "module:id" makes each subprocess import boxpush2d, which registers the ids there too
+        env_id = f"boxpush2d:{cfg.env.id}" if cfg.env.id.startswith("boxpush2d/") else cfg.env.id
+        venv = make_vec_env(
+            env_id,
+            n_envs=cfg.n_envs,
+            seed=cfg.seed,
+            env_kwargs=cfg.env_kwargs(),
+            vec_env_cls=SubprocVecEnv if cfg.vec_env == "subproc" else DummyVecEnv,
+        )
     if cfg.intrinsic is not None and cfg.intrinsic.curiosity is not None:
         from boxpush2d.training.curiosity import CuriosityVecEnv
 

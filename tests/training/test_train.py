@@ -185,3 +185,19 @@ def test_the_exploration_curriculum_example_runs_and_resumes_with_its_lessons(tm
     resumed = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--resume", "--total-timesteps", "1536",
                                   "--no-progress"])  # fmt: skip
     assert resumed.exit_code == 0, resumed.output
+
+
+def test_batched_vec_env_trains_like_the_reference(tmp_path):
+    runs = {}
+    for mode in ("dummy", "batched"):
+        cfg = tiny_config(tmp_path, vec_env=mode)
+        run = tmp_path / mode
+        result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
+        assert result.exit_code == 0, result.output
+        runs[mode] = read_csv(run / "progress.csv")
+    # same seeds, same scenes, same observations: the learning curves agree
+    for key in ("rollout/ep_rew_mean", "reward/forward", "train/loss"):
+        a = [float(r[key]) for r in runs["dummy"] if r[key]]
+        b = [float(r[key]) for r in runs["batched"] if r[key]]
+        assert len(a) == len(b) > 0
+        assert a == pytest.approx(b, rel=1e-4, abs=1e-6), key
