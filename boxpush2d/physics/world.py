@@ -308,9 +308,14 @@ class World:
         return out
 
     def _guard(self) -> None:
-        problems = self.problems()
-        if problems:
-            raise PhysicsGuardError("; ".join(problems))
+        # The hot path reads poses only: a non-finite velocity makes the pose non-finite within a
+        # step, and NaN fails every comparison below. The full report is built only on trouble.
+        w, h = self.spec.arena.width, self.spec.arena.height
+        for rec in self._bodies.values():
+            x, y = rec.body.position
+            a = rec.body.angle
+            if not (0.0 <= x <= w and 0.0 <= y <= h and a - a == 0.0):
+                raise PhysicsGuardError("; ".join(self.problems()))
 
 
 def point_in_polygon(x: float, y: float, poly) -> bool:
