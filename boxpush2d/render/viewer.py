@@ -69,7 +69,26 @@ def find_runs(input_path: str | Path) -> dict[str, Path]:
             f"{p}: holds no {TRAJECTORY_FILE}; give a trajectory file (.npz), a run directory "
             "or a study directory of run directories"
         )
-    return {str(f.parent.relative_to(p)): f for f in runs}
+    names = _study_labels(p)
+    return {names.get(f.parent.name, str(f.parent.relative_to(p))): f for f in runs}
+
+
+def _study_labels(study_dir: Path) -> dict[str, str]:
+    """Run id -> 'variant / seed N' from a study's results store, when there is one."""
+    db = study_dir / "results.sqlite"
+    if not db.is_file():
+        return {}
+    import sqlite3
+
+    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    try:
+        return {
+            rid: f"{variant} / seed {seed}" for rid, variant, seed in con.execute("SELECT id, variant, seed FROM runs")
+        }
+    except sqlite3.Error:
+        return {}
+    finally:
+        con.close()
 
 
 def load_episodes(path: Path) -> list[Episode]:
