@@ -395,6 +395,36 @@ def view_cmd(
     view_main(input_path, host, port, export)
 
 
+@app.command("animate")
+@user_errors
+def animate_cmd(
+    scene: Annotated[str, typer.Argument(help="Catalog name (living_room, library), scene YAML or family name.")],
+    push: Annotated[Path | None, typer.Option(help="Push policy (model.zip or run dir).")] = None,
+    navigate: Annotated[Path | None, typer.Option(help="Navigation policy (model.zip or run dir).")] = None,
+    style: Annotated[str | None, typer.Option(help="A named set of policies (careful, hasty, scripted, ...).")] = None,
+    waypoints: Annotated[
+        str, typer.Option(help="on: plan intermediate goals at open places; off: push direct.")
+    ] = "on",
+    order: Annotated[str | None, typer.Option(help="Comma-separated box names, the order to deliver them.")] = None,
+    out_dir: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out/animate"),
+    seed: Annotated[int, typer.Option(help="Seed of the episode (and of a generated scene).")] = 0,
+) -> None:
+    """Walk to each box and push it to its goal pose: trajectory, MP4, viewer HTML and a one-line summary."""
+    from boxpush2d.animate import animate_main
+
+    animate_main(
+        scene,
+        push=push,
+        navigate=navigate,
+        style=style,
+        waypoints=waypoints,
+        order=order,
+        out=out_dir,
+        seed=seed,
+        echo=lambda line: out.print(line, highlight=False, soft_wrap=True, markup=False),
+    )
+
+
 @app.command("bench")
 @user_errors
 def bench_cmd(

@@ -170,6 +170,9 @@ class SceneSpec(Closed):
     boxes: tuple[Box, ...] = ()
     obstacles: tuple[Obstacle, ...] = ()
     goal: Goal | None = None
+    # Further box_pose goals, one per box, for scenes where several boxes each have their own pose
+    # (the animation process delivers them in turn); `goal` stays the goal that the envs use.
+    goals: tuple[Goal, ...] = ()
     meta: dict[str, Any] = {}  # provenance, e.g. the family, parameters and seed that made it
 
     @model_validator(mode="after")
@@ -180,7 +183,10 @@ class SceneSpec(Closed):
         return self
 
     def to_dict(self) -> dict[str, Any]:
-        return self.model_dump(mode="json", exclude_none=True)
+        data = self.model_dump(mode="json", exclude_none=True)
+        if not data.get("goals"):
+            data.pop("goals", None)  # scenes of one goal serialise as before
+        return data
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.to_dict(), sort_keys=False, default_flow_style=None, width=100)
@@ -196,6 +202,11 @@ class SceneSpec(Closed):
         if self.goal is None or not self.boxes:
             return None
         return self.box(self.goal.box)
+
+    def box_goals(self) -> tuple[Goal, ...]:
+        """Every box_pose goal of the scene: `goal` (when it is one) and then `goals`."""
+        first = (self.goal,) if self.goal is not None and self.goal.kind == "box_pose" else ()
+        return first + self.goals
 
     def replace(self, **changes: Any) -> SceneSpec:
         """A validated copy with top-level fields replaced."""

@@ -33,7 +33,7 @@ def _label(kind: str, i: int, name: str) -> str:
 
 
 def check_scene(spec: SceneSpec) -> list[str]:
-    problems = _names(spec) + _placement(spec) + _overlaps(spec) + _goal_refs(spec)
+    problems = _names(spec) + _placement(spec) + _overlaps(spec) + _goal_refs(spec) + _goals_refs(spec)
     if not problems:
         problems += dead_ends(spec)
     return problems
@@ -145,13 +145,52 @@ def _goal_refs(spec: SceneSpec) -> list[str]:
     if g.agent is not None and g.agent not in agent_names:
         problems.append(f"goal.agent: no agent named '{g.agent}'; agents: {', '.join(agent_names)}")
     if not problems and g.kind == "box_pose":
-        box = spec.box(g.box)
-        pose_poly = rect_polygon(g.position, box.size, g.angle if g.angle is not None else box.angle)
-        if g.angle is not None and not inside_arena(pose_poly, spec):
-            problems.append("goal: the box at its goal pose lies (partly) outside the arena")
-        for i, o in enumerate(spec.obstacles):
-            if g.angle is not None and polygons_overlap(pose_poly, obstacle_polygon(o)):
-                problems.append(f"goal: the box at its goal pose overlaps {_label('obstacles', i, o.name)}")
+        problems += _pose_problems(spec, g, "goal")
+    return problems
+
+
+def _pose_problems(spec: SceneSpec, g, where: str) -> list[str]:
+    box = spec.box(g.box)
+    pose_poly = rect_polygon(g.position, box.size, g.angle if g.angle is not None else box.angle)
+    problems = []
+    if g.angle is not None and not inside_arena(pose_poly, spec):
+        problems.append(f"{where}: the box at its goal pose lies (partly) outside the arena")
+    for i, o in enumerate(spec.obstacles):
+        if g.angle is not None and polygons_overlap(pose_poly, obstacle_polygon(o)):
+            problems.append(f"{where}: the box at its goal pose overlaps {_label('obstacles', i, o.name)}")
+    return problems
+
+
+def _goals_refs(spec: SceneSpec) -> list[str]:
+    """`goals`: box_pose goals, each naming an existing box, at most one goal per box (with `goal`)."""
+    box_names = [b.name for b in spec.boxes]
+    owner: dict[str, str] = {}
+    g = spec.goal
+    if g is not None and g.kind == "box_pose" and box_names and (g.box is None or g.box in box_names):
+        owner[g.box or box_names[0]] = "goal"
+    problems = []
+    for i, g in enumerate(spec.goals):
+        where = f"goals[{i}]"
+        if g.kind != "box_pose":
+            problems.append(f"{where}.kind: '{g.kind}' cannot be listed in goals; only box_pose goals can")
+            continue
+        if g.box is None:
+            problems.append(
+                f"{where}.box: required (the box this pose is for); boxes: {', '.join(box_names) or 'none'}"
+            )
+            continue
+        if g.box not in box_names:
+            problems.append(f"{where}.box: no box named '{g.box}'; boxes: {', '.join(box_names) or 'none'}")
+            continue
+        if g.box in owner:
+            problems.append(f"{where}.box: box '{g.box}' already has a goal in {owner[g.box]}")
+            continue
+        owner[g.box] = where
+        w, h = spec.arena.width, spec.arena.height
+        if not (0 <= g.position[0] <= w and 0 <= g.position[1] <= h):
+            problems.append(f"{where}.position: {list(g.position)} lies outside the arena")
+            continue
+        problems += _pose_problems(spec, g, where)
     return problems
 
 
@@ -162,10 +201,15 @@ def box_clearance(spec: SceneSpec, box_name: str | None = None, agent_name: str 
 
 
 def dead_ends(spec: SceneSpec) -> list[str]:
-    """Problems when the goal cannot be reached through gaps at least as wide as the clearance."""
-    g = spec.goal
-    if g is None:
-        return []
+    """Problems when the goal (and each of `goals`) cannot be reached through gaps at least as wide
+    as the clearance."""
+    problems = _dead_ends(spec, spec.goal, "goal") if spec.goal is not None else []
+    for i, g in enumerate(spec.goals):
+        problems += [p for p in _dead_ends(spec, g, f"goals[{i}]") if p not in problems]
+    return problems
+
+
+def _dead_ends(spec: SceneSpec, g, where: str) -> list[str]:
     cell = grid_cell(spec)
     agent = spec.agent(g.agent)
     walk = OccupancyGrid.of(spec, cell, boxes=True)
@@ -177,13 +221,13 @@ def dead_ends(spec: SceneSpec) -> list[str]:
 
     if g.kind == "agent_reach":
         if not (walkable & walk.near(g.position, g.tolerance.position)).any():
-            return [f"goal: dead end — agent '{agent.name}' cannot reach {list(g.position)}"]
+            return [f"{where}: dead end — agent '{agent.name}' cannot reach {list(g.position)}"]
         return []
     if g.kind == "touch_target":
         t = g.target
         grown = rect_polygon(t.position, (t.size[0] + 2 * agent.radius, t.size[1] + 2 * agent.radius))
         if not (walkable & walk.inside(grown)).any():
-            return [f"goal.target: dead end — agent '{agent.name}' cannot reach the target"]
+            return [f"{where}.target: dead end — agent '{agent.name}' cannot reach the target"]
         return []
 
     static = OccupancyGrid.of(spec, cell, boxes=False)
@@ -214,7 +258,7 @@ def dead_ends(spec: SceneSpec) -> list[str]:
         if (labels == comp)[region].any():
             return []
         reasons.append(f"box '{name}' cannot reach the goal region through gaps at least {2 * clear:.2f} m wide")
-    return [f"goal: dead end — {'; '.join(reasons)}"]
+    return [f"{where}: dead end — {'; '.join(reasons)}"]
 
 
 def _component_at(grid: OccupancyGrid, labels: np.ndarray, point) -> int:

@@ -1,0 +1,428 @@
+"""The hierarchical controller of the animation process: navigate, then push, leg by leg, box by box.
+
+For each box in order, the planner gives the legs (waypoints as intermediate goals, then the box's
+pose). In a leg the navigation policy brings the agent to the pushing side of the box, seen from the
+leg's goal, and the push policy takes the box to it. When contact is lost (the agent farther than
+`lost_distance` from the box for `lost_time`) or the box stops getting closer to the leg's goal for
+`stall_time`, navigation takes over again.
+
+Each phase runs in an env of the policy's own task, built from a SceneSpec of the world as it is
+now with the leg's goal (`Push-v0` for pushing, `Navigate-v0` with `goal: behind_box` for
+navigating) and the policy's env kwargs, so a trained policy sees exactly the observations it was
+trained on. The box being moved comes first in that scene (the tasks observe the first box when
+the goal is not a box's), and velocities carry over from phase to phase. One Episode records the
+whole animation in the trajectory format that `boxpush2d video` and `view` read.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Annotated, Any
+
+import gymnasium as gym
+import numpy as np
+from pydantic import Field
+
+from boxpush2d.animate.planner import BoxPlan, PlannerConfig, box_goals, direct_plan, plan_box
+from boxpush2d.animate.scripted import box_gap
+from boxpush2d.config import Closed
+from boxpush2d.envs import goals as goal_measures
+from boxpush2d.errors import BoxPushError
+from boxpush2d.render.trajectory import CONTACT_KINDS, Episode
+from boxpush2d.scenes.spec import Goal, SceneSpec
+
+Policy = Callable[[np.ndarray], Any]
+PUSH_ENVS = ("boxpush2d/Push-v0", "boxpush2d/PushDense-v0")
+NAVIGATE_ENVS = ("boxpush2d/Navigate-v0",)
+# Env settings a phase decides itself; the rest comes from the policy's training config.
+_PHASE_KEYS = ("scene", "scene_params", "randomize", "goal", "max_steps", "reward_floor", "render_mode")
+_COLLISION_KINDS = ("agent-obstacle", "agent-wall")
+
+
+@dataclass
+class RolePolicy:
+    """A policy for one role with the env it was trained in (`env_kwargs` as in its run config)."""
+
+    act: Policy
+    env_id: str
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    label: str = ""
+
+
+class ControllerConfig(Closed):
+    waypoints: bool = True  # False: one leg straight to each box's goal
+    box_time: Annotated[float, Field(gt=0)] = 240.0  # [s] of simulated time per box
+    lost_distance: Annotated[float, Field(gt=0)] = 1.5  # [m] agent-box gap at which contact counts as lost
+    lost_time: Annotated[float, Field(gt=0)] = 4.0  # [s]
+    stall_time: Annotated[float, Field(gt=0)] = 12.0  # [s]
+    stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
+    pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
+    navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway
+    planner: PlannerConfig = PlannerConfig()
+
+
+@dataclass
+class AnimationResult:
+    scene: SceneSpec
+    episode: Episode
+    boxes: list[str]
+    delivered: list[str]
+    time: float  # [s] simulated
+    collisions: int  # agent-obstacle and agent-wall contacts begun
+    plans: list[BoxPlan]
+    phases: list[dict[str, Any]]
+    policies: dict[str, str]
+    waypoints: bool
+
+    @property
+    def success(self) -> bool:
+        return self.delivered == self.boxes
+
+    def summary(self) -> str:
+        outcome = "success" if self.success else "FAILED"
+        return (
+            f"{self.scene.name}: {outcome}, {len(self.delivered)}/{len(self.boxes)} boxes delivered"
+            f" ({', '.join(self.delivered) or 'none'}), time {self.time:.1f} s, {self.collisions} collisions,"
+            f" waypoints {'on' if self.waypoints else 'off'}, push: {self.policies['push']},"
+            f" navigate: {self.policies['navigate']}"
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "scene": self.scene.name,
+            "success": self.success,
+            "boxes": self.boxes,
+            "delivered": self.delivered,
+            "time": self.time,
+            "collisions": self.collisions,
+            "waypoints": self.waypoints,
+            "policies": self.policies,
+            "legs": sum(len(p.legs()) for p in self.plans),
+            "phases": len(self.phases),
+        }
+
+
+class _Recorder:
+    """Accumulates the states and decisions of every phase into one Episode."""
+
+    def __init__(self, bodies: list[str]):
+        self.bodies = bodies
+        self.time: list[float] = []
+        self.pose: list[list] = []
+        self.velocity: list[list] = []
+        self.rays: list[np.ndarray | None] = []
+        self.tags: list[np.ndarray | None] = []
+        self.rows: dict[str, list] = {k: [] for k in ("action", "reward", "terms", "began", "touching", "energy")}
+        self.success: list[bool] = []
+        self.collisions: list[int] = []
+        self.ray_config = None
+
+    def state(self, env, t0: float) -> None:
+        w = env.world
+        self.time.append(t0 + w.time)
+        self.pose.append([w.pose(n) for n in self.bodies])
+        self.velocity.append([w.velocity(n) for n in self.bodies])
+        sensor = env.sensors.get("agent")
+        if sensor is None:
+            self.rays.append(None)
+            self.tags.append(None)
+            return
+        if self.ray_config is None:
+            self.ray_config = sensor
+        names = list(sensor.config.detectable_tags)
+        self.rays.append(np.array(sensor.last_fractions, dtype=np.float32))
+        self.tags.append(np.array([names.index(t) if t in names else -1 for t in sensor.last_tags], dtype=np.int8))
+
+    def step(self, action, reward: float, info: dict, began: list[str], collisions: int) -> None:
+        r = self.rows
+        r["action"].append(np.atleast_1d(np.asarray(action, dtype=float)))
+        r["reward"].append(float(reward))
+        r["terms"].append({k[len("reward/") :]: v for k, v in info.items() if k.startswith("reward/")})
+        r["began"].append([began.count(k) for k in CONTACT_KINDS])
+        r["touching"].append([float(k in info["touching"]) for k in CONTACT_KINDS])
+        r["energy"].append(float(info["energy"]))
+        self.success.append(False)
+        self.collisions.append(collisions)
+
+    def episode(self, scene: SceneSpec, seed: int | None, meta: dict[str, Any]) -> Episode:
+        r = self.rows
+        steps = len(r["reward"])
+        terms = list(dict.fromkeys(k for row in r["terms"] for k in row))
+        width = max([len(a) for a in r["action"]] or [1])
+        action = np.zeros((steps, width))
+        for i, a in enumerate(r["action"]):
+            action[i, : len(a)] = a
+        sensor = self.ray_config
+        same_rays = sensor is not None and len({None if x is None else x.shape for x in self.rays}) == 1
+        return Episode(
+            scene=scene,
+            bodies=list(self.bodies),
+            terms=terms,
+            time=np.array(self.time),
+            pose=np.array(self.pose, dtype=float).reshape(steps + 1, len(self.bodies), 3),
+            velocity=np.array(self.velocity, dtype=float).reshape(steps + 1, len(self.bodies), 3),
+            action=action,
+            reward=np.array(r["reward"]),
+            term_values=np.array([[row.get(t, 0.0) for t in terms] for row in r["terms"]]).reshape(steps, len(terms)),
+            began=np.array(r["began"], dtype=np.int16).reshape(-1, len(CONTACT_KINDS)),
+            touching=np.array(r["touching"], dtype=np.int8).reshape(-1, len(CONTACT_KINDS)),
+            energy=np.array(r["energy"]),
+            success=np.array(self.success, dtype=bool),
+            collisions=np.array(self.collisions, dtype=np.int32),
+            targets=np.zeros(steps, dtype=np.int32),
+            rays=np.stack(self.rays) if same_rays else None,
+            ray_tags=np.stack(self.tags) if same_rays else None,
+            ray_tag_names=list(sensor.config.detectable_tags) if same_rays else [],
+            ray_angles=[float(a) for a in sensor.angles] if same_rays else [],
+            ray_length=float(sensor.config.ray_length) if same_rays else 0.0,
+            env_id="boxpush2d/animate",
+            env_kwargs={},
+            seed=seed,
+            meta=meta,
+        )
+
+
+class Animator:
+    """Runs the animation of one scene with a push and a navigation policy."""
+
+    def __init__(
+        self,
+        scene: SceneSpec,
+        push: RolePolicy,
+        navigate: RolePolicy,
+        config: ControllerConfig | None = None,
+        order: list[str] | tuple[str, ...] | None = None,
+        seed: int = 0,
+    ):
+        self.scene = scene
+        self.push, self.navigate = push, navigate
+        self.config = config or ControllerConfig()
+        self.goals = box_goals(scene, order)
+        self.seed = seed
+        _check_role("push", push, PUSH_ENVS)
+        _check_role("navigate", navigate, NAVIGATE_ENVS)
+
+    # --- the world between phases ---------------------------------------------------------------
+    def _start(self) -> None:
+        s = self.scene
+        self.poses = {a.name: (*a.position, a.angle) for a in s.agents} | {
+            b.name: (*b.position, b.angle) for b in s.boxes
+        }
+        self.velocities = {n: (0.0, 0.0, 0.0) for n in self.poses}
+        self.t0 = 0.0
+        self.collisions = 0
+        self.touching: set[str] = set()
+        self.recorder = _Recorder([a.name for a in s.agents] + [b.name for b in s.boxes])
+        self.phases: list[dict[str, Any]] = []
+        self._checked: set[str] = set()
+
+    def _now(self, box: str, goal: Goal | None) -> SceneSpec:
+        """The scene as the world is now, the box `box` first, with `goal`."""
+        s = self.scene
+        agents = tuple(a.model_copy(update=_pose_update(self.poses[a.name])) for a in s.agents)
+        boxes = [b.model_copy(update=_pose_update(self.poses[b.name])) for b in s.boxes]
+        boxes.sort(key=lambda b: b.name != box)
+        return s.replace(agents=agents, boxes=tuple(boxes), goal=goal, goals=())
+
+    def _env(self, role: RolePolicy, box: str, goal: Goal, kind: str):
+        kwargs = {k: v for k, v in role.env_kwargs.items() if k not in _PHASE_KEYS}
+        kwargs.update(
+            scene=self._now(box, goal),
+            randomize={"box_angle": False, "goal_angle": False, "agent_angle": False},
+            goal="behind_box" if kind == "navigate" else "scene",
+            max_steps=10**9,
+            reward_floor=None,
+        )
+        env = gym.make(role.env_id, **kwargs).unwrapped
+        obs, _ = env.reset(seed=self.seed)
+        for name, (vx, vy, w) in self.velocities.items():
+            body = env.world.body(name)
+            body.velocity, body.angular_velocity = (vx, vy), w
+        if kind not in self._checked:
+            model = getattr(role.act, "model", None)
+            if model is not None and model.observation_space.shape != env.observation_space.shape:
+                raise BoxPushError(
+                    f"the {kind} policy ({role.label}) expects observations of shape {model.observation_space.shape}"
+                    f" but its env gives {env.observation_space.shape} in scene '{self.scene.name}'"
+                )
+            self._checked.add(kind)
+        for hook in ("bind", "reset"):
+            fn = getattr(role.act, hook, None)
+            if fn is not None:
+                fn(env) if hook == "bind" else fn()
+        return env, obs
+
+    # --- one phase ------------------------------------------------------------------------------
+    def _passed(self, x: float, y: float, line) -> bool:
+        """A waypoint is passed when the box at (x, y) is beyond it along its leg and within `pass_radius`."""
+        if line is None:
+            return False
+        (sx, sy), (wx, wy) = line
+        beyond = (x - wx) * (wx - sx) + (y - wy) * (wy - sy) > 0
+        return beyond and math.hypot(x - wx, y - wy) < self.config.pass_radius
+
+    def _phase(self, kind: str, box: str, goal: Goal, deadline: float, leg: int, line=None) -> str:
+        cfg = self.config
+        role = self.push if kind == "push" else self.navigate
+        env, obs = self._env(role, box, goal, kind)
+        if not self.recorder.time:
+            self.recorder.state(env, self.t0)
+        start_step, start = len(self.recorder.rows["reward"]), self.t0
+        watch = _Watch(cfg, 0.5 * math.hypot(*self.scene.box(box).size), goal.angle is not None)
+        first = True
+        while True:
+            action = role.act(obs)
+            obs, reward, terminated, _, info = env.step(action)
+            now = self.t0 + env.world.time
+            began = list(info["contacts_began"])
+            if first:  # a contact that went on across the switch did not begin now
+                for touching in self.touching:
+                    if touching in began:
+                        began.remove(touching)
+                first = False
+            self.touching = set(info["touching"])
+            self.collisions += sum(began.count(k) for k in _COLLISION_KINDS)
+            self.recorder.step(action, reward, info, began, self.collisions)
+            self.recorder.state(env, self.t0)
+            if terminated or (kind == "push" and self._passed(*env.world.pose(box)[:2], line)):
+                outcome = "reached" if kind == "push" else "arrived"
+            elif now >= deadline:
+                outcome = "budget"
+            elif kind == "navigate":
+                outcome = "timeout" if now - start > cfg.navigate_time else None
+            else:
+                outcome = watch(now, box_gap(env), info)
+            if outcome is not None:
+                break
+        w = env.world
+        self.poses = {n: w.pose(n) for n in self.poses}
+        self.velocities = {n: w.velocity(n) for n in self.poses}
+        self.t0 += w.time
+        self.phases.append(
+            {
+                "role": kind,
+                "box": box,
+                "leg": leg,
+                "start_step": start_step,
+                "end_step": len(self.recorder.rows["reward"]),
+                "start_time": start,
+                "end_time": self.t0,
+                "outcome": outcome,
+            }  # fmt: skip
+        )
+        return outcome
+
+    def _leg_done(self, box: str, goal: Goal, line=None) -> bool:
+        from boxpush2d.physics import World
+
+        spec = self._now(box, goal)
+        finished = goal_measures.is_finished(spec, World(spec), spec.agent().name, False)
+        return finished or self._passed(*self.poses[box][:2], line)
+
+    # --- the whole animation --------------------------------------------------------------------
+    def plan(self, box: str, goal: Goal) -> BoxPlan:
+        now = self._now(box, goal)
+        if self.config.waypoints:
+            return plan_box(now, box, goal, self.config.planner)
+        return direct_plan(now, box, goal)
+
+    def run(self) -> AnimationResult:
+        self._start()
+        delivered, plans = [], []
+        for goal in self.goals:
+            box = goal.box
+            plan = self.plan(box, goal)
+            plans.append(plan)
+            legs = plan.legs()
+            deadline = self.t0 + self.config.box_time
+            leg, role = 0, "navigate"
+            points = [tuple(plan.path[0]), *plan.waypoints]
+            while leg < len(legs) and self.t0 < deadline:
+                line = (points[leg], points[leg + 1]) if leg + 1 < len(legs) else None  # waypoints only
+                if self._leg_done(box, legs[leg], line):
+                    leg += 1
+                    continue
+                outcome = self._phase(role, box, legs[leg], deadline, leg, line)
+                if outcome == "reached":
+                    leg += 1
+                elif outcome in ("lost", "stalled"):
+                    role = "navigate"
+                elif role == "navigate":
+                    role = "push"
+            if leg == len(legs):
+                delivered.append(box)
+        if not self.recorder.time:  # nothing to do: every box already at its pose
+            env, _ = self._env(self.navigate, self.goals[0].box, self.goals[0], "navigate")
+            self.recorder.state(env, self.t0)
+        rec = self.recorder
+        if delivered == [g.box for g in self.goals] and rec.success:
+            rec.success[-1] = True
+        policies = {"push": self.push.label, "navigate": self.navigate.label}
+        meta = {
+            "agent": self.scene.agent().name,
+            "box": self.goals[0].box,
+            "return": float(np.sum(rec.rows["reward"])),
+            "animation": {
+                "boxes": [g.box for g in self.goals],
+                "delivered": delivered,
+                "collisions": self.collisions,
+                "waypoints": self.config.waypoints,
+                "policies": policies,
+                "plans": [p.to_dict() for p in plans],
+                "phases": self.phases,
+            },
+        }
+        episode = rec.episode(self.scene, self.seed, meta)
+        return AnimationResult(
+            scene=self.scene,
+            episode=episode,
+            boxes=[g.box for g in self.goals],
+            delivered=delivered,
+            time=float(self.t0),
+            collisions=self.collisions,
+            plans=plans,
+            phases=self.phases,
+            policies=policies,
+            waypoints=self.config.waypoints,
+        )
+
+
+class _Watch:
+    """Tells when a push phase hands back to navigation: "lost" when the agent has been farther than
+    lost_distance from the box for lost_time, "stalled" when the box (its distance to the goal, plus
+    its turn still to make as an arc) has not gained stall_progress in stall_time."""
+
+    def __init__(self, cfg: ControllerConfig, radius: float, oriented: bool):
+        self.cfg, self.radius, self.oriented = cfg, radius, oriented
+        self.lost_since: float | None = None
+        self.history: deque[tuple[float, float]] = deque()
+
+    def __call__(self, now: float, gap: float, info: dict[str, Any]) -> str | None:
+        cfg = self.cfg
+        if gap <= cfg.lost_distance:
+            self.lost_since = None
+        elif self.lost_since is None:
+            self.lost_since = now
+        elif now - self.lost_since >= cfg.lost_time:
+            return "lost"
+        progress = info["goal_distance"] + (self.radius * abs(info["orientation_error"]) if self.oriented else 0.0)
+        self.history.append((now, progress))
+        stalled = False
+        while self.history and self.history[0][0] < now - cfg.stall_time:
+            stalled |= progress > self.history.popleft()[1] - cfg.stall_progress
+        return "stalled" if stalled else None
+
+
+def _pose_update(pose) -> dict[str, Any]:
+    return {"position": (float(pose[0]), float(pose[1])), "angle": float(pose[2])}
+
+
+def _check_role(kind: str, role: RolePolicy, allowed: tuple[str, ...]) -> None:
+    if role.env_id not in allowed:
+        raise BoxPushError(
+            f"the {kind} policy ({role.label or 'given'}) was trained on '{role.env_id}'; a {kind} policy must "
+            f"come from {' or '.join(allowed)}"
+        )

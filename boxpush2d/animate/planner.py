@@ -1,0 +1,247 @@
+"""Box paths and waypoints for the animation process.
+
+A box's path is the shortest path on the clearance-aware occupancy grid of the scene
+(:func:`boxpush2d.scenes.paths.shortest_path`, scipy's Dijkstra): cells where the box with its agent
+behind it does not fit are left out, and an edge costs more where the clearance is below a
+comfortable one, so that the path keeps to open space. Waypoints cut the path into straight, free legs:
+each leg ends where the straight line from its start stops being as open as the path itself (or at
+`max_leg`), at the most open place near that point. With an oriented goal the last leg is a
+straight approach along one of the goal pose's axes. Waypoints are fed to the push policy as
+intermediate goals (a box_pose goal without an orientation); the last leg's goal is the box's own.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Annotated
+
+import numpy as np
+from pydantic import Field
+
+from boxpush2d.config import Closed
+from boxpush2d.errors import BoxPushError
+from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
+from boxpush2d.scenes.paths import shortest_path
+from boxpush2d.scenes.spec import Goal, SceneSpec
+from boxpush2d.scenes.validation import box_clearance
+
+_GRID_SLACK = 0.98  # as in validation: a gap of exactly the clearance stays passable
+
+
+class NoPathError(BoxPushError):
+    """No path exists on the grid for a box to its goal."""
+
+
+class PlannerConfig(Closed):
+    cell: Annotated[float, Field(gt=0)] | None = None  # [m] grid cell; default: grid_cell(scene)
+    open_weight: Annotated[float, Field(ge=0)] = 4.0  # extra cost per metre where clearance is 0
+    max_leg: Annotated[float, Field(gt=0)] = 4.0  # [m] longest straight leg between waypoints
+    min_leg: Annotated[float, Field(ge=0)] = 1.0  # [m] waypoints closer than this are dropped
+    window: Annotated[float, Field(ge=0)] = 1.0  # [m] a waypoint moves back this far to a more open place
+    margin: Annotated[float, Field(ge=0)] = 0.3  # [m] a leg keeps this much beyond the box's half diagonal
+    tolerance: Annotated[float, Field(gt=0)] = 0.6  # [m] a waypoint counts as reached this close
+    approach: Annotated[float, Field(ge=0)] = 2.0  # [m] straight final approach of oriented goals (0: none)
+
+
+@dataclass(frozen=True)
+class BoxPlan:
+    """The plan for one box: its grid path, the waypoints on it and the goals of its legs."""
+
+    box: str
+    goal: Goal  # the final pose
+    path: np.ndarray  # (n, 2) [m] from the box's position to the goal
+    waypoints: tuple[tuple[float, float], ...]  # intermediate points, in order
+    length: float  # [m] of the path
+    tolerance: float = 0.6  # [m] of the waypoints
+    clearance: np.ndarray | None = field(default=None, repr=False)  # [m] along `path`
+
+    def legs(self) -> list[Goal]:
+        """The goal of each leg: the waypoints (position only), then the final pose."""
+        tol = {"position": self.tolerance, "angle": self.goal.tolerance.angle}
+        mids = [Goal(kind="box_pose", box=self.box, position=p, tolerance=tol) for p in self.waypoints]
+        return [*mids, self.goal]
+
+    def to_dict(self) -> dict:
+        return {
+            "box": self.box,
+            "goal": self.goal.model_dump(mode="json", exclude_none=True),
+            "path": np.round(self.path, 3).tolist(),
+            "waypoints": [list(p) for p in self.waypoints],
+            "length": self.length,
+        }
+
+
+def direct_plan(spec: SceneSpec, box: str, goal: Goal) -> BoxPlan:
+    """No waypoints: one leg straight to the goal (`--waypoints off`)."""
+    start = spec.box(box).position
+    path = np.array([start, goal.position], dtype=float)
+    return BoxPlan(box, goal, path, (), float(math.dist(start, goal.position)))
+
+
+def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None = None) -> BoxPlan:
+    """The path and waypoints of box `box` from where it is in `spec` to `goal`; the other boxes are
+    obstacles where they stand. Raises NoPathError, naming the box and the goal, when none exists."""
+    cfg = config or PlannerConfig()
+    b = spec.box(box)
+    agent = spec.agent()
+    others = tuple(o for o in spec.boxes if o.name != b.name)
+    fixed = spec.replace(boxes=others, goal=None, goals=())
+    grid = OccupancyGrid.of(fixed, cfg.cell or grid_cell(spec), boxes=True)
+    cmap = grid.clearance()
+    need = box_clearance(spec, b.name, agent.name) * _GRID_SLACK
+    comfort = 0.5 * math.hypot(*b.size) + 2.0 * agent.radius  # room to walk round the box
+    cost = 1.0 + cfg.open_weight * np.clip((comfort - cmap) / comfort, 0.0, 1.0) ** 2
+    gx, gy = goal.position
+    radius = min(goal.tolerance.position, 2.0 * grid.cell)
+
+    pre = _approach_point(grid, cmap, spec, b, goal, need, cfg) if goal.angle is not None else None
+    target = pre if pre is not None else (gx, gy)
+    length, path = shortest_path(grid, need, b.position, grid.near(target, radius), cost, cmap)
+    if not math.isfinite(length) and pre is not None:
+        pre, target = None, (gx, gy)
+        length, path = shortest_path(grid, need, b.position, grid.near(target, radius), cost, cmap)
+    if not math.isfinite(length):
+        raise NoPathError(
+            f"no path for box '{b.name}' from {_fmt(b.position)} to its goal at {_fmt(goal.position)}: no "
+            f"gap at least {2 * need / _GRID_SLACK:.2f} m wide joins them (box {b.size[0]} x {b.size[1]} m, "
+            f"agent radius {agent.radius} m{', other boxes count as obstacles' if others else ''})"
+        )
+    path = np.vstack([np.asarray(b.position, dtype=float), path[1:-1], np.asarray(target, dtype=float)])
+    if pre is not None:
+        path = np.vstack([path, [[gx, gy]]])
+    length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())  # [m], not the weighted cost
+    clear = _sample(grid, cmap, path)
+    stop = len(path) - (2 if pre is not None else 1)  # the approach point is a waypoint of its own
+    open_enough = 0.5 * math.hypot(*b.size) + cfg.margin  # [m] the box can turn on the way, and stray
+    behind = (0.5 * math.hypot(*b.size) + agent.radius + 0.1, agent.radius + 0.05)
+    points = _waypoints(grid, cmap, path[: stop + 1], clear[: stop + 1], open_enough, behind, cfg)
+    points = _spaced(points, b.position, target, cfg.min_leg)
+    if pre is not None:
+        points.append(tuple(pre))
+    return BoxPlan(b.name, goal, path, tuple(points), length, cfg.tolerance, clear)
+
+
+def _fmt(p) -> str:
+    return f"({p[0]:.2f}, {p[1]:.2f})"
+
+
+def _sample(grid: OccupancyGrid, cmap: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    return np.array([cmap[grid.index(p)] for p in pts])
+
+
+def _segment_clearance(grid: OccupancyGrid, cmap: np.ndarray, a, b) -> float:
+    """The least clearance [m] along the straight segment from a to b (sampled every half cell)."""
+    n = max(2, int(math.dist(a, b) / (0.5 * grid.cell)) + 1)
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    pts = (1 - t) * np.asarray(a, dtype=float) + t * np.asarray(b, dtype=float)
+    rows, cols = grid.shape
+    j = np.clip((pts[:, 0] / grid.cell).astype(int), 0, cols - 1)
+    i = np.clip((pts[:, 1] / grid.cell).astype(int), 0, rows - 1)
+    return float(cmap[i, j].min())
+
+
+def _waypoints(grid, cmap, path, clear, open_enough: float, behind, cfg: PlannerConfig) -> list[tuple[float, float]]:
+    """Greedy cuts: from each waypoint, the farthest path point that the straight line reaches while
+    staying as open as the path between them (or `open_enough`, if the path is more open than that),
+    within `max_leg`; then back along the path by up to `window` to the most open point there where the
+    agent fits behind the box to push it on."""
+    n = len(path)
+    if n <= 2:
+        return []
+    steps = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))]
+    out: list[tuple[float, float]] = []
+    anchor = 0
+    while True:
+        far = anchor + 1
+        tight = math.inf
+        for k in range(anchor + 1, n):
+            tight = min(tight, clear[k])
+            if steps[k] - steps[anchor] > cfg.max_leg:
+                break
+            if _segment_clearance(grid, cmap, path[anchor], path[k]) >= min(tight, open_enough) * _GRID_SLACK:
+                far = k
+            elif k - anchor > 3:  # a line that has left the open space does not come back
+                break
+        if far >= n - 1:
+            return out
+        window = [k for k in range(anchor + 1, far + 1) if steps[far] - steps[k] <= cfg.window]
+        best = max(
+            window, key=lambda k: (_room_behind(grid, cmap, path, steps, k, behind), round(clear[k] / grid.cell), k)
+        )
+        out.append((float(path[best][0]), float(path[best][1])))
+        anchor = best
+
+
+def _room_behind(grid, cmap, path, steps, k: int, behind: tuple[float, float]) -> bool:
+    """Whether an agent fits behind a box at path point k, pushing it on along the path: `behind` is
+    (distance behind the box's centre, the agent's radius) [m]."""
+    ahead = np.searchsorted(steps, steps[k] + 0.5)
+    u = path[min(ahead, len(path) - 1)] - path[k]
+    if np.linalg.norm(u) < 1e-9:
+        return True
+    p = path[k] - u / np.linalg.norm(u) * behind[0]
+    rows, cols = grid.shape
+    i, j = int(p[1] / grid.cell), int(p[0] / grid.cell)
+    return 0 <= i < rows and 0 <= j < cols and bool(cmap[i, j] >= behind[1])
+
+
+def _spaced(points, start, end, min_leg: float) -> list[tuple[float, float]]:
+    """Drop waypoints closer than `min_leg` to the one before (or the start) or to `end`."""
+    out: list[tuple[float, float]] = []
+    for p in points:
+        prev = out[-1] if out else start
+        if math.dist(prev, p) >= min_leg and math.dist(p, end) >= min_leg:
+            out.append(p)
+    return out
+
+
+def _approach_point(grid, cmap, spec: SceneSpec, box, goal: Goal, need: float, cfg: PlannerConfig):
+    """A point `approach` m before the goal along one of the goal pose's four axis directions, with a
+    free straight run to the goal and room for the agent behind it; the one most in line with the
+    box's way there (None if none fits)."""
+    if cfg.approach <= 0:
+        return None
+    gx, gy = goal.position
+    bx, by = box.position
+    come = np.array([gx - bx, gy - by])
+    come /= max(np.linalg.norm(come), 1e-9)
+    agent_r = spec.agent().radius
+    best, score = None, -math.inf
+    for k in range(4):
+        a = goal.angle + k * math.pi / 2
+        u = np.array([math.cos(a), math.sin(a)])
+        pre = np.array([gx, gy]) - cfg.approach * u
+        half = 0.5 * (box.size[0] if k % 2 == 0 else box.size[1])  # the box's extent along u
+        behind = pre - u * (half + 2.0 * agent_r)
+        w, h = spec.arena.width, spec.arena.height
+        if not (0 < behind[0] < w and 0 < behind[1] < h):
+            continue
+        room = _segment_clearance(grid, cmap, behind, (gx, gy))
+        if room < max(need, agent_r):
+            continue
+        side = 0.5 * (box.size[1] if k % 2 == 0 else box.size[0])  # the box's extent across u
+        s = float(u @ come) + 2.0 * min(max(room - side, 0.0), 0.5)  # in line with the way there, and open
+        if s > score:
+            best, score = (float(pre[0]), float(pre[1])), s
+    return best
+
+
+def box_goals(spec: SceneSpec, order: list[str] | tuple[str, ...] | None = None) -> list[Goal]:
+    """The scene's box_pose goals with their box named, in `order` (box names) or the scene's."""
+    goals = []
+    for g in spec.box_goals():
+        goals.append(g if g.box is not None else g.model_copy(update={"box": spec.box(None).name}))
+    if not goals:
+        raise BoxPushError(f"scene '{spec.name}' has no box_pose goal to animate (give 'goal' or 'goals')")
+    if order is None:
+        return goals
+    by_box = {g.box: g for g in goals}
+    unknown = [n for n in order if n not in by_box]
+    if unknown:
+        raise BoxPushError(
+            f"--order: box '{unknown[0]}' has no goal in scene '{spec.name}'; boxes with goals: {', '.join(by_box)}"
+        )
+    if len(set(order)) != len(order):
+        raise BoxPushError(f"--order: a box is named twice in {','.join(order)}")
+    return [by_box[n] for n in order]

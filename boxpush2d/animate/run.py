@@ -1,0 +1,158 @@
+"""`boxpush2d animate`: animate a scene with a push and a navigation policy and write its outputs.
+
+Outputs in OUT: `trajectories.npz` (one Episode; `boxpush2d video OUT` and `boxpush2d view OUT`
+read it), `animation.mp4` (with the planned paths and waypoints drawn on), `viewer.html` (offline
+viser player) and `summary.json`; a one-line summary is printed.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import cv2
+import numpy as np
+
+from boxpush2d.animate.controller import AnimationResult, Animator, ControllerConfig, RolePolicy
+from boxpush2d.animate.scripted import ScriptedNavigator, ScriptedPusher
+from boxpush2d.animate.styles import DEFAULT_STYLE, SCRIPTED, get_style
+from boxpush2d.errors import BoxPushError
+from boxpush2d.scenes.spec import SceneSpec
+
+TRAJECTORY_FILE = "trajectories.npz"
+VIDEO_FILE = "animation.mp4"
+HTML_FILE = "viewer.html"
+SUMMARY_FILE = "summary.json"
+PATH_COLOR = (170, 60, 200)
+WAYPOINT_COLOR = (200, 40, 160)
+
+
+def scripted_role(kind: str) -> RolePolicy:
+    if kind == "push":
+        return RolePolicy(ScriptedPusher(), "boxpush2d/Push-v0", {}, "scripted")
+    return RolePolicy(ScriptedNavigator(), "boxpush2d/Navigate-v0", {}, "scripted")
+
+
+def trained_role(kind: str, path: Path) -> RolePolicy:
+    """A role from a run directory or model file of `boxpush2d train` (its config.yaml names the env)."""
+    from boxpush2d.training.evaluate import load_policy
+
+    path = Path(path)
+    default_env = "boxpush2d/Push-v0" if kind == "push" else "boxpush2d/Navigate-v0"
+    env_id, kwargs, policy = load_policy(path, default_env if path.is_file() else None, None)
+    return RolePolicy(policy, env_id, kwargs, str(path))
+
+
+def resolve_roles(push: Path | None, navigate: Path | None, style_name: str | None) -> tuple[RolePolicy, RolePolicy]:
+    """--push / --navigate win over --style; without any, DEFAULT_STYLE."""
+    chosen = get_style(style_name or DEFAULT_STYLE)
+    roles = []
+    for kind, given, from_style in (("push", push, chosen.push), ("navigate", navigate, chosen.navigate)):
+        path = given if given is not None else from_style
+        roles.append(scripted_role(kind) if path is None else trained_role(kind, path))
+    return roles[0], roles[1]
+
+
+def parse_switch(value: str | bool, option: str) -> bool:
+    if isinstance(value, bool):
+        return value
+    text = str(value).strip().lower()
+    if text in ("on", "true", "yes", "1"):
+        return True
+    if text in ("off", "false", "no", "0"):
+        return False
+    raise BoxPushError(f"{option} '{value}': expected on or off")
+
+
+def parse_order(text: str | None) -> list[str] | None:
+    if text is None or not text.strip():
+        return None
+    return [n.strip() for n in text.split(",") if n.strip()]
+
+
+def load_scene(scene: str | Path | SceneSpec, seed: int) -> SceneSpec:
+    from boxpush2d.scenes import resolve
+
+    return resolve(scene if isinstance(scene, SceneSpec) else str(scene), seed)
+
+
+def overlay(result: AnimationResult, size: tuple[int, int]) -> Callable[[np.ndarray], np.ndarray]:
+    """Draws the planned box paths, the waypoints and every box goal onto a frame."""
+    from boxpush2d.render.frames import GOAL, View
+    from boxpush2d.scenes.geometry import rect_polygon
+
+    view = View.fit(result.scene, size)
+    goals = [g for g in result.scene.box_goals() if g is not result.scene.goal]
+
+    def draw(frame: np.ndarray) -> np.ndarray:
+        img = frame.copy()
+        for plan in result.plans:
+            cv2.polylines(img, [view.px(plan.path)], False, PATH_COLOR, 1, cv2.LINE_AA, shift=4)
+            for p in plan.waypoints:
+                cv2.circle(img, view.pt(p), max(3, round(0.12 * view.scale)), WAYPOINT_COLOR, -1, cv2.LINE_AA)
+        for g in goals:
+            box = result.scene.box(g.box)
+            poly = rect_polygon(g.position, box.size, g.angle if g.angle is not None else box.angle)
+            cv2.polylines(img, [view.px(poly)], True, GOAL, 2, cv2.LINE_AA, shift=4)
+        return img
+
+    return draw
+
+
+def write_outputs(result: AnimationResult, out: Path, video: bool = True, html: bool = True,
+                  size: tuple[int, int] = (640, 640), fps: float = 10.0) -> dict[str, Path]:  # fmt: skip
+    from boxpush2d.render.trajectory import save_trajectory
+    from boxpush2d.scenes.io import write_text_atomic
+
+    out = Path(out)
+    files = {"trajectory": save_trajectory(out / TRAJECTORY_FILE, [result.episode], meta={"animate": result.to_dict()})}
+    if video:
+        from boxpush2d.render.video import episode_frames, write_video
+
+        draw = overlay(result, size)
+        frames = (draw(f) for f in episode_frames(result.episode, size, title=result.scene.name))
+        write_video(frames, out / VIDEO_FILE, fps=fps)
+        files["video"] = out / VIDEO_FILE
+    if html:
+        from boxpush2d.render.viewer import export_html
+
+        files["html"] = export_html(files["trajectory"], out / HTML_FILE)
+    files["summary"] = write_text_atomic(out / SUMMARY_FILE, json.dumps(result.to_dict(), indent=2) + "\n")
+    return files
+
+
+def animate_main(
+    scene: str | Path | SceneSpec,
+    push: Path | None = None,
+    navigate: Path | None = None,
+    style: str | None = None,
+    waypoints: str | bool = "on",
+    order: str | None = None,
+    out: Path = Path("out/animate"),
+    seed: int = 0,
+    video: bool = True,
+    html: bool = True,
+    echo: Callable[[str], Any] = print,
+) -> AnimationResult:
+    """`boxpush2d animate SCENE`: plan, run the controller, write trajectory, MP4, HTML and summary.
+
+    SCENE is a catalog name, a YAML file or a family name (generated with `seed`). Errors a user can
+    make (unknown scene or style, a box with no path, a policy of the wrong task) raise BoxPushError.
+    """
+    spec = load_scene(scene, seed)
+    push_role, nav_role = resolve_roles(push, navigate, style)
+    if SCRIPTED in (push_role.label, nav_role.label):
+        echo(
+            f"policies: push {push_role.label}, navigate {nav_role.label}"
+            + (" (built-in scripted stand-ins, not trained policies)" if push_role.label == nav_role.label else "")
+        )
+    else:
+        echo(f"policies: push {push_role.label}, navigate {nav_role.label}")
+    config = ControllerConfig(waypoints=parse_switch(waypoints, "--waypoints"))
+    result = Animator(spec, push_role, nav_role, config, parse_order(order), seed).run()
+    files = write_outputs(result, Path(out), video=video, html=html)
+    echo(result.summary())
+    echo("wrote " + ", ".join(str(p) for p in files.values()))
+    return result

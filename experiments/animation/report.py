@@ -1,0 +1,94 @@
+"""Write the results table of README.md from the JSON files that measure_waypoints.py wrote.
+
+    python experiments/animation/report.py
+
+Replaces what lies between the `results:begin` / `results:end` and `policies:begin` / `policies:end`
+markers of README.md; every number comes from results/*.json (each names the command that made it)
+or from the summary.json that `boxpush2d train` wrote beside each committed policy.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+HERE = Path(__file__).parent
+BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
+POLICIES_BEGIN, POLICIES_END = "<!-- policies:begin -->", "<!-- policies:end -->"
+
+
+def _rate(a: dict) -> str:
+    lo, hi = a["ci95"]
+    return f"{a['successes']}/{a['runs']} = {a['success_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def _num(v, fmt: str = "{:.1f}") -> str:
+    return "-" if v is None else fmt.format(v)
+
+
+def table(files: list[Path]) -> str:
+    lines = [
+        "| scene | policies | seeds | success, waypoints on [95% CI] | success, waypoints off [95% CI] "
+        "| time on / off [s] | collisions on / off |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    commands = []
+    for f in files:
+        d = json.loads(f.read_text())
+        agg = d["aggregate"]
+        for scene in dict.fromkeys(v["scene"] for v in agg.values()):
+            on, off = agg.get(f"{scene}/on"), agg.get(f"{scene}/off")
+            if on is None or off is None:
+                continue
+            lines.append(
+                f"| {scene} | {d['policies']} | {d['seeds'][0]}-{d['seeds'][1]} | {_rate(on)} | {_rate(off)} "
+                f"| {_num(on['mean_time_success'])} / {_num(off['mean_time_success'])} "
+                f"| {_num(on['mean_collisions'])} / {_num(off['mean_collisions'])} |"
+            )
+        commands.append(f"- `{f.relative_to(HERE.parent.parent)}`: `{d['command']}` ({d['wall_s']:.0f} s)")
+    notes = (
+        "\nSuccess: every box at its goal pose within its tolerances inside 240 s of simulated time per box. "
+        "Time: mean simulated seconds of the successful runs. Collisions: agent-obstacle and agent-wall "
+        "contacts begun, mean over all runs. CI: Wilson 95% interval.\n"
+    )
+    return "\n".join(lines) + "\n" + notes + "\nMade by:\n\n" + "\n".join(commands) + "\n"
+
+
+def policies_table() -> str:
+    """Each committed policy: its training budget and its success in the env it was trained in."""
+    lines = [
+        "| policy | env | timesteps | train wall [s] | success in its training env | time to goal [s] | collisions |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for d in sorted((HERE / "policies").glob("*_*")):
+        summary = d / "summary.json"
+        if not summary.exists():
+            continue
+        s = json.loads(summary.read_text().replace("NaN", "null"))
+        f = s["final_eval"]
+        env = next((ln.split(":", 1)[1].strip() for ln in (d / "config.yaml").read_text().splitlines()
+                    if ln.strip().startswith("id:")), "?")  # fmt: skip
+        lines.append(
+            f"| `{d.relative_to(HERE)}` | {env} | {s['timesteps']:,} | {s['wall_seconds']:.0f} | "
+            f"{f['success_rate']:.2f} | {_num(f.get('time_to_goal'))} | {_num(f.get('collisions'), '{:.2f}')} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _replace(text: str, begin: str, end: str, body: str) -> str:
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    return head + begin + "\n" + body + end + tail
+
+
+def main() -> None:
+    files = sorted((HERE / "results").glob("*.json"))
+    readme = HERE / "README.md"
+    text = _replace(readme.read_text(), BEGIN, END, table(files))
+    text = _replace(text, POLICIES_BEGIN, POLICIES_END, policies_table())
+    readme.write_text(text)
+    print(f"wrote {readme} from {len(files)} result files")
+
+
+if __name__ == "__main__":
+    main()

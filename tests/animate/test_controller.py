@@ -1,0 +1,70 @@
+"""The hierarchical controller with scripted stand-in policies: an easy scene, two boxes in order."""
+
+import math
+
+import numpy as np
+import pytest
+
+from boxpush2d.animate import Animator, ControllerConfig, RolePolicy, ScriptedPusher
+from boxpush2d.errors import BoxPushError
+from boxpush2d.render.trajectory import load_trajectory, save_trajectory
+from boxpush2d.scenes import catalog
+from tests.animate.conftest import open_scene, wall_scene
+
+
+def test_an_easy_scene_is_completed_by_the_scripted_stand_ins(scripted, tmp_path):
+    result = Animator(open_scene(), *scripted).run()
+    assert result.success and result.delivered == ["crate"]
+    ep = result.episode
+    assert ep.succeeded and ep.success[-1] and ep.steps == len(ep.reward)
+    x, y, _ = ep.path("crate")[-1]
+    assert math.dist((x, y), (9.0, 5.0)) <= 0.5
+    assert result.time == pytest.approx(ep.time[-1]) and np.all(np.diff(ep.time) > 0)
+    roles = [p["role"] for p in result.phases]
+    assert roles[0] == "navigate" and "push" in roles
+    # the Episode is a trajectory file like RecordEpisodes writes: `video` and `view` read it
+    episodes, _ = load_trajectory(save_trajectory(tmp_path / "t.npz", [ep]))
+    assert episodes[0].bodies == ["agent", "crate"] and episodes[0].rays is not None
+    assert "success" in result.summary() and "1/1 boxes delivered" in result.summary()
+
+
+def test_waypoints_take_the_box_through_the_gap_of_a_wall(scripted):
+    result = Animator(wall_scene(gap=3.0), *scripted, ControllerConfig(waypoints=True)).run()
+    assert result.success, result.summary()
+    assert result.plans[0].waypoints and len({p["leg"] for p in result.phases}) > 1
+
+
+def test_two_boxes_are_delivered_in_the_given_order(scripted):
+    spec = catalog("storeroom")
+    for order in (["crate_b", "crate_a"], ["crate_a", "crate_b"]):
+        result = Animator(spec, *scripted, order=order).run()
+        assert result.success, result.summary()
+        assert result.delivered == order
+        boxes = [p["box"] for p in result.phases]
+        first_of_second = boxes.index(order[1])
+        assert set(boxes[:first_of_second]) == {order[0]} and set(boxes[first_of_second:]) == {order[1]}
+        for g in spec.box_goals():  # every box ends at its own pose
+            x, y, a = result.episode.path(g.box)[-1]
+            assert math.dist((x, y), g.position) <= g.tolerance.position
+            assert abs(math.sin(a - g.angle)) <= math.sin(g.tolerance.angle) + 1e-9  # symmetric goals
+
+
+def test_a_policy_from_the_wrong_task_is_refused(scripted):
+    push, navigate = scripted
+    with pytest.raises(BoxPushError, match="push policy .* trained on 'boxpush2d/Explore-v0'"):
+        Animator(open_scene(), RolePolicy(ScriptedPusher(), "boxpush2d/Explore-v0"), navigate)
+
+
+def test_any_callable_is_a_policy_and_a_hopeless_one_runs_out_of_time(scripted):
+    push, navigate = scripted
+    calls = []
+
+    def idle(obs):  # turns on the spot: never reaches the box
+        calls.append(obs.shape)
+        return 5
+
+    config = ControllerConfig(box_time=5.0, navigate_time=2.0)
+    result = Animator(open_scene(), RolePolicy(idle, "boxpush2d/Push-v0"), navigate, config).run()
+    assert not result.success and result.delivered == [] and result.time == pytest.approx(5.0, abs=0.2)
+    assert calls and calls[0] == (119,)  # the Push-v0 observation a trained policy would see
+    assert "FAILED" in result.summary() and "0/1 boxes delivered" in result.summary()
