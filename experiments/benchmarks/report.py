@@ -53,6 +53,19 @@ def main() -> None:
             "|---|---|---|---|",
         ]
         lines += [f"| {x['env']} | {x['frames']} | {x['draw_fps']} | {x['mp4_export_fps']} |" for x in r["rows"]]
+    speedup = HERE / "study_speedup.json"
+    if speedup.exists():
+        r = json.loads(speedup.read_text())
+        w = r["workers"]
+        lines += [
+            "",
+            f"A study of {r['runs']} runs of {r['timesteps_per_run']} timesteps each on local worker processes "
+            f"(`{r['command']}`, {r['cpus']} CPUs):",
+            "",
+            "| workers | wall s | speed-up over 1 |",
+            "|---|---|---|",
+        ]
+        lines += [f"| {n} | {s} | {w['1'] / s:.2f} |" for n, s in sorted(w.items())]
     (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
 
 
