@@ -148,6 +148,15 @@ def step(c: StepContext) -> float:
 
 
 # --- common shaping --------------------------------------------------------------------------
+@term("approach")
+def approach(c: StepContext) -> float:
+    """Progress [m] of the agent towards the goal box's centre; 0 without a box or once touching it."""
+    if c.prev.box is None or c.cur.box is None or c.pushing:
+        return 0.0
+    before = math.dist(c.prev.agent[:2], c.prev.box[:2])
+    return before - math.dist(c.cur.agent[:2], c.cur.box[:2])
+
+
 @term("proximity")
 def proximity(c: StepContext) -> float:
     """Cost in [0, 1]: how far inside the safe distance the nearest obstacle is."""

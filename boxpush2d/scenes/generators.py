@@ -40,6 +40,7 @@ class BoxSceneParams(Closed):
     ignore_orientation: bool = False  # goal without an angle (epsilon_phi -> infinity)
     tolerance_position: PosFloat = 0.75  # [m] epsilon_p
     tolerance_angle: PosFloat = 0.35  # [rad] epsilon_phi
+    symmetric_goal: bool = False  # the goal pose also matches the box turned by pi
     box_size: Size2 = (1.5, 1.0)  # [m] at LV1
     box_level: Annotated[int, Field(ge=1, le=11)] = 1
     box_mass: PosFloat = 10.0  # [kg]
@@ -111,6 +112,7 @@ def _box_scene(name: str, anchors, obstacle_size, p: BoxSceneParams, rng) -> Sce
         position=p.goal_position,
         angle=goal_angle,
         tolerance={"position": p.tolerance_position, "angle": p.tolerance_angle},
+        symmetric=p.symmetric_goal,
     )
     return b
 
@@ -316,10 +318,16 @@ def friction_bands(rng: np.random.Generator, p: FrictionBandsParams) -> SceneSpe
     b.zone("high_band", [(0, mid), (w, mid), (w, h), (0, h)], p.high_friction)
     start_lo, start_hi = (0.0, mid) if p.start_band == "low" else (mid, h)
     goal_lo, goal_hi = (mid, h) if p.start_band == "low" else (0.0, mid)
+    rw, rh = p.region_size
+    if mid < rh + 0.6 or mid < 2.4 or w < rw + 7.0:
+        raise SceneGenerationError(
+            f"friction_bands: arena {w:g} x {h:g} m is too small for its bands and region {rw:g} x {rh:g} m "
+            f"(each band, half the arena's height, needs at least max(region height + 0.6, 2.4) m and the "
+            f"width at least region width + 7 m)"
+        )
     by = float(rng.uniform(start_lo + 1.2, start_hi - 1.2))
     bx = float(rng.uniform(2.5, 4.0))
     b.box((bx, by), p.box_size, float(rng.uniform(-math.pi, math.pi)), mass=p.box_mass)
-    rw, rh = p.region_size
     rx = float(rng.uniform(w - rw / 2 - 2.5, w - rw / 2 - 0.5))
     ry = float(rng.uniform(goal_lo + rh / 2 + 0.3, goal_hi - rh / 2 - 0.3))
     region = [
@@ -355,6 +363,10 @@ class VariableMassParams(Closed):
     light_mass: PosFloat = 10.0  # [kg]
     heavy_mass: PosFloat = 50.0  # [kg]
     configuration: Annotated[int, Field(ge=0, lt=VARIABLE_MASS_CONFIGURATIONS)] = 0
+    # drawn at every reset from these instead (the study trains on 10 of the 16 and tests on all)
+    configurations: (
+        Annotated[list[Annotated[int, Field(ge=0, lt=VARIABLE_MASS_CONFIGURATIONS)]], Field(min_length=1)] | None
+    ) = None
     facing: Annotated[int, Field(ge=0, le=3)] | None = None  # None: drawn from the 4 facings
     friction: Annotated[float, Field(ge=0, le=2)] = 0.5
     agent_radius: PosFloat = 0.4
@@ -370,6 +382,7 @@ def variable_mass(rng: np.random.Generator, p: VariableMassParams) -> SceneSpec:
     w, h = p.arena
     c = (w / 2, h / 2)
     b = SceneBuilder("variable_mass", w, h, friction=p.friction)
+    configuration = p.configuration if p.configurations is None else int(rng.choice(p.configurations))
     facing = p.facing if p.facing is not None else int(rng.integers(4))
     heading = facing * math.pi / 2
     left = (
@@ -380,12 +393,12 @@ def variable_mass(rng: np.random.Generator, p: VariableMassParams) -> SceneSpec:
         c[0] + p.box_distance * math.cos(heading - math.pi / 2),
         c[1] + p.box_distance * math.sin(heading - math.pi / 2),
     )
-    light, heavy = (left, right) if light_on_left(p.configuration, facing) else (right, left)
+    light, heavy = (left, right) if light_on_left(configuration, facing) else (right, left)
     b.box(light, p.box_size, heading, mass=p.light_mass, name="light_box", color=(240, 190, 80))
     b.box(heavy, p.box_size, heading, mass=p.heavy_mass, name="heavy_box", color=(150, 80, 30))
     b.agent(c, heading, radius=p.agent_radius)
     b.set_goal(kind="box_outside_circle", center=c, radius=p.circle_radius)
-    return b.build(meta={"configuration": p.configuration, "facing": facing})
+    return b.build(meta={"configuration": configuration, "facing": facing})
 
 
 # --------------------------------------------------------------------------------------------

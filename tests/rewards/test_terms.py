@@ -119,6 +119,18 @@ def test_shaping_terms():
     assert value("action", ctx(action=np.array([0.5, -1.0]))) == pytest.approx(1.25)
 
 
+def test_approach_is_the_agents_progress_towards_the_box():
+    def at(x):
+        return Snapshot(agent=(x, 0, 0), agent_velocity=(0, 0, 0), box=(3, 4, 0), goal_distance=2, orientation_error=0)
+
+    # from 5 m (3-4-5 triangle) to sqrt(4 + 16) m
+    assert value("approach", ctx(at(0.0), at(1.0))) == pytest.approx(5.0 - math.sqrt(20.0))
+    assert value("approach", ctx(at(1.0), at(0.0))) == pytest.approx(math.sqrt(20.0) - 5.0)
+    assert value("approach", ctx(at(0.0), at(1.0), pushing=True)) == 0.0
+    no_box = Snapshot(agent=(0, 0, 0), agent_velocity=(0, 0, 0), box=None, goal_distance=2, orientation_error=0)
+    assert value("approach", ctx(no_box, no_box)) == 0.0
+
+
 def test_pushing_terms():
     assert value("pushing", ctx(pushing=True)) == 1.0 and value("not_pushing", ctx(pushing=True)) == 0.0
     assert value("not_pushing", ctx()) == 1.0

@@ -283,3 +283,13 @@ def test_friction_bands_box_starts_on_one_band_and_goal_lies_on_the_other(seed, 
         for y in np.linspace(y0, y1, 5):
             assert world.friction_at(x, y) == goal_mu, (x, y)
     assert FrictionBandsParams(**params).region_size == pytest.approx((x1 - x0, y1 - y0))
+
+
+def test_variable_mass_draws_its_configuration_from_the_given_set():
+    drawn = {generate("variable_mass", seed, {"configurations": [3, 12]}).meta["configuration"] for seed in range(40)}
+    assert drawn == {3, 12}
+
+
+def test_friction_bands_too_small_an_arena_is_a_named_generation_error():
+    with pytest.raises(SceneGenerationError, match=r"friction_bands: arena 8 x 6 m is too small.*region 3 x 2.5 m"):
+        generate("friction_bands", 0, {"arena": [8.0, 6.0]})

@@ -25,4 +25,4 @@ goal:
     tag: target
 meta:
   family: corridor_tight
-  params: {length: 60.0, width: 2.5, target_size: 3.0, agent_radius: 0.5, agent_max_speed: 5.0}
+  params: {target_size: 3.0, agent_radius: 0.5, agent_max_speed: 5.0, length: 60.0, width: 2.5}

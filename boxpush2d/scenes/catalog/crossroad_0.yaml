@@ -54,10 +54,10 @@ goal:
 meta:
   family: crossroad
   params:
-    arena: [40.0, 40.0]
-    width: 6.0
-    exit: random
     target_size: 3.0
     agent_radius: 0.5
     agent_max_speed: 5.0
+    arena: [40.0, 40.0]
+    width: 6.0
+    exit: random
   exit: straight

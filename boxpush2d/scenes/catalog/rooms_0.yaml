@@ -40,9 +40,9 @@ goal:
 meta:
   family: rooms
   params:
-    arena: [40.0, 20.0]
-    wall_thickness: 1.0
-    gap: 3.0
     target_size: 3.0
     agent_radius: 0.5
     agent_max_speed: 5.0
+    arena: [40.0, 20.0]
+    wall_thickness: 1.0
+    gap: 3.0

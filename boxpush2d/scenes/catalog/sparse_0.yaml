@@ -71,6 +71,7 @@ meta:
     ignore_orientation: false
     tolerance_position: 0.75
     tolerance_angle: 0.35
+    symmetric_goal: false
     box_size: [1.5, 1.0]
     box_level: 1
     box_mass: 10.0

@@ -33,8 +33,8 @@ goal:
 meta:
   family: turn
   params:
-    arena: [30.0, 30.0]
-    width: 6.0
     target_size: 3.0
     agent_radius: 0.5
     agent_max_speed: 5.0
+    arena: [30.0, 30.0]
+    width: 6.0

@@ -47,6 +47,7 @@ meta:
     light_mass: 10.0
     heavy_mass: 50.0
     configuration: 0
+    configurations: null
     facing: null
     friction: 0.5
     agent_radius: 0.4
