@@ -19,7 +19,7 @@ hyperparameters: {learning_rate: 1.0e-3, n_steps: 256, batch_size: 256, gamma: 0
 network: {hidden_units: 64, num_layers: 2, activation: tanh}
 n_envs: 4
 vec_env: dummy
-total_timesteps: 150000
+total_timesteps: 100000
 seed: 0
 eval: {every: 50000, episodes: 20, wall: 300.0}
 checkpoint_every: 50000
