@@ -38,9 +38,11 @@ def evaluate_run(
 
     torch.set_num_threads(1)
     env_id, kwargs, policy = load_policy(Path(run_dir), None, None)
-    return {
-        name: evaluate(env_id, merge(kwargs, cell), policy, episodes, seed, wall)[1] for name, cell in cells.items()
-    }
+    out = {}
+    for name, cell in cells.items():
+        rows, agg, _ = evaluate(env_id, merge(kwargs, cell), policy, episodes, seed, wall)
+        out[name] = {"aggregate": agg, "episodes": [{k: r.get(k) for k in keep} for r in rows] if keep else []}
+    return out
 
 
 def main() -> None:

@@ -41,6 +41,24 @@ FINDINGS = [
         ],
     ),
     (
+        "box_manipulation/collision_clutter",
+        "box_manipulation/findings_collision_clutter.md",
+        [
+            ("cluttered floor: without collision the agent hits obstacles more", "collisions", "", "full",
+             "no_collision"),
+            ("... and delivers the box as often", "success_rate", "", "full", "no_collision"),
+        ],
+    ),
+    (
+        "box_manipulation/orientation_weight",
+        "box_manipulation/findings_orientation_weight.md",
+        [
+            (f"orientation weight {w} (study: 0.1)", m, "", "w0.1", f"w{w}")
+            for m in ("final_orientation_error", "success_rate")
+            for w in ("1", "3")
+        ],
+    ),
+    (
         "exploration/study",
         "exploration/findings.md",
         [
