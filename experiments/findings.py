@@ -89,7 +89,8 @@ def cell(summary: dict, variant: str, scene: str, metric: str) -> dict | None:
 def fmt(c: dict | None) -> str:
     if not c or c.get("mean") is None:
         return "–"
-    return f"{c['mean']:.3g} [{c['ci_low']:.3g}, {c['ci_high']:.3g}] (n={c['n']})"
+    low, high = (("–" if c[k] is None else f"{c[k]:.3g}") for k in ("ci_low", "ci_high"))
+    return f"{c['mean']:.3g} [{low}, {high}] (n={c['n']})"
 
 
 def main() -> None:
