@@ -153,6 +153,19 @@ def _shape_sweep(kind, nv, verts, norms, circ, bb, ax, ay, bx, by, r2):
     return _circle_sweep(cx, cy, r1, ax, ay, bx, by, r2)
 
 
+@njit(cache=True, inline="always")
+def _slab(a, inv, lo, hi):
+    """Ray parameters [t0, t1] inside the slab lo <= x <= hi along one axis; (inf, -inf) for a ray
+    parallel to the slab and outside it, so that the caller's t_in > t_out rejects the box."""
+    if inv == np.inf:
+        if a < lo or a > hi:
+            return np.inf, -np.inf
+        return -np.inf, np.inf
+    u = (lo - a) * inv
+    v = (hi - a) * inv
+    return min(u, v), max(u, v)
+
+
 @njit(cache=True)
 def _place_bodies(e, pose, dyn_base, dyn_count, dyn_kind, dyn_nv, loc_verts, loc_norms, dyn_radius,
                   kind, nv, verts, norms, circ, bb):  # fmt: skip
@@ -248,28 +261,8 @@ def sense(envs, pose,
                 if (grp[e, s] != 0 and grp[e, s] == q_group) or (cat[e, s] & q_mask) == 0 or smask[e, s] == 0:
                     s += 1
                     continue
-                if inv_x == np.inf:
-                    if ax < bb[e, s, 0] - radius or ax > bb[e, s, 2] + radius:
-                        s += 1
-                        continue
-                    tx0 = -np.inf
-                    tx1 = np.inf
-                else:
-                    u = (bb[e, s, 0] - radius - ax) * inv_x
-                    v = (bb[e, s, 2] + radius - ax) * inv_x
-                    tx0 = min(u, v)
-                    tx1 = max(u, v)
-                if inv_y == np.inf:
-                    if ay < bb[e, s, 1] - radius or ay > bb[e, s, 3] + radius:
-                        s += 1
-                        continue
-                    ty0 = -np.inf
-                    ty1 = np.inf
-                else:
-                    u = (bb[e, s, 1] - radius - ay) * inv_y
-                    v = (bb[e, s, 3] + radius - ay) * inv_y
-                    ty0 = min(u, v)
-                    ty1 = max(u, v)
+                tx0, tx1 = _slab(ax, inv_x, bb[e, s, 0] - radius, bb[e, s, 2] + radius)
+                ty0, ty1 = _slab(ay, inv_y, bb[e, s, 1] - radius, bb[e, s, 3] + radius)
                 t_in = max(tx0, ty0)
                 t_out = min(tx1, ty1)
                 if t_in > t_out or t_out < 0.0 or t_in >= best:
