@@ -37,6 +37,14 @@ def actions(space: gym.Space, steps: int, seed: int = 0) -> list[np.ndarray]:
     return [np.stack([space.sample() for _ in range(N)]) for _ in range(steps)]
 
 
+def pair(
+    env_id: str, mode: AutoresetMode = AutoresetMode.NEXT_STEP, **kwargs
+) -> tuple[SyncVectorEnv, BatchedVectorEnv]:
+    """The reference (N single envs in a SyncVectorEnv) and the batched env, built alike."""
+    ref = SyncVectorEnv([lambda: gym.make(env_id, **kwargs) for _ in range(N)], autoreset_mode=mode)
+    return ref, BatchedVectorEnv(env_id, N, autoreset_mode=mode, **kwargs)
+
+
 def assert_same(a, b, where: str) -> None:
     """Equal infos (or values): floats within 1e-5 (observations) or 1e-9, the rest exactly."""
     if isinstance(a, tuple | list) and not isinstance(b, str):
@@ -109,9 +117,7 @@ def test_batched_matches_single_envs_over_long_rollouts(env_id, with_vector_entr
 
 def test_same_step_autoreset_gives_final_obs_and_final_info():
     env_id = "boxpush2d/Push-v0"
-    mode = AutoresetMode.SAME_STEP
-    ref = SyncVectorEnv([lambda: gym.make(env_id, **SHORT) for _ in range(N)], autoreset_mode=mode)
-    bat = BatchedVectorEnv(env_id, N, autoreset_mode=mode, **SHORT)
+    ref, bat = pair(env_id, AutoresetMode.SAME_STEP, **SHORT)
     assert_same(bat.reset(seed=5), ref.reset(seed=5), "reset")
     finals = 0
     for t, a in enumerate(actions(ref.single_action_space, 400)):
@@ -143,9 +149,7 @@ def test_env_i_behaves_as_a_single_env_reset_with_seed_plus_i():
 
 def test_partial_reset_with_a_mask_and_disabled_autoreset():
     env_id = "boxpush2d/Push-v0"
-    mode = AutoresetMode.DISABLED
-    ref = SyncVectorEnv([lambda: gym.make(env_id, **SHORT) for _ in range(N)], autoreset_mode=mode)
-    bat = BatchedVectorEnv(env_id, N, autoreset_mode=mode, **SHORT)
+    ref, bat = pair(env_id, AutoresetMode.DISABLED, **SHORT)
     assert_same(bat.reset(seed=2), ref.reset(seed=2), "reset")
     for t, a in enumerate(actions(ref.single_action_space, 300)):
         r, b = ref.step(a), bat.step(a)
@@ -170,8 +174,7 @@ def test_stacked_thick_rays_and_every_part_match():
         "randomize": {"agent_angle": True},
         "action_mode": "continuous",
     }  # fmt: skip
-    ref = SyncVectorEnv([lambda: gym.make("boxpush2d/Push-v0", **kwargs) for _ in range(N)])
-    bat = BatchedVectorEnv("boxpush2d/Push-v0", N, **kwargs)
+    ref, bat = pair("boxpush2d/Push-v0", **kwargs)
     assert_same(bat.reset(seed=9), ref.reset(seed=9), "reset")
     for t, a in enumerate(actions(ref.single_action_space, 400)):
         assert_same(bat.step(a), ref.step(a), f"step {t}")
