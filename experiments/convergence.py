@@ -21,6 +21,10 @@ from boxpush2d.ablation.stats import mean_ci
 from boxpush2d.ablation.store import Store
 
 
+def interval(e: dict, digits: int = 2) -> str:
+    return f"{e['value']:.{digits}f} [{e['low']:.{digits}f}, {e['high']:.{digits}f}]"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("study_dir", type=Path)
@@ -70,12 +74,9 @@ def main() -> None:
         }
         summary[v] = s
 
-        def f(e, digits=2):
-            return f"{e['value']:.{digits}f} [{e['low']:.{digits}f}, {e['high']:.{digits}f}]"
-
         lines.append(
-            f"| {v} | {s['reached']} | {f(s['timesteps_to_threshold'], 0) if hit else '–'} | {f(s['auc'])} "
-            f"| {f(s['final'])} |"
+            f"| {v} | {s['reached']} | {interval(s['timesteps_to_threshold'], 0) if hit else '–'} | {interval(s['auc'])} "
+            f"| {interval(s['final'])} |"
         )
     doc = {"command": command, "metric": args.metric, "threshold": args.threshold, "variants": summary}
     args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -76,6 +76,13 @@ def friction(findings: dict, lines: list[str]) -> None:
     lines += ["", "![alpha histogram](alpha_histogram.png)", ""]
 
 
+def rate(run: dict, names: list[str], key: str) -> float | None:
+    """A run's mean of one metric over the given cells (configurations)."""
+    vals = [run["cells"][c]["aggregate"].get(key) for c in names]
+    vals = [x for x in vals if x is not None and np.isfinite(x)]
+    return float(np.mean(vals)) if vals else None
+
+
 def mass(findings: dict, lines: list[str]) -> None:
     doc = json.loads((HERE / "mass" / "configurations.json").read_text())
     variants = sorted({r["variant"] for r in doc["runs"]})
@@ -92,11 +99,6 @@ def mass(findings: dict, lines: list[str]) -> None:
     ]
     for i, v in enumerate(variants):
         runs = [r for r in doc["runs"] if r["variant"] == v]
-
-        def rate(run, names, key):
-            vals = [run["cells"][c]["aggregate"].get(key) for c in names]
-            vals = [x for x in vals if x is not None and np.isfinite(x)]
-            return float(np.mean(vals)) if vals else None
 
         trained = [c for c in cells if int(c[1:]) in TRAINED]
         held = [c for c in cells if int(c[1:]) not in TRAINED]
