@@ -61,6 +61,8 @@ class NetworkConfig(Closed):
     hidden_units: Annotated[int, Field(ge=1)] = 256
     num_layers: Annotated[int, Field(ge=1, le=8)] = 2
     activation: Literal["silu", "tanh", "relu"] = "silu"  # silu is ML-Agents' swish
+    # standardise observations inside the policy (training.normalize.RunningNorm), saved with it
+    normalize_observations: bool = False
 
 
 class EvalConfig(Closed):
@@ -69,6 +71,8 @@ class EvalConfig(Closed):
     seed: int = 10_000  # evaluation scenes use seeds seed, seed + 1, ...
     deterministic: bool = True
     wall: Annotated[float, Field(gt=0)] | None = None  # [s] of simulated time for CPM/TPM/CPT
+    # with a curriculum: evaluate on the current lesson (True) or on the task as configured (False)
+    follow_curriculum: bool = True
 
 
 class IntrinsicConfig(Closed):

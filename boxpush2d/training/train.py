@@ -22,6 +22,7 @@ from boxpush2d.render.trajectory import save_trajectory
 from boxpush2d.scenes.io import write_text_atomic
 from boxpush2d.training.config import RunConfig, algo_class
 from boxpush2d.training.evaluate import evaluate, model_policy, write_csv
+from boxpush2d.training.normalize import NormStats, RunningNorm
 
 ACTIVATIONS = {"silu": torch.nn.SiLU, "tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
 EVAL_COLUMNS = (
@@ -85,7 +86,7 @@ class TaskEval(BaseCallback):
         return True
 
     def _lesson_values(self) -> dict[str, Any] | None:
-        if self.curriculum is None:
+        if self.curriculum is None or not self.cfg.eval.follow_curriculum:
             return None
         return self.curriculum.values(np.random.default_rng(self.cfg.eval.seed))
 
@@ -216,13 +217,20 @@ def make_env(cfg: RunConfig):
     return venv
 
 
-def _new_model(cfg: RunConfig, venv):
-    cls = algo_class(cfg.algo)
+def policy_kwargs(cfg: RunConfig) -> dict[str, Any]:
+    """The policy's architecture, rebuilt from the run config (never read from a model file)."""
     net = cfg.network
-    policy_kwargs = {
+    kwargs: dict[str, Any] = {
         "net_arch": [net.hidden_units] * net.num_layers,
         "activation_fn": ACTIVATIONS[net.activation],
     }
+    if net.normalize_observations:
+        kwargs["features_extractor_class"] = RunningNorm
+    return kwargs
+
+
+def _new_model(cfg: RunConfig, venv):
+    cls = algo_class(cfg.algo)
     policy = "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy"
     return cls(
         policy,
@@ -230,7 +238,7 @@ def _new_model(cfg: RunConfig, venv):
         seed=cfg.seed,
         device="cpu",
         verbose=0,
-        policy_kwargs=policy_kwargs,
+        policy_kwargs=policy_kwargs(cfg),
         **cfg.hyperparameters,
     )
 
@@ -265,6 +273,8 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     stats = TermStats()
     evaluator = TaskEval(cfg, run_dir)
     callbacks: list[BaseCallback] = [stats, evaluator]
+    if cfg.network.normalize_observations:
+        callbacks.insert(0, NormStats())
     curriculum_cb = _curriculum_callback(cfg, run_dir, state.get("curriculum"))
     if curriculum_cb is not None:
         callbacks.insert(0, curriculum_cb)  # lessons move before the evaluation reads them
