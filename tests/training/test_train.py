@@ -201,3 +201,34 @@ def test_batched_vec_env_trains_like_the_reference(tmp_path):
         b = [float(r[key]) for r in runs["batched"] if r[key]]
         assert len(a) == len(b) > 0
         assert a == pytest.approx(b, rel=1e-4, abs=1e-6), key
+
+
+def test_evaluation_follows_the_lesson_unless_told_to_use_the_configured_task(tmp_path):
+    from boxpush2d.curriculum import Curriculum
+    from boxpush2d.training.train import TaskEval
+
+    lessons = {"environment_parameters": {"scene_params.goal_position": {"curriculum": [
+        {"name": "Near", "value": [11.0, 8.0],
+         "completion_criteria": {"measure": "success_rate", "threshold": 0.9, "min_lesson_length": 10}},
+        {"name": "Far", "value": [12.5, 8.0]},
+    ]}}}  # fmt: skip
+    for follow, expected in ((True, {"scene_params.goal_position": [11.0, 8.0]}), (False, None)):
+        cfg = load_run_config(tiny_config(tmp_path, eval={"every": 512, "episodes": 3, "follow_curriculum": follow}))
+        evaluator = TaskEval(cfg, tmp_path)
+        evaluator.curriculum = Curriculum.from_dict(lessons, source="test")
+        assert evaluator._lesson_values() == expected
+
+
+def test_a_normalised_policy_trains_saves_and_evaluates(tmp_path):
+    cfg = tiny_config(tmp_path, network={"hidden_units": 32, "num_layers": 2, "normalize_observations": True})
+    run = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    from stable_baselines3 import PPO
+
+    from boxpush2d.training.normalize import norm_layers
+
+    (layer,) = norm_layers(PPO.load(run / "model.zip", device="cpu").policy)
+    assert layer.count.item() > 0 and float(layer.var.min()) >= 0.0  # statistics were gathered and saved
+    out = runner.invoke(app, ["eval", str(run), "--episodes", "2"])
+    assert out.exit_code == 0, out.output
