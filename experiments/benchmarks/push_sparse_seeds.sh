@@ -12,13 +12,14 @@ cd "$(dirname "$0")/../.."
 BIN=${BIN:-.venv/bin}
 SEEDS=${SEEDS:-0 1 2 3 4}
 PARALLEL=${PARALLEL:-2}
+RUNS=${RUNS:-runs}  # where the run folders go; one outside the checkout survives a fresh clone
 run() {
-  local dir="runs/push_sparse/seed_$1"
+  local dir="$RUNS/push_sparse/seed_$1"
   if [ -f "$dir/summary.json" ]; then echo "seed $1: finished"; return; fi
   if [ -f "$dir/config.yaml" ]; then
-    "$BIN/boxpush2d" train configs/push_sparse.yaml --seed "$1" --run-dir "$dir" --resume --no-progress
+    "$BIN/python" -m boxpush2d train configs/push_sparse.yaml --seed "$1" --run-dir "$dir" --resume --no-progress
   else
-    "$BIN/boxpush2d" train configs/push_sparse.yaml --seed "$1" --run-dir "$dir" --no-progress
+    "$BIN/python" -m boxpush2d train configs/push_sparse.yaml --seed "$1" --run-dir "$dir" --no-progress
   fi
 }
 running=0

@@ -12,7 +12,9 @@ HERE = Path(__file__).parent
 COMMANDS = {
     "ppo_time_to_90_push_easy.json": "python experiments/benchmarks/ppo_time_to_success.py configs/push_easy.yaml "
     "--target 0.9 --budget 200000 --out experiments/benchmarks/ppo_time_to_90_push_easy.json",
-    "ppo_time_to_90_push_sparse.json": "python experiments/benchmarks/ppo_time_to_success.py configs/push_sparse.yaml "
+    # made with configs/push_sparse.yaml as it was at commit f7adffb, before the recipe of push_recipe/
+    "ppo_time_to_90_push_sparse.json": "git show f7adffb:configs/push_sparse.yaml > /tmp/push_sparse_f7adffb.yaml && "
+    "python experiments/benchmarks/ppo_time_to_success.py /tmp/push_sparse_f7adffb.yaml "
     "--target 0.9 --budget 400000 --chunk 50000 --episodes 50 "
     "--out experiments/benchmarks/ppo_time_to_90_push_sparse.json",
 }

@@ -12,5 +12,5 @@ vec_env: batched
 total_timesteps: 1000000
 seed: 0
 eval: {every: 100000, episodes: 30, follow_curriculum: false}
-curriculum: experiments/push_recipe/probes/push_curriculum.yaml
+curriculum: configs/push_curriculum.yaml
 checkpoint_every: 100000
