@@ -20,6 +20,13 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 KEPT = ("config.yaml", "eval.csv", "progress.csv", "summary.json", "curriculum.csv")
+# Why a probe stopped before its budget (the machine has two cores; probes made room for the seeds).
+NOTES = {
+    "p2_norm_approach": "stopped early to free a core: no success on the full task without the curriculum",
+    "p3_curriculum": "continued as seed 0 of configs/push_sparse.yaml (the same recipe): "
+    "experiments/benchmarks/push_sparse/seed_0",
+    "p4_curriculum_no_norm": "stopped after its fourth evaluation to free a core",
+}
 
 
 def _rows(path: Path) -> list[dict[str, str]]:
@@ -71,14 +78,15 @@ def main() -> None:
         "Success is the trainer's deterministic evaluation on the full task (30 shared scenes) at each",
         "evaluation step; errors are the final box position [m] and orientation [rad] errors.",
         "",
-        "| probe | what it changes | timesteps | success at each eval | best | final pos. err. | final orient. err. | lesson reached |",
-        "|---|---|---|---|---|---|---|---|",
+        "| probe | what it changes | timesteps | success at each eval | best | final pos. err. | final orient. err. "
+        "| lesson reached | note |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for cfg in sorted((HERE / "probes").glob("p*.yaml")):
         probe = cfg.stem
         evals = _rows(HERE / "results" / probe / "eval.csv")
         if not evals:
-            lines.append(f"| {probe} | {_what(probe)} | not run | | | | | |")
+            lines.append(f"| {probe} | {_what(probe)} | not run | | | | | | |")
             continue
         curve = " ".join(_fmt(r["success_rate"]) for r in evals)
         best = max(float(r["success_rate"]) for r in evals)
@@ -87,7 +95,8 @@ def main() -> None:
         lesson = f"{lessons[-1]['lesson_name']} at {int(lessons[-1]['timesteps']):,}" if lessons else "-"
         lines.append(
             f"| {probe} | {_what(probe)} | {int(last['timesteps']):,} | {curve} | {best:.2f} "
-            f"| {_fmt(last['final_position_error'])} | {_fmt(last['final_orientation_error'])} | {lesson} |"
+            f"| {_fmt(last['final_position_error'])} | {_fmt(last['final_orientation_error'])} | {lesson} "
+            f"| {NOTES.get(probe, '')} |"
         )
     (HERE / "PROBES.md").write_text("\n".join(lines) + "\n")
 
