@@ -272,7 +272,7 @@ def record_cmd(
     algo: Annotated[str | None, typer.Option(help="Algorithm of a bare .zip.")] = None,
 ) -> None:
     """Record a policy's episodes (poses, actions, reward terms, contacts, energy, rays) to a file."""
-    from boxpush2d.render.trajectory import save_trajectory
+    from boxpush2d.episodes import save_trajectory
     from boxpush2d.training.evaluate import evaluate, load_policy
 
     env_id, kwargs, policy = load_policy(model, env, algo)
@@ -299,13 +299,13 @@ def video_cmd(
     """Render recorded episodes to a video without a screen."""
     import itertools
 
-    from boxpush2d.render.trajectory import load_trajectory, trajectory_path
+    from boxpush2d.episodes import load_trajectory
     from boxpush2d.render.video import episode_frames, grid_frames, parse_size, write_video
 
     wh = parse_size(size)
     chosen = []
     for path in inputs:
-        eps, _ = load_trajectory(trajectory_path(path))
+        eps, _ = load_trajectory(path)
         index = _parse_indices(episodes, len(eps), path)
         label = path.name if len(inputs) > 1 else None
         chosen += [

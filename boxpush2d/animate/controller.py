@@ -30,8 +30,8 @@ from boxpush2d.animate.planner import BoxPlan, PlannerConfig, box_goals, direct_
 from boxpush2d.animate.scripted import box_gap
 from boxpush2d.config import Closed
 from boxpush2d.envs import goals as goal_measures
+from boxpush2d.episodes import Episode, EpisodeRecorder
 from boxpush2d.errors import BoxPushError
-from boxpush2d.render.trajectory import CONTACT_KINDS, Episode
 from boxpush2d.scenes.spec import Goal, SceneSpec
 
 Policy = Callable[[np.ndarray], Any]
@@ -105,86 +105,6 @@ class AnimationResult:
         }
 
 
-class _Recorder:
-    """Accumulates the states and decisions of every phase into one Episode."""
-
-    def __init__(self, bodies: list[str]):
-        self.bodies = bodies
-        self.time: list[float] = []
-        self.pose: list[list] = []
-        self.velocity: list[list] = []
-        self.rays: list[np.ndarray | None] = []
-        self.tags: list[np.ndarray | None] = []
-        self.rows: dict[str, list] = {k: [] for k in ("action", "reward", "terms", "began", "touching", "energy")}
-        self.success: list[bool] = []
-        self.collisions: list[int] = []
-        self.ray_config = None
-
-    def state(self, env, t0: float) -> None:
-        w = env.world
-        self.time.append(t0 + w.time)
-        self.pose.append([w.pose(n) for n in self.bodies])
-        self.velocity.append([w.velocity(n) for n in self.bodies])
-        sensor = env.sensors.get("agent")
-        if sensor is None:
-            self.rays.append(None)
-            self.tags.append(None)
-            return
-        if self.ray_config is None:
-            self.ray_config = sensor
-        names = list(sensor.config.detectable_tags)
-        self.rays.append(np.array(sensor.last_fractions, dtype=np.float32))
-        self.tags.append(np.array([names.index(t) if t in names else -1 for t in sensor.last_tags], dtype=np.int8))
-
-    def step(self, action, reward: float, info: dict, began: list[str], collisions: int) -> None:
-        r = self.rows
-        r["action"].append(np.atleast_1d(np.asarray(action, dtype=float)))
-        r["reward"].append(float(reward))
-        r["terms"].append({k[len("reward/") :]: v for k, v in info.items() if k.startswith("reward/")})
-        r["began"].append([began.count(k) for k in CONTACT_KINDS])
-        r["touching"].append([float(k in info["touching"]) for k in CONTACT_KINDS])
-        r["energy"].append(float(info["energy"]))
-        self.success.append(False)
-        self.collisions.append(collisions)
-
-    def episode(self, scene: SceneSpec, seed: int | None, meta: dict[str, Any]) -> Episode:
-        r = self.rows
-        steps = len(r["reward"])
-        terms = list(dict.fromkeys(k for row in r["terms"] for k in row))
-        width = max([len(a) for a in r["action"]] or [1])
-        action = np.zeros((steps, width))
-        for i, a in enumerate(r["action"]):
-            action[i, : len(a)] = a
-        sensor = self.ray_config
-        same_rays = sensor is not None and len({None if x is None else x.shape for x in self.rays}) == 1
-        return Episode(
-            scene=scene,
-            bodies=list(self.bodies),
-            terms=terms,
-            time=np.array(self.time),
-            pose=np.array(self.pose, dtype=float).reshape(steps + 1, len(self.bodies), 3),
-            velocity=np.array(self.velocity, dtype=float).reshape(steps + 1, len(self.bodies), 3),
-            action=action,
-            reward=np.array(r["reward"]),
-            term_values=np.array([[row.get(t, 0.0) for t in terms] for row in r["terms"]]).reshape(steps, len(terms)),
-            began=np.array(r["began"], dtype=np.int16).reshape(-1, len(CONTACT_KINDS)),
-            touching=np.array(r["touching"], dtype=np.int8).reshape(-1, len(CONTACT_KINDS)),
-            energy=np.array(r["energy"]),
-            success=np.array(self.success, dtype=bool),
-            collisions=np.array(self.collisions, dtype=np.int32),
-            targets=np.zeros(steps, dtype=np.int32),
-            rays=np.stack(self.rays) if same_rays else None,
-            ray_tags=np.stack(self.tags) if same_rays else None,
-            ray_tag_names=list(sensor.config.detectable_tags) if same_rays else [],
-            ray_angles=[float(a) for a in sensor.angles] if same_rays else [],
-            ray_length=float(sensor.config.ray_length) if same_rays else 0.0,
-            env_id="boxpush2d/animate",
-            env_kwargs={},
-            seed=seed,
-            meta=meta,
-        )
-
-
 class Animator:
     """Runs the animation of one scene with a push and a navigation policy."""
 
@@ -215,7 +135,7 @@ class Animator:
         self.t0 = 0.0
         self.collisions = 0
         self.touching: set[str] = set()
-        self.recorder = _Recorder([a.name for a in s.agents] + [b.name for b in s.boxes])
+        self.recorder = EpisodeRecorder([a.name for a in s.agents] + [b.name for b in s.boxes])
         self.phases: list[dict[str, Any]] = []
         self._checked: set[str] = set()
 
@@ -270,7 +190,7 @@ class Animator:
         env, obs = self._env(role, box, goal, kind)
         if not self.recorder.time:
             self.recorder.state(env, self.t0)
-        start_step, start = len(self.recorder.rows["reward"]), self.t0
+        start_step, start = self.recorder.steps, self.t0
         watch = _Watch(cfg, 0.5 * math.hypot(*self.scene.box(box).size), goal.angle is not None)
         first = True
         while True:
@@ -285,7 +205,7 @@ class Animator:
                 first = False
             self.touching = set(info["touching"])
             self.collisions += sum(began.count(k) for k in _COLLISION_KINDS)
-            self.recorder.step(action, reward, info, began, self.collisions)
+            self.recorder.step(action, reward, info, began, self.collisions, success=False, targets=0)
             self.recorder.state(env, self.t0)
             if terminated or (kind == "push" and self._passed(*env.world.pose(box)[:2], line)):
                 outcome = "reached" if kind == "push" else "arrived"
@@ -307,7 +227,7 @@ class Animator:
                 "box": box,
                 "leg": leg,
                 "start_step": start_step,
-                "end_step": len(self.recorder.rows["reward"]),
+                "end_step": self.recorder.steps,
                 "start_time": start,
                 "end_time": self.t0,
                 "outcome": outcome,
@@ -358,13 +278,13 @@ class Animator:
             env, _ = self._env(self.navigate, self.goals[0].box, self.goals[0], "navigate")
             self.recorder.state(env, self.t0)
         rec = self.recorder
-        if delivered == [g.box for g in self.goals] and rec.success:
-            rec.success[-1] = True
+        if delivered == [g.box for g in self.goals]:
+            rec.mark_success()
         policies = {"push": self.push.label, "navigate": self.navigate.label}
         meta = {
             "agent": self.scene.agent().name,
             "box": self.goals[0].box,
-            "return": float(np.sum(rec.rows["reward"])),
+            "return": rec.total_reward,
             "animation": {
                 "boxes": [g.box for g in self.goals],
                 "delivered": delivered,
@@ -375,7 +295,7 @@ class Animator:
                 "phases": self.phases,
             },
         }
-        episode = rec.episode(self.scene, self.seed, meta)
+        episode = rec.episode(self.scene, self.seed, meta, env_id="boxpush2d/animate")
         return AnimationResult(
             scene=self.scene,
             episode=episode,

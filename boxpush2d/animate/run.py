@@ -18,10 +18,10 @@ import numpy as np
 from boxpush2d.animate.controller import AnimationResult, Animator, ControllerConfig, RolePolicy
 from boxpush2d.animate.scripted import ScriptedNavigator, ScriptedPusher
 from boxpush2d.animate.styles import DEFAULT_STYLE, SCRIPTED, get_style
+from boxpush2d.episodes import TRAJECTORY_FILE
 from boxpush2d.errors import BoxPushError
 from boxpush2d.scenes.spec import SceneSpec
 
-TRAJECTORY_FILE = "trajectories.npz"
 VIDEO_FILE = "animation.mp4"
 HTML_FILE = "viewer.html"
 SUMMARY_FILE = "summary.json"
@@ -103,7 +103,7 @@ def overlay(result: AnimationResult, size: tuple[int, int]) -> Callable[[np.ndar
 
 def write_outputs(result: AnimationResult, out: Path, video: bool = True, html: bool = True,
                   size: tuple[int, int] = (640, 640), fps: float = 10.0) -> dict[str, Path]:  # fmt: skip
-    from boxpush2d.render.trajectory import save_trajectory
+    from boxpush2d.episodes import save_trajectory
     from boxpush2d.scenes.io import write_text_atomic
 
     out = Path(out)

@@ -114,6 +114,22 @@ class RaySensor:
         with np.errstate(divide="ignore"):
             return np.minimum(np.where(c > 1e-12, hx / c, np.inf), np.where(s > 1e-12, hy / s, np.inf))
 
+    def layout(self) -> dict:
+        """The ray layout as plain data, for recordings and exported policies: the owner, per ray its
+        angle [rad] from the heading and the offset [m] from the owner's centre where it starts, the
+        length [m], the cast radius [m], the detectable tags (one-hot order), floats per ray and stack."""
+        cfg = self.config
+        return {
+            "owner": self.owner,
+            "angles": [float(a) for a in self.angles],
+            "offsets": [float(o) for o in self._offsets],
+            "length": float(cfg.ray_length),
+            "cast_radius": float(cfg.cast_radius),
+            "tags": list(cfg.detectable_tags),
+            "ray_width": cfg.ray_width,
+            "stack": cfg.stack,
+        }
+
     def cast(self) -> np.ndarray:
         """One frame of encodings, shape (n_rays, n_tags + 2)."""
         x, y, heading = self.world.pose(self.owner)

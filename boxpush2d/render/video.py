@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 
 import imageio.v2 as imageio
 import numpy as np
 
+from boxpush2d.episodes import Episode
 from boxpush2d.errors import BoxPushError
 from boxpush2d.render.frames import FrameRenderer, sheet
-from boxpush2d.render.trajectory import Episode
 
 FORMATS = (".mp4", ".gif")
 
@@ -36,20 +35,10 @@ def episode_frames(
 
 
 def _ray_segments(ep: Episode, t: int):
-    if ep.rays is None or not ep.ray_angles:
+    if not ep.has_rays:
         return []
-    agent = ep.meta.get("agent") or ep.bodies[0]
-    x, y, heading = ep.path(agent)[t]
-    radius = ep.scene.agent(agent).radius
-    out = []
-    for k, a in enumerate(ep.ray_angles):
-        dx, dy = math.cos(heading + a), math.sin(heading + a)
-        start = (x + radius * dx, y + radius * dy)
-        reach = float(ep.rays[t, k]) * ep.ray_length
-        tag_i = int(ep.ray_tags[t, k])
-        tag = ep.ray_tag_names[tag_i] if tag_i >= 0 else None
-        out.append((start, (start[0] + reach * dx, start[1] + reach * dy), tag))
-    return out
+    start, end, tags = ep.ray_segments(t)
+    return [(tuple(s), tuple(e), tag) for s, e, tag in zip(start, end, tags, strict=True)]
 
 
 def _hud(ep: Episode, t: int) -> list[str]:

@@ -22,13 +22,12 @@ from pathlib import Path
 import numpy as np
 import viser
 
+from boxpush2d.episodes import TRAJECTORY_FILE, Episode, load_trajectory
 from boxpush2d.errors import BoxPushError
 from boxpush2d.render.frames import GOAL, RAY_COLORS, TARGET, WALL, friction_shade
-from boxpush2d.render.trajectory import Episode, load_trajectory
 from boxpush2d.scenes.geometry import ccw, obstacle_polygon, rect_polygon, target_polygon
 from boxpush2d.scenes.spec import SceneSpec
 
-TRAJECTORY_FILE = "trajectories.npz"
 WALL_HEIGHT = 0.6  # [m]
 OBSTACLE_HEIGHT = 1.0  # [m]
 BOX_HEIGHT = 0.7  # [m]
@@ -176,21 +175,11 @@ def yaw(angle: float) -> tuple[float, float, float, float]:
 
 def ray_segments(ep: Episode, t: int) -> tuple[np.ndarray, np.ndarray]:
     """The agent's rays at state t as (R, 2, 3) segments and (R, 2, 3) colours by the tag hit."""
-    agent = ep.scene.agent(ep.meta.get("agent"))
-    x, y, a = ep.path(agent.name)[t]
-    ang = a + np.asarray(ep.ray_angles)
-    d = np.c_[np.cos(ang), np.sin(ang)]
-    start = np.array([x, y]) + agent.radius * d
-    end = start + (ep.ray_length * ep.rays[t])[:, None] * d
-    z = 0.5 * AGENT_HEIGHT
-    seg = np.stack([np.c_[start, np.full(len(d), z)], np.c_[end, np.full(len(d), z)]], axis=1)
-    tags = [ep.ray_tag_names[k] if 0 <= k < len(ep.ray_tag_names) else None for k in ep.ray_tags[t]]
+    start, end, tags = ep.ray_segments(t)
+    z = np.full(len(start), 0.5 * AGENT_HEIGHT)
+    seg = np.stack([np.c_[start, z], np.c_[end, z]], axis=1)
     rgb = np.array([RAY_COLORS.get(tag, (90, 160, 230)) for tag in tags], dtype=np.uint8)
     return seg.astype(np.float32), np.repeat(rgb[:, None, :], 2, axis=1)
-
-
-def has_rays(ep: Episode) -> bool:
-    return ep.rays is not None and ep.ray_tags is not None and len(ep.ray_angles) > 0
 
 
 def paths(ep: Episode, kind: str, t: int | None = None, z: float = PATH_Z) -> np.ndarray:
@@ -314,7 +303,7 @@ class SceneDrawer:
 
     def rays(self, t: int, visible: bool = True) -> None:
         """Show the agent's rays at state t, coloured by what each hit."""
-        if not has_rays(self.ep):
+        if not self.ep.has_rays:
             return
         seg, rgb = ray_segments(self.ep, t)
         if self._rays is None:

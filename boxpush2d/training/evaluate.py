@@ -10,7 +10,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from boxpush2d.render.trajectory import Episode, RecordEpisodes
+from boxpush2d.episodes import Episode, RecordEpisodes
 from boxpush2d.training.metrics import EpisodeRecord, aggregate, episode_metrics
 
 Policy = Callable[[np.ndarray], Any]

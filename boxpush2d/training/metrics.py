@@ -36,7 +36,7 @@ class EpisodeRecord:
 
     @classmethod
     def from_episode(cls, ep) -> EpisodeRecord:
-        """From a recorded trajectory episode (boxpush2d.render.trajectory.Episode)."""
+        """From a recorded trajectory episode (boxpush2d.episodes.Episode)."""
         m = ep.meta
         box = ep.path(m["box"]) if m.get("box") else None
         return cls(

@@ -17,8 +17,8 @@ from stable_baselines3.common.logger import configure
 from stable_baselines3.common.utils import set_random_seed
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+from boxpush2d.episodes import TRAJECTORY_FILE, save_trajectory
 from boxpush2d.errors import BoxPushError
-from boxpush2d.render.trajectory import save_trajectory
 from boxpush2d.scenes.io import write_text_atomic
 from boxpush2d.training.config import RunConfig, algo_class
 from boxpush2d.training.evaluate import evaluate, model_policy, write_csv
@@ -286,7 +286,7 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     tmp.replace(run_dir / "model.zip")
     final = evaluator.run(rays=True)
     write_csv(run_dir / "final_episodes.csv", evaluator.last_episodes)
-    save_trajectory(run_dir / "trajectories.npz", evaluator.last_trajectories, meta={"run": str(run_dir)})
+    save_trajectory(run_dir / TRAJECTORY_FILE, evaluator.last_trajectories, meta={"run": str(run_dir)})
     summary = {
         "timesteps": int(model.num_timesteps),
         "wall_seconds": time.perf_counter() - started,

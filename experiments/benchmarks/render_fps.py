@@ -14,7 +14,7 @@ from pathlib import Path
 import gymnasium as gym
 
 import boxpush2d  # noqa: F401
-from boxpush2d.render.trajectory import RecordEpisodes
+from boxpush2d.episodes import RecordEpisodes
 from boxpush2d.render.video import episode_frames, write_video
 
 

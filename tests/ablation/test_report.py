@@ -16,8 +16,8 @@ from boxpush2d.ablation import report as report_mod
 from boxpush2d.ablation.report import fmt, fmt_mean_ci, report_main, write_report
 from boxpush2d.ablation.stats import summarise
 from boxpush2d.ablation.store import Store
+from boxpush2d.episodes import RecordEpisodes, save_trajectory
 from boxpush2d.errors import BoxPushError
-from boxpush2d.render.trajectory import RecordEpisodes, save_trajectory
 
 VARIANTS = ("full", "no_orientation")
 SEEDS = (0, 1, 2)

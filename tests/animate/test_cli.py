@@ -6,8 +6,8 @@ import imageio.v2 as imageio
 import pytest
 
 from boxpush2d.animate import STYLES, animate_main, get_style
+from boxpush2d.episodes import load_trajectory, trajectory_path
 from boxpush2d.errors import BoxPushError, ConfigError
-from boxpush2d.render.trajectory import load_trajectory, trajectory_path
 from boxpush2d.scenes import save
 from tests.animate.conftest import open_scene
 

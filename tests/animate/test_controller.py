@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from boxpush2d.animate import Animator, ControllerConfig, RolePolicy, ScriptedPusher
+from boxpush2d.episodes import load_trajectory, save_trajectory
 from boxpush2d.errors import BoxPushError
-from boxpush2d.render.trajectory import load_trajectory, save_trajectory
 from boxpush2d.scenes import catalog
 from tests.animate.conftest import open_scene, wall_scene
 

@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 
 import boxpush2d  # noqa: F401
 from boxpush2d.cli import app
-from boxpush2d.render.trajectory import RecordEpisodes, save_trajectory
+from boxpush2d.episodes import RecordEpisodes, save_trajectory
 
 runner = CliRunner()
 

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import boxpush2d  # noqa: F401 - registers the envs
+from boxpush2d.episodes import RecordEpisodes, save_trajectory
 from boxpush2d.errors import BoxPushError
-from boxpush2d.render.trajectory import RecordEpisodes, save_trajectory
 from boxpush2d.render.viewer import (
     ViewerError,
     export_html,

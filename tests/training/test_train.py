@@ -146,7 +146,7 @@ def test_curiosity_is_logged_apart_from_the_extrinsic_terms(tmp_path):
 
 
 def test_record_writes_a_trajectory_file_and_train_saves_the_final_one(tmp_path):
-    from boxpush2d.render.trajectory import load_trajectory
+    from boxpush2d.episodes import load_trajectory
 
     cfg = tiny_config(tmp_path)
     run = tmp_path / "run"

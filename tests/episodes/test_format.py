@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import boxpush2d  # noqa: F401
-from boxpush2d.render.trajectory import (
+from boxpush2d.episodes import (
     CONTACT_KINDS,
     RecordEpisodes,
     TrajectoryError,
@@ -86,7 +86,7 @@ def _rewrite(src, dst, header_change=None, drop=None):
 
 def test_wrong_version_format_and_missing_arrays(tmp_path):
     src = save_trajectory(tmp_path / "t.npz", recorded(episodes=1))
-    with pytest.raises(TrajectoryError, match="version 99; this boxpush2d reads version 1"):
+    with pytest.raises(TrajectoryError, match="version 99; this boxpush2d reads versions 1, 2"):
         load_trajectory(_rewrite(src, tmp_path / "v.npz", lambda h: h.update(version=99)))
     with pytest.raises(TrajectoryError, match="format 'movie'"):
         load_trajectory(_rewrite(src, tmp_path / "f.npz", lambda h: h.update(format="movie")))
@@ -94,3 +94,64 @@ def test_wrong_version_format_and_missing_arrays(tmp_path):
         load_trajectory(_rewrite(src, tmp_path / "m.npz", drop=["e0/pose"]))
     with pytest.raises(TrajectoryError, match="invalid scene"):
         load_trajectory(_rewrite(src, tmp_path / "s.npz", lambda h: h["episodes"][0]["scene"].pop("arena")))
+
+
+def test_header_carries_the_sensor_ray_layout_and_segments_match_the_sensor():
+    env = RecordEpisodes(gym.make("boxpush2d/Push-v0", max_steps=5), rays=True)
+    env.reset(seed=3)
+    env.action_space.seed(3)
+    for _ in range(5):
+        env.step(env.action_space.sample())
+    (ep,) = env.episodes
+    sensor = env.unwrapped.sensors["agent"]
+    layout = sensor.layout()
+    assert ep.ray_owner == layout["owner"] == env.unwrapped.agent_name
+    assert ep.ray_angles == layout["angles"] and ep.ray_offsets == layout["offsets"]
+    start, end, tags = ep.ray_segments(ep.steps)  # the last state is the world the sensor saw last
+    for (s, e, tag), s2, e2, tag2 in zip(sensor.segments(), start, end, tags, strict=True):
+        np.testing.assert_allclose(s2, s, atol=1e-9)
+        np.testing.assert_allclose(e2, e, atol=1e-6)  # fractions are stored as float32
+        assert tag2 == tag
+
+
+def test_a_box_sensor_layout_starts_its_rays_at_the_box_edge():
+    from boxpush2d.physics import World
+    from boxpush2d.physics.sensors import RaySensor, RaySensorConfig
+    from boxpush2d.scenes import resolve
+
+    spec = resolve("sparse", 0)
+    box = spec.boxes[0]
+    sensor = RaySensor(RaySensorConfig(n_rays=4), World(spec), box.name)
+    layout = sensor.layout()
+    hx, hy = 0.5 * box.size[0], 0.5 * box.size[1]
+    np.testing.assert_allclose(layout["offsets"], [hx, hy, hx, hy])  # rays at 0, 90, 180, 270 degrees
+    assert layout["owner"] == box.name and len(layout["angles"]) == 4 and layout["ray_width"] == 5
+
+
+def test_version_1_files_migrate_on_load(tmp_path):
+    src = save_trajectory(tmp_path / "t.npz", recorded(episodes=1))
+
+    def to_v1(h):
+        h["version"] = 1
+        for e in h["episodes"]:
+            e.pop("ray_offsets"), e.pop("ray_owner")
+
+    (new,), _ = load_trajectory(src)
+    (old,), _ = load_trajectory(_rewrite(src, tmp_path / "v1.npz", to_v1))
+    radius = old.scene.agent(old.meta["agent"]).radius
+    assert old.ray_owner == old.meta["agent"] and old.ray_offsets == [radius] * len(old.ray_angles)
+    for a, b in zip(new.ray_segments(7), old.ray_segments(7), strict=True):
+        np.testing.assert_array_equal(a, b)  # an agent's offsets are its radius: the same rays
+    with pytest.raises(TrajectoryError, match="12 ray angles but 0 ray offsets"):
+        load_trajectory(_rewrite(src, tmp_path / "bad.npz", lambda h: h["episodes"][0].update(ray_offsets=[])))
+
+
+def test_a_run_directory_loads_through_the_one_loader(tmp_path):
+    from boxpush2d.episodes import TRAJECTORY_FILE
+
+    save_trajectory(tmp_path / TRAJECTORY_FILE, recorded(episodes=1))
+    (ep,), _ = load_trajectory(tmp_path)
+    assert ep.steps == 40
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(TrajectoryError, match=f"a folder without {TRAJECTORY_FILE}"):
+        load_trajectory(tmp_path / "empty")

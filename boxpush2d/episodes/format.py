@@ -1,0 +1,289 @@
+"""The trajectory file: what happened in one or many episodes, saved without pickle.
+
+Format `boxpush2d-trajectory`, version 2: one `.npz` archive (numpy, `allow_pickle=False`) holding
+a JSON header as a uint8 array under `header`, and per episode i the arrays `e{i}/<name>`:
+
+    time      (T+1,)        [s] simulated time; row 0 is the state after reset
+    pose      (T+1, B, 3)   x [m], y [m], angle [rad] of every body named in header `bodies`
+    velocity  (T+1, B, 3)   vx, vy [m/s], omega [rad/s]
+    action    (T, A)        the action as the policy gave it (float64)
+    reward    (T,)          the env's reward
+    terms     (T, K)        every weighted reward term, named in header `terms`
+    began     (T, C)        contacts that began in the decision, per kind in header `contact_kinds`
+    touching  (T, C)        1 where that kind of pair touched during the decision
+    energy    (T,)          [J] work against floor friction on the boxes in the decision
+    success   (T,)          1 on the decision that finished the goal
+    collisions, targets (T,) the episode's running counts of agent collisions and targets
+    rays      (T+1, R)      optional: hit fraction of each agent ray
+    ray_tags  (T+1, R)      optional: index into header `ray_tags` of the tag hit, -1 on a miss
+
+Each header episode carries the scene (a SceneSpec as data), the env id and kwargs, the seed, the
+ray layout of the recorded sensor (`ray_owner`, per ray `ray_angles` [rad] from the owner's heading and
+`ray_offsets` [m] from its centre to where the ray starts, `ray_length` [m]; see
+`RaySensor.layout()`), and free-form `meta`.
+
+Version 1 files (no `ray_offsets`, no `ray_owner`) still load: their rays were the agent's and started at
+its radius, so that is what the migration fills in.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from boxpush2d.errors import BoxPushError
+from boxpush2d.scenes.spec import SceneSpec
+
+FORMAT = "boxpush2d-trajectory"
+VERSION = 2
+READS = (1, 2)  # versions load_trajectory accepts; older ones are migrated on load
+TRAJECTORY_FILE = "trajectories.npz"  # the name of a run's (or an animation's) trajectories
+CONTACT_KINDS = (
+    "agent-box", "agent-obstacle", "agent-wall", "agent-agent", "box-box", "box-obstacle", "box-wall",
+)  # fmt: skip
+ARRAYS = ("time", "pose", "velocity", "action", "reward", "terms", "began", "touching", "energy", "success",
+          "collisions", "targets")  # fmt: skip
+
+
+class TrajectoryError(BoxPushError):
+    """A trajectory file that is missing, truncated, corrupt or of another version."""
+
+
+@dataclass
+class Episode:
+    scene: SceneSpec
+    bodies: list[str]
+    terms: list[str]
+    time: np.ndarray
+    pose: np.ndarray
+    velocity: np.ndarray
+    action: np.ndarray
+    reward: np.ndarray
+    term_values: np.ndarray
+    began: np.ndarray
+    touching: np.ndarray
+    energy: np.ndarray
+    success: np.ndarray
+    collisions: np.ndarray
+    targets: np.ndarray
+    rays: np.ndarray | None = None
+    ray_tags: np.ndarray | None = None
+    ray_tag_names: list[str] = field(default_factory=list)
+    ray_angles: list[float] = field(default_factory=list)
+    ray_length: float = 0.0
+    ray_offsets: list[float] = field(default_factory=list)
+    ray_owner: str = ""
+    env_id: str = ""
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    seed: int | None = None
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def steps(self) -> int:
+        return len(self.reward)
+
+    @property
+    def succeeded(self) -> bool:
+        return bool(self.success.any())
+
+    def body_index(self, name: str) -> int:
+        return self.bodies.index(name)
+
+    def path(self, name: str) -> np.ndarray:
+        """(T+1, 3) poses of one body."""
+        return self.pose[:, self.body_index(name), :]
+
+    def term(self, name: str) -> np.ndarray:
+        return self.term_values[:, self.terms.index(name)]
+
+    @property
+    def has_rays(self) -> bool:
+        return self.rays is not None and self.ray_tags is not None and len(self.ray_angles) > 0
+
+    def ray_segments(self, t: int) -> tuple[np.ndarray, np.ndarray, list[str | None]]:
+        """The recorded rays at state t in the world frame: starts (R, 2), ends (R, 2) and the tag hit."""
+        x, y, heading = self.path(self.ray_owner or self.meta.get("agent") or self.bodies[0])[t]
+        ang = heading + np.asarray(self.ray_angles)
+        d = np.c_[np.cos(ang), np.sin(ang)]
+        start = np.array([x, y]) + np.asarray(self.ray_offsets)[:, None] * d
+        end = start + (self.ray_length * np.asarray(self.rays[t], dtype=float))[:, None] * d
+        names = self.ray_tag_names
+        tags = [names[k] if 0 <= k < len(names) else None for k in self.ray_tags[t]]
+        return start, end, tags
+
+    def header(self) -> dict[str, Any]:
+        return {
+            "scene": self.scene.to_dict(),
+            "bodies": self.bodies,
+            "terms": self.terms,
+            "contact_kinds": list(CONTACT_KINDS),
+            "ray_tags": self.ray_tag_names,
+            "ray_angles": self.ray_angles,
+            "ray_length": self.ray_length,
+            "ray_offsets": self.ray_offsets,
+            "ray_owner": self.ray_owner,
+            "env_id": self.env_id,
+            "env_kwargs": self.env_kwargs,
+            "seed": self.seed,
+            "steps": self.steps,
+            "meta": self.meta,
+        }
+
+
+def _arrays(ep: Episode) -> dict[str, np.ndarray]:
+    out = {
+        "time": ep.time, "pose": ep.pose, "velocity": ep.velocity, "action": ep.action, "reward": ep.reward,
+        "terms": ep.term_values, "began": ep.began, "touching": ep.touching, "energy": ep.energy,
+        "success": ep.success, "collisions": ep.collisions, "targets": ep.targets,
+    }  # fmt: skip
+    if ep.rays is not None:
+        out["rays"], out["ray_tags"] = ep.rays, ep.ray_tags
+    return out
+
+
+def save_trajectory(path: str | os.PathLike, episodes: list[Episode], meta: dict[str, Any] | None = None) -> Path:
+    """Write atomically: a reader never sees half a file."""
+    path = Path(path)
+    header = {
+        "format": FORMAT,
+        "version": VERSION,
+        "meta": meta or {},
+        "episodes": [e.header() for e in episodes],
+    }
+    arrays = {"header": np.frombuffer(json.dumps(header, default=_json_default).encode(), dtype=np.uint8)}
+    for i, ep in enumerate(episodes):
+        for name, arr in _arrays(ep).items():
+            arrays[f"e{i}/{name}"] = np.asarray(arr)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".npz")
+    os.close(fd)
+    try:
+        np.savez_compressed(tmp, **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _json_default(v):
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, SceneSpec):
+        return v.to_dict()
+    raise TypeError(f"cannot store {type(v).__name__} in a trajectory header")
+
+
+def trajectory_path(path: str | os.PathLike) -> Path:
+    """A trajectory file itself, or the final evaluation's trajectories of a run directory."""
+    path = Path(path)
+    if path.is_dir():
+        found = path / TRAJECTORY_FILE
+        if not found.exists():
+            raise TrajectoryError(f"{path}: a folder without {TRAJECTORY_FILE} (is it a finished run?)")
+        return found
+    return path
+
+
+def _migrate_v1(h: dict[str, Any], scene: SceneSpec) -> dict[str, Any]:
+    """Version 1 recorded only the agent's rays, starting at its radius."""
+    if h.get("ray_angles"):
+        agent = scene.agent(h.get("meta", {}).get("agent") or None)
+        h = {**h, "ray_owner": agent.name, "ray_offsets": [float(agent.radius)] * len(h["ray_angles"])}
+    return h
+
+
+def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, Any]]:
+    """Episodes and the file's meta from a trajectory file or a run directory (its TRAJECTORY_FILE);
+    a clear TrajectoryError for anything that is not a valid file."""
+    path = trajectory_path(path)
+    if not path.exists():
+        raise TrajectoryError(f"{path}: file not found")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            files = dict(data.items())
+    except (zipfile.BadZipFile, EOFError, OSError, ValueError) as err:
+        raise TrajectoryError(f"{path}: not a readable trajectory file (truncated or corrupt: {err})") from None
+    if "header" not in files:
+        raise TrajectoryError(f"{path}: no header; not a {FORMAT} file")
+    try:
+        header = json.loads(files["header"].tobytes().decode())
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise TrajectoryError(f"{path}: corrupt header ({err})") from None
+    if header.get("format") != FORMAT:
+        raise TrajectoryError(f"{path}: format '{header.get('format')}', expected '{FORMAT}'")
+    version = header.get("version")
+    if version not in READS:
+        raise TrajectoryError(
+            f"{path}: trajectory version {version}; this boxpush2d reads versions {', '.join(map(str, READS))}"
+        )
+    episodes = []
+    for i, h in enumerate(header.get("episodes", [])):
+        missing = [n for n in ARRAYS if f"e{i}/{n}" not in files]
+        if missing:
+            raise TrajectoryError(f"{path}: episode {i} lacks arrays {', '.join(missing)}")
+        a = {n: files[f"e{i}/{n}"] for n in ARRAYS}
+        t = len(a["reward"])
+        bad = [n for n in ("time", "pose", "velocity") if len(a[n]) != t + 1]
+        bad += [n for n in ("action", "terms", "began", "touching", "energy", "success") if len(a[n]) != t]
+        if bad or a["pose"].shape[1:] != (len(h["bodies"]), 3) or a["terms"].shape[1:] != (len(h["terms"]),):
+            raise TrajectoryError(
+                f"{path}: episode {i} has arrays of inconsistent length: {', '.join(bad) or 'pose/terms'}"
+            )
+        if not all(np.isfinite(a[n]).all() for n in ("time", "pose", "velocity", "reward")):
+            raise TrajectoryError(f"{path}: episode {i} holds non-finite values")
+        try:
+            scene = SceneSpec.model_validate(h["scene"])
+        except Exception as err:  # noqa: BLE001 - any schema problem means a corrupt header
+            raise TrajectoryError(f"{path}: episode {i} has an invalid scene ({err})") from None
+        if version == 1:
+            try:
+                h = _migrate_v1(h, scene)
+            except Exception as err:  # noqa: BLE001 - a v1 header naming an agent its scene lacks
+                raise TrajectoryError(f"{path}: episode {i}: cannot migrate its version 1 rays ({err})") from None
+        rays = files.get(f"e{i}/rays")
+        if rays is not None and len(h.get("ray_offsets", [])) != len(h.get("ray_angles", [])):
+            raise TrajectoryError(
+                f"{path}: episode {i} has {len(h.get('ray_angles', []))} ray angles but "
+                f"{len(h.get('ray_offsets', []))} ray offsets"
+            )
+        episodes.append(
+            Episode(
+                scene=scene,
+                bodies=list(h["bodies"]),
+                terms=list(h["terms"]),
+                time=a["time"],
+                pose=a["pose"],
+                velocity=a["velocity"],
+                action=a["action"],
+                reward=a["reward"],
+                term_values=a["terms"],
+                began=a["began"],
+                touching=a["touching"],
+                energy=a["energy"],
+                success=a["success"],
+                collisions=a["collisions"],
+                targets=a["targets"],
+                rays=rays,
+                ray_tags=files.get(f"e{i}/ray_tags"),
+                ray_tag_names=list(h.get("ray_tags", [])),
+                ray_angles=list(h.get("ray_angles", [])),
+                ray_length=float(h.get("ray_length", 0.0)),
+                ray_offsets=[float(o) for o in h.get("ray_offsets", [])],
+                ray_owner=str(h.get("ray_owner", "")),
+                env_id=h.get("env_id", ""),
+                env_kwargs=h.get("env_kwargs", {}),
+                seed=h.get("seed"),
+                meta=h.get("meta", {}),
+            )  # fmt: skip
+        )
+    return episodes, header.get("meta", {})
