@@ -300,13 +300,14 @@ def video_cmd(
     import itertools
 
     from boxpush2d.episodes import load_trajectory
+    from boxpush2d.export.run import parse_indices
     from boxpush2d.render.video import episode_frames, grid_frames, parse_size, write_video
 
     wh = parse_size(size)
     chosen = []
     for path in inputs:
         eps, _ = load_trajectory(path)
-        index = _parse_indices(episodes, len(eps), path)
+        index = parse_indices(episodes, len(eps), path)
         label = path.name if len(inputs) > 1 else None
         chosen += [
             (e, f"{label} #{i}" if label else f"episode {i}")
@@ -321,19 +322,6 @@ def video_cmd(
     note = " (padded by one pixel to even sides for H.264)" if info["padded"] else ""
     out.print(f"wrote {out_file}: {info['frames']} frames of {info['size'][0]}x{info['size'][1]}{note}",
               highlight=False, soft_wrap=True)  # fmt: skip
-
-
-def _parse_indices(text: str | None, count: int, source: Path) -> list[int]:
-    if text is None:
-        return list(range(count))
-    try:
-        index = [int(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise BoxPushError(f"--episodes '{text}': expected indices like 0,2,3") from None
-    bad = [i for i in index if not 0 <= i < count]
-    if bad:
-        raise BoxPushError(f"--episodes: {source} has episodes 0..{count - 1}; no episode {bad[0]}")
-    return index
 
 
 @app.command("ablate")
@@ -423,6 +411,33 @@ def animate_cmd(
         seed=seed,
         echo=lambda line: out.print(line, highlight=False, soft_wrap=True, markup=False),
     )
+
+
+@app.command("export")
+@user_errors
+def export_cmd(
+    input_path: Annotated[Path, typer.Argument(metavar="INPUT", help="Trajectory file, run or animation directory.")],
+    gltf: Annotated[Path | None, typer.Option(help="Write the episodes as a glTF 2.0 animation (.glb).")] = None,
+    csv_dir: Annotated[
+        Path | None, typer.Option("--csv", help="Write keyframes (t, x, y, theta) per body as CSV here.")
+    ] = None,
+    json_file: Annotated[
+        Path | None, typer.Option("--json", help="Write every episode's keyframes to one JSON file.")
+    ] = None,
+    onnx_file: Annotated[
+        Path | None, typer.Option("--onnx", help="Write the run's deterministic policy as ONNX.")
+    ] = None,
+    episodes: Annotated[str | None, typer.Option(help="Episode indices, e.g. 0,2,3 (default: all).")] = None,
+    fps: Annotated[float | None, typer.Option(help="Keyframes per second (default: one per decision).")] = None,
+    meshes: Annotated[str, typer.Option(help="boxes: the scene's shapes; simple: low-poly stand-ins.")] = "boxes",
+    env: Annotated[str | None, typer.Option(help="Env id of a bare model file (--onnx).")] = None,
+    algo: Annotated[str | None, typer.Option(help="Algorithm of a bare model file (--onnx).")] = None,
+) -> None:
+    """Episodes out to an animator's tools (glTF, CSV, JSON) and a trained policy out to an engine (ONNX)."""
+    from boxpush2d.export.run import export_main
+
+    export_main(input_path, gltf, csv_dir, json_file, onnx_file, episodes, fps, meshes, env, algo,
+                echo=lambda line: out.print(line, highlight=False, soft_wrap=True, markup=False))  # fmt: skip
 
 
 @app.command("bench")

@@ -25,14 +25,21 @@ import viser
 from boxpush2d.episodes import TRAJECTORY_FILE, Episode, load_trajectory
 from boxpush2d.errors import BoxPushError
 from boxpush2d.render.frames import GOAL, RAY_COLORS, TARGET, WALL, friction_shade
+from boxpush2d.render.meshes import (
+    AGENT_HEIGHT,
+    BOX_HEIGHT,
+    OBSTACLE_HEIGHT,
+    TARGET_HEIGHT,
+    WALL_HEIGHT,
+    agent_marker,
+    arena_walls,
+    circle,
+    flat,
+    prism,
+)
 from boxpush2d.scenes.geometry import ccw, obstacle_polygon, rect_polygon, target_polygon
 from boxpush2d.scenes.spec import SceneSpec
 
-WALL_HEIGHT = 0.6  # [m]
-OBSTACLE_HEIGHT = 1.0  # [m]
-BOX_HEIGHT = 0.7  # [m]
-AGENT_HEIGHT = 0.6  # [m]
-TARGET_HEIGHT = 0.05  # [m] a flat tile: the agent drives over it
 PATH_Z = 0.04  # [m] lines drawn on the floor sit just above the zones
 LINE_PX = 2.5  # screen pixels
 CAMERA_FOV = 40.0  # [deg] vertical; narrow, so the top-down view is nearly orthographic
@@ -103,53 +110,6 @@ def episode_label(i: int, ep: Episode) -> str:
     return f"{i}: seed {ep.seed} · {outcome} · return {ret:.2f} · {ep.steps} steps"
 
 
-# --- geometry: 2D footprints to meshes ------------------------------------------------------------
-def triangulate(poly) -> tuple[np.ndarray, np.ndarray]:
-    """Ear clipping of a simple polygon (concave allowed): ccw (n, 2) points and (n-2, 3) faces."""
-    p = ccw(poly)
-    idx, tris = list(range(len(p))), []
-    while len(idx) > 3:
-        for k in range(len(idx)):
-            a, b, c = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
-            if _cross(p[a], p[b], p[c]) <= 1e-12:
-                continue  # reflex or flat corner: not an ear
-            if any(_in_triangle(p[i], p[a], p[b], p[c]) for i in idx if i not in (a, b, c)):
-                continue
-            tris.append((a, b, c))
-            idx.pop(k)
-            break
-        else:
-            break  # degenerate polygon: keep the triangles found so far
-    if len(idx) == 3:
-        tris.append(tuple(idx))
-    return p, np.array(tris, dtype=np.uint32).reshape(-1, 3)
-
-
-def _cross(o, a, b) -> float:
-    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
-
-
-def _in_triangle(q, a, b, c) -> bool:
-    return min(_cross(a, b, q), _cross(b, c, q), _cross(c, a, q)) >= 0.0
-
-
-def prism(poly, z0: float, z1: float) -> tuple[np.ndarray, np.ndarray]:
-    """A polygon extruded from z0 to z1: vertices and outward-facing triangles."""
-    p, cap = triangulate(poly)
-    n = len(p)
-    verts = np.vstack([np.c_[p, np.full(n, z0)], np.c_[p, np.full(n, z1)]]).astype(np.float32)
-    i = np.arange(n)
-    j = (i + 1) % n
-    sides = np.vstack([np.c_[i, j, j + n], np.c_[i, j + n, i + n]])
-    faces = np.vstack([cap[:, ::-1], cap + n, sides]).astype(np.uint32)
-    return verts, faces
-
-
-def flat(poly, z: float) -> tuple[np.ndarray, np.ndarray]:
-    p, faces = triangulate(poly)
-    return np.c_[p, np.full(len(p), z)].astype(np.float32), faces
-
-
 def loop_segments(poly, z: float) -> np.ndarray:
     """(n, 2, 3) segments of a closed outline."""
     p = np.asarray(poly, dtype=np.float32)
@@ -161,11 +121,6 @@ def path_segments(xy: np.ndarray, z: float) -> np.ndarray:
     """(n-1, 2, 3) segments along a path of (n, 2) points."""
     a = np.c_[xy, np.full(len(xy), z)].astype(np.float32)
     return np.stack([a[:-1], a[1:]], axis=1)
-
-
-def circle(center, radius: float, n: int = 48) -> np.ndarray:
-    t = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
-    return np.c_[center[0] + radius * np.cos(t), center[1] + radius * np.sin(t)]
 
 
 def yaw(angle: float) -> tuple[float, float, float, float]:
@@ -232,17 +187,15 @@ class SceneDrawer:
         self._roots = [self.scene.add_frame(n, show_axes=False) for n in ("/scene", "/bodies")]
         self.ep, self._rays = ep, None
         spec = ep.scene
-        w, h, t = spec.arena.width, spec.arena.height, spec.arena.wall_thickness
+        w, h = spec.arena.width, spec.arena.height
         self._camera(spec)
 
         floor = rect_polygon((w / 2, h / 2), (w, h))
         self._mesh("/scene/floor", flat(floor, 0.0), friction_shade(spec.floor.friction))
         for i, z in enumerate(spec.floor.zones):  # later zones lie over earlier ones
             self._mesh(f"/scene/zones/{i}", flat(z.polygon, 0.002 * (i + 1)), friction_shade(z.friction))
-        walls = [((w / 2, -t / 2), (w + 2 * t, t)), ((w / 2, h + t / 2), (w + 2 * t, t)),
-                 ((-t / 2, h / 2), (t, h)), ((w + t / 2, h / 2), (t, h))]  # fmt: skip
-        for i, (c, size) in enumerate(walls):
-            self._mesh(f"/scene/walls/{i}", prism(rect_polygon(c, size), 0, WALL_HEIGHT), WALL, flat_shading=True)
+        for i, (_, poly) in enumerate(arena_walls(spec)):
+            self._mesh(f"/scene/walls/{i}", prism(poly, 0, WALL_HEIGHT), WALL, flat_shading=True)
         for ob in spec.obstacles:
             mesh = prism(obstacle_polygon(ob), 0, OBSTACLE_HEIGHT)
             self._mesh(f"/scene/obstacles/{ob.name}", mesh, ob.color, flat_shading=True)
@@ -285,7 +238,7 @@ class SceneDrawer:
         if name in agents:
             ag = agents[name]
             self._mesh(f"/bodies/{name}/body", prism(circle((0, 0), ag.radius, 32), 0, AGENT_HEIGHT), ag.color)
-            mark = rect_polygon((0.55 * ag.radius, 0), (0.8 * ag.radius, 0.25 * ag.radius))
+            mark = agent_marker(ag.radius)
             self._mesh(f"/bodies/{name}/heading", flat(mark, AGENT_HEIGHT + 0.01), HEADING)
         elif name in boxes:
             b = boxes[name]

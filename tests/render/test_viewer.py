@@ -16,19 +16,15 @@ import pytest
 import boxpush2d  # noqa: F401 - registers the envs
 from boxpush2d.episodes import RecordEpisodes, save_trajectory
 from boxpush2d.errors import BoxPushError
+from boxpush2d.render.meshes import prism, triangulate
 from boxpush2d.render.viewer import (
     ViewerError,
     export_html,
     find_runs,
-    prism,
     serve,
-    triangulate,
     view_main,
 )
 
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]  # fmt: skip
 pytestmark = pytest.mark.timeout(120)  # a hung browser or server fails the test, not CI
 TIMEOUT = 20.0  # [s] the bound on every wait; the client connects in a few seconds on SwiftShader
 
@@ -57,26 +53,6 @@ def run_dir(tmp_path_factory) -> Path:
     run = tmp_path_factory.mktemp("run")
     save_trajectory(run / "trajectories.npz", env.episodes)
     return run
-
-
-@pytest.fixture(scope="module")
-def browser():
-    if not CHROMIUM.exists():
-        pytest.skip(f"{CHROMIUM} is missing: CI installs Debian's chromium (tests/render/BROWSER_SETUP.md)")
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS, timeout=TIMEOUT * 1000)
-        yield b
-        b.close()
-
-
-@pytest.fixture
-def page(browser):
-    context = browser.new_context(viewport={"width": 1024, "height": 640})
-    context.set_default_timeout(TIMEOUT * 1000)
-    yield context.new_page()
-    context.close()
 
 
 @pytest.fixture

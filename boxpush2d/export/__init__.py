@@ -1,0 +1,1 @@
+"""Exports for other tools: glTF animation (`gltf`), plain keyframes (`keyframes`), ONNX policies (`policy`)."""

@@ -1,0 +1,56 @@
+"""Browser fixtures shared by the viewer and export tests: Debian's chromium through playwright, and
+three.js from the npm registry, installed once into pytest's cache (as CI installs chromium)."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync", "--no-first-run"]  # fmt: skip
+BROWSER_TIMEOUT = 20.0  # [s] the bound on every wait in a page
+THREE_VERSION = "0.187.0"  # three.js from npm, for the pages that play glTF
+
+
+@pytest.fixture(scope="session")
+def browser():
+    if not CHROMIUM.exists():
+        pytest.skip(f"{CHROMIUM} is missing: CI installs Debian's chromium (tests/render/BROWSER_SETUP.md)")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS, timeout=BROWSER_TIMEOUT * 1000)
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def page(browser):
+    context = browser.new_context(viewport={"width": 1024, "height": 640})
+    context.set_default_timeout(BROWSER_TIMEOUT * 1000)
+    yield context.new_page()
+    context.close()
+
+
+@pytest.fixture(scope="session")
+def three_js(request) -> Path:
+    """The `three` npm package's folder (build/ and examples/jsm/), installed once per cache."""
+    root = Path(request.config.cache.mkdir(f"npm-three-{THREE_VERSION}"))
+    pkg = root / "node_modules" / "three"
+    if (pkg / "build" / "three.module.js").is_file():
+        return pkg
+    npm = shutil.which("npm")
+    if npm is None:
+        pytest.skip("npm is missing: .ci/run installs Debian's nodejs and npm")
+    cmd = [npm, "install", "--no-audit", "--no-fund", "--no-save", "--prefix", str(root), f"three@{THREE_VERSION}"]
+    try:
+        done = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    except subprocess.TimeoutExpired:
+        pytest.skip("npm install three timed out (no registry?)")
+    if done.returncode != 0 or not (pkg / "build" / "three.module.js").is_file():
+        pytest.skip(f"npm install three failed: {done.stderr.strip()[-300:]}")
+    return pkg
