@@ -25,8 +25,8 @@ EASY = ROOT / "configs" / "push_easy.yaml"
 OBSERVATIONS = 1000
 
 
-def make_run(tmp_path: Path, algo: str, action_mode: str | None = None, learn: int = 256) -> Path:
-    """A run directory as `boxpush2d train` leaves it (config.yaml, model.zip), briefly trained."""
+def make_run(tmp_path: Path, algo: str, action_mode: str | None = None) -> Path:
+    """A run directory as `boxpush2d train` leaves it (config.yaml, model.zip), with the new model's weights."""
     raw = yaml.safe_load(EASY.read_text())
     raw.update(algo=algo, n_envs=1)
     if algo != "ppo":
@@ -41,21 +41,22 @@ def make_run(tmp_path: Path, algo: str, action_mode: str | None = None, learn: i
     cfg = load_run_config(run / "config.yaml")
     venv = make_env(cfg)
     model = _new_model(cfg, venv)
-    model.learn(learn)
     model.save(run / "model.zip")
     venv.close()
     return run
 
 
-def recorded_observations(env_id, env_kwargs, model, n: int) -> np.ndarray:
-    """Observations the policy itself meets, episode after episode."""
-    env = gym.make(env_id, **env_kwargs)
+@pytest.fixture(scope="module")
+def observations() -> np.ndarray:
+    """1,000 observations recorded in the env of the runs (the layout does not depend on the action mode)."""
+    cfg = load_run_config(EASY)
+    env = gym.make(cfg.env.id, **cfg.env_kwargs())
+    env.action_space.seed(0)
     out, seed = [], 0
     obs, _ = env.reset(seed=seed)
-    while len(out) < n:
+    while len(out) < OBSERVATIONS:
         out.append(obs)
-        action, _ = model.predict(obs, deterministic=True)
-        obs, _, term, trunc, _ = env.step(action)
+        obs, _, term, trunc, _ = env.step(env.action_space.sample())
         if term or trunc:
             seed += 1
             obs, _ = env.reset(seed=seed)
@@ -100,12 +101,12 @@ def normalise(logits: np.ndarray, model) -> np.ndarray:
     ("algo", "mode"),
     [("ppo", None), ("ppo", "continuous"), ("ppo", "multidiscrete"), ("dqn", None), ("sac", "continuous")],
 )
-def test_onnxruntime_gives_sb3s_deterministic_actions_and_logits(tmp_path, algo, mode):
+def test_onnxruntime_gives_sb3s_deterministic_actions_and_logits(tmp_path, observations, algo, mode):
     run = make_run(tmp_path, algo, mode)
     res = CliRunner().invoke(app, ["export", str(run), "--onnx", str(tmp_path / "policy.onnx")])
     assert res.exit_code == 0, res.output
-    env_id, env_kwargs, model = load_model(run, None, None)
-    obs = recorded_observations(env_id, env_kwargs, model, OBSERVATIONS)
+    _, _, model = load_model(run, None, None)
+    obs = observations
     session = ort.InferenceSession(str(tmp_path / "policy.onnx"), providers=["CPUExecutionProvider"])
     action, logits = session.run(["action", "logits"], {"obs": obs})
     want, _ = model.predict(obs, deterministic=True)
@@ -119,7 +120,7 @@ def test_onnxruntime_gives_sb3s_deterministic_actions_and_logits(tmp_path, algo,
 
 
 def test_metadata_describes_the_observation_layout_and_the_action_decoding(tmp_path):
-    run = make_run(tmp_path, "ppo", learn=0)
+    run = make_run(tmp_path, "ppo")
     CliRunner().invoke(app, ["export", str(run), "--onnx", str(tmp_path / "p.onnx")])
     meta = read_metadata(tmp_path / "p.onnx")
     env = gym.make(meta["env_id"], **meta["env_kwargs"]).unwrapped
@@ -184,7 +185,7 @@ def test_the_numpy_reference_assembles_the_envs_observations(tmp_path, env_id, k
 def test_bad_onnx_requests_exit_2(tmp_path):
     res = CliRunner().invoke(app, ["export", str(tmp_path), "--onnx", str(tmp_path / "p.onnx")])
     assert res.exit_code == 2 and "not a run directory" in res.output
-    run = make_run(tmp_path, "ppo", learn=0)
+    run = make_run(tmp_path, "ppo")
     res = CliRunner().invoke(app, ["export", str(run), "--onnx", str(tmp_path / "p.txt")])
     assert res.exit_code == 2 and "name the file .onnx" in res.output
     assert not (tmp_path / "p.txt").exists() and not (tmp_path / "p.onnx").exists()
