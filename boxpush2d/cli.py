@@ -397,7 +397,7 @@ def animate_cmd(
     out_dir: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out/animate"),
     seed: Annotated[int, typer.Option(help="Seed of the episode (and of a generated scene).")] = 0,
 ) -> None:
-    """Walk to each box and push it to its goal pose: trajectory, MP4, viewer HTML and a one-line summary."""
+    """Walk to each box and push it to its goal pose: trajectory, MP4, glTF, viewer HTML and a one-line summary."""
     from boxpush2d.animate import animate_main
 
     animate_main(

@@ -1,8 +1,10 @@
 """`boxpush2d animate`: animate a scene with a push and a navigation policy and write its outputs.
 
 Outputs in OUT: `trajectories.npz` (one Episode; `boxpush2d video OUT` and `boxpush2d view OUT`
-read it), `animation.mp4` (with the planned paths and waypoints drawn on), `viewer.html` (offline
-viser player) and `summary.json`; a one-line summary is printed.
+read it), `animation.mp4` (with the planned paths and waypoints drawn on), `animation.glb` (glTF 2.0:
+the scene's meshes and the animation, for Blender, Unity, Godot or three.js; see
+boxpush2d.export.gltf), `viewer.html` (offline viser player) and `summary.json`; a one-line summary
+is printed.
 """
 
 from __future__ import annotations
@@ -115,6 +117,9 @@ def write_outputs(result: AnimationResult, out: Path, video: bool = True, html: 
         frames = (draw(f) for f in episode_frames(result.episode, size, title=result.scene.name))
         write_video(frames, out / VIDEO_FILE, fps=fps)
         files["video"] = out / VIDEO_FILE
+    from boxpush2d.export.gltf import GLTF_FILE, export_gltf
+
+    files["gltf"] = export_gltf({0: result.episode}, out / GLTF_FILE, source=str(out / TRAJECTORY_FILE))
     if html:
         from boxpush2d.render.viewer import export_html
 
@@ -136,7 +141,7 @@ def animate_main(
     html: bool = True,
     echo: Callable[[str], Any] = print,
 ) -> AnimationResult:
-    """`boxpush2d animate SCENE`: plan, run the controller, write trajectory, MP4, HTML and summary.
+    """`boxpush2d animate SCENE`: plan, run the controller, write trajectory, MP4, glTF, HTML and summary.
 
     SCENE is a catalog name, a YAML file or a family name (generated with `seed`). Errors a user can
     make (unknown scene or style, a box with no path, a policy of the wrong task) raise BoxPushError.

@@ -3,6 +3,7 @@
 import json
 
 import imageio.v2 as imageio
+import pygltflib
 import pytest
 
 from boxpush2d.animate import STYLES, animate_main, get_style
@@ -30,6 +31,9 @@ def test_animate_writes_trajectory_video_viewer_and_prints_one_summary_line(tmp_
     html = (out / "viewer.html").read_text(encoding="utf-8")
     assert html.lstrip().lower().startswith("<!doctype html") and len(html) > 10_000
     assert json.loads((out / "summary.json").read_text())["delivered"] == ["crate"]
+    gltf = pygltflib.GLTF2().load(str(out / "animation.glb"))  # tests/export check its keyframes
+    assert {"agent", "crate"} <= {n.name for n in gltf.nodes} and len(gltf.animations) == 1
+    assert gltf.animations[0].extras["success"] is True
 
 
 def test_without_waypoints_the_summary_says_so(tmp_path):
