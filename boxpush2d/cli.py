@@ -376,8 +376,17 @@ def view_cmd(
     host: Annotated[str, typer.Option(help="Address to bind (loopback unless told otherwise).")] = "127.0.0.1",
     port: Annotated[int, typer.Option(help="Port (the next free one if taken).")] = 8080,
     export: Annotated[Path | None, typer.Option(help="Write a self-contained HTML player instead.")] = None,
+    player: Annotated[
+        Path | None, typer.Option(help="Write a top-down HTML player with playback controls instead.")
+    ] = None,
 ) -> None:
     """Browse recorded episodes in the browser (viser), or export them as one offline HTML file."""
+    if player is not None:
+        from boxpush2d.render.player import export_player
+
+        out.print(f"wrote {export_player(input_path, player)}", highlight=False, soft_wrap=True)
+        if export is None:
+            return
     from boxpush2d.render.viewer import view_main
 
     view_main(input_path, host, port, export)

@@ -1,5 +1,5 @@
-"""Browser fixtures shared by the viewer and export tests: Debian's chromium through playwright, and
-three.js from the npm registry, installed once into pytest's cache (as CI installs chromium)."""
+"""Fixtures shared by the render and export tests: Debian's chromium through playwright, three.js from
+the npm registry (installed once into pytest's cache, as CI installs chromium), and recorded episodes."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import gymnasium as gym
 import pytest
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -54,3 +55,20 @@ def three_js(request) -> Path:
     if done.returncode != 0 or not (pkg / "build" / "three.module.js").is_file():
         pytest.skip(f"npm install three failed: {done.stderr.strip()[-300:]}")
     return pkg
+
+
+@pytest.fixture(scope="session")
+def random_run(tmp_path_factory):
+    """A trajectory file of three random Push-v0 episodes (each in its own randomised scene)."""
+    import boxpush2d  # noqa: F401 - registers the envs
+    from boxpush2d.episodes import RecordEpisodes, save_trajectory
+
+    env = RecordEpisodes(gym.make("boxpush2d/Push-v0", max_steps=25))
+    env.action_space.seed(0)
+    for seed in range(3):
+        env.reset(seed=seed)
+        done = False
+        while not done:
+            *_, term, trunc, _ = env.step(env.action_space.sample())
+            done = term or trunc
+    return save_trajectory(tmp_path_factory.mktemp("run") / "t.npz", env.episodes)
