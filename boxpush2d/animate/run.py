@@ -1,8 +1,10 @@
 """`boxpush2d animate`: animate a scene with a push and a navigation policy and write its outputs.
 
 Outputs in OUT: `trajectories.npz` (one Episode; `boxpush2d video OUT` and `boxpush2d view OUT`
-read it), `animation.mp4` (with the planned paths and waypoints drawn on), `viewer.html` (offline
-viser player) and `summary.json`; a one-line summary is printed.
+read it), `animation.mp4` (with the planned paths and waypoints drawn on), `animation.glb` (glTF 2.0:
+the scene's meshes and the animation, for Blender, Unity, Godot or three.js; see
+boxpush2d.export.gltf), `viewer.html` (offline viser player) and `summary.json`; a one-line summary
+is printed.
 """
 
 from __future__ import annotations
@@ -18,10 +20,10 @@ import numpy as np
 from boxpush2d.animate.controller import AnimationResult, Animator, ControllerConfig, RolePolicy
 from boxpush2d.animate.scripted import ScriptedNavigator, ScriptedPusher
 from boxpush2d.animate.styles import DEFAULT_STYLE, SCRIPTED, get_style
+from boxpush2d.episodes import TRAJECTORY_FILE
 from boxpush2d.errors import BoxPushError
 from boxpush2d.scenes.spec import SceneSpec
 
-TRAJECTORY_FILE = "trajectories.npz"
 VIDEO_FILE = "animation.mp4"
 HTML_FILE = "viewer.html"
 SUMMARY_FILE = "summary.json"
@@ -103,7 +105,7 @@ def overlay(result: AnimationResult, size: tuple[int, int]) -> Callable[[np.ndar
 
 def write_outputs(result: AnimationResult, out: Path, video: bool = True, html: bool = True,
                   size: tuple[int, int] = (640, 640), fps: float = 10.0) -> dict[str, Path]:  # fmt: skip
-    from boxpush2d.render.trajectory import save_trajectory
+    from boxpush2d.episodes import save_trajectory
     from boxpush2d.scenes.io import write_text_atomic
 
     out = Path(out)
@@ -115,6 +117,9 @@ def write_outputs(result: AnimationResult, out: Path, video: bool = True, html: 
         frames = (draw(f) for f in episode_frames(result.episode, size, title=result.scene.name))
         write_video(frames, out / VIDEO_FILE, fps=fps)
         files["video"] = out / VIDEO_FILE
+    from boxpush2d.export.gltf import GLTF_FILE, export_gltf
+
+    files["gltf"] = export_gltf({0: result.episode}, out / GLTF_FILE, source=str(out / TRAJECTORY_FILE))
     if html:
         from boxpush2d.render.viewer import export_html
 
@@ -136,7 +141,7 @@ def animate_main(
     html: bool = True,
     echo: Callable[[str], Any] = print,
 ) -> AnimationResult:
-    """`boxpush2d animate SCENE`: plan, run the controller, write trajectory, MP4, HTML and summary.
+    """`boxpush2d animate SCENE`: plan, run the controller, write trajectory, MP4, glTF, HTML and summary.
 
     SCENE is a catalog name, a YAML file or a family name (generated with `seed`). Errors a user can
     make (unknown scene or style, a box with no path, a policy of the wrong task) raise BoxPushError.
