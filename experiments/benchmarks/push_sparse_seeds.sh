@@ -12,14 +12,17 @@ cd "$(dirname "$0")/../.."
 BIN=${BIN:-.venv/bin}
 SEEDS=${SEEDS:-0 1 2 3 4}
 PARALLEL=${PARALLEL:-2}
+BUDGET=${BUDGET:-}  # timesteps per run, if not the config's total_timesteps
 RUNS=${RUNS:-runs}  # where the run folders go; one outside the checkout survives a fresh clone
 run() {
   local dir="$RUNS/push_sparse/seed_$1"
+  local budget=()
+  if [ -n "$BUDGET" ]; then budget=(--total-timesteps "$BUDGET"); fi
   if [ -f "$dir/summary.json" ]; then echo "seed $1: finished"; return; fi
   if [ -f "$dir/config.yaml" ]; then
-    "$BIN/python" -m boxpush2d train configs/push_sparse.yaml --seed "$1" --run-dir "$dir" --resume --no-progress
+    "$BIN/python" -m boxpush2d train configs/push_sparse.yaml --seed "$1" --run-dir "$dir" --resume --no-progress "${budget[@]}"
   else
-    "$BIN/python" -m boxpush2d train configs/push_sparse.yaml --seed "$1" --run-dir "$dir" --no-progress
+    "$BIN/python" -m boxpush2d train configs/push_sparse.yaml --seed "$1" --run-dir "$dir" --no-progress "${budget[@]}"
   fi
 }
 running=0
