@@ -413,6 +413,10 @@ def bench_main(json_out: Path | None, quick: bool) -> dict[str, Any]:
     """Run the benchmark (`quick`: a ~20 s smoke run), print the table, write JSON if asked."""
     from rich.console import Console
 
+    if json_out is not None and Path(json_out).is_dir():  # say so now, not after the run
+        from boxpush2d.errors import BoxPushError
+
+        raise BoxPushError(f"--json {json_out}: is a directory; give a file name")
     console = Console()
     if not console.is_terminal:  # a log or a pipe: keep the table's columns whole
         console = Console(width=160)
@@ -427,8 +431,8 @@ def bench_main(json_out: Path | None, quick: bool) -> dict[str, Any]:
     result["machine"] = {**_machine(), "load_average_at_start": load}
     print_table(result, console)
     if json_out is not None:
-        json_out = Path(json_out)
-        json_out.parent.mkdir(parents=True, exist_ok=True)
-        json_out.write_text(json.dumps(result, indent=2) + "\n")
-        console.print(f"wrote {json_out}")
+        from boxpush2d.files import write_text_atomic
+
+        write_text_atomic(json_out, json.dumps(result, indent=2) + "\n")
+        console.print(f"wrote {json_out}", markup=False, highlight=False)
     return result

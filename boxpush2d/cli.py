@@ -9,10 +9,12 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-import yaml
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
+from rich.text import Text
 
+from boxpush2d.config import parse_yaml
 from boxpush2d.errors import BoxPushError
 
 app = typer.Typer(no_args_is_help=True, add_completion=False, help=__doc__)
@@ -32,10 +34,15 @@ def user_errors(fn):
         try:
             return fn(*args, **kwargs)
         except BoxPushError as e:
-            err.print(f"[bold red]error:[/] {e}", markup=True, highlight=False, soft_wrap=True)
+            err.print(f"[bold red]error:[/] {escape(str(e))}", markup=True, highlight=False, soft_wrap=True)
             raise typer.Exit(EXIT_USER_ERROR) from None
 
     return wrapper
+
+
+def say(text: str) -> None:
+    """Print a line that may hold user text (paths, names) literally: no markup, no highlighting."""
+    out.print(text, markup=False, highlight=False, soft_wrap=True)
 
 
 def parse_params(pairs: list[str] | None) -> dict[str, Any]:
@@ -45,10 +52,7 @@ def parse_params(pairs: list[str] | None) -> dict[str, Any]:
         key, sep, value = pair.partition("=")
         if not sep or not key:
             raise BoxPushError(f"--param '{pair}': expected key=value")
-        try:
-            params[key.strip()] = yaml.safe_load(value)
-        except yaml.YAMLError:
-            raise BoxPushError(f"--param '{pair}': the value is not valid YAML") from None
+        params[key.strip()] = parse_yaml(value, f"--param '{pair}'")
     return params
 
 
@@ -66,7 +70,7 @@ def scenes_list() -> None:
     for name, fam in FAMILIES.items():
         table.add_row(name, "family", fam.doc)
     for name in catalog_names():
-        table.add_row(name, "catalog", "")
+        table.add_row(Text(name), "catalog", "")
     out.print(table)
 
 
@@ -88,13 +92,19 @@ def scenes_show(
         f"{spec.name}: arena {spec.arena.width} x {spec.arena.height} m, {len(spec.agents)} agent(s), "
         f"{len(spec.boxes)} box(es), {len(spec.obstacles)} obstacle(s), {len(spec.floor.zones)} zone(s), "
         f"goal {g.kind if g else 'none'}",
+        markup=False,
         highlight=False,
     )
     if png is not None:
+        from boxpush2d.config import MAX_IMAGE_SIDE
         from boxpush2d.render.frames import render_scene, save_png
 
+        if not 16 <= size <= MAX_IMAGE_SIDE:
+            raise BoxPushError(f"--size {size}: the picture's side must be 16 to {MAX_IMAGE_SIDE} pixels")
+        if png.is_dir():
+            raise BoxPushError(f"--png {png}: is a directory; give a file name such as scene.png")
         save_png(render_scene(spec, size=(size, size), title=spec.name), png)
-        out.print(f"wrote {png}", highlight=False, soft_wrap=True)
+        say(f"wrote {png}")
 
 
 @scenes_app.command("validate")
@@ -106,7 +116,7 @@ def scenes_validate(files: Annotated[list[Path], typer.Argument(help="Scene YAML
     for f in files:
         try:
             load(f)
-            out.print(f"ok: {f}", highlight=False, soft_wrap=True)
+            say(f"ok: {f}")
         except BoxPushError as e:
             bad += 1
             err.print(str(e), highlight=False, markup=False, soft_wrap=True)
@@ -126,7 +136,7 @@ def scenes_schema(
     if out_file is None:
         sys.stdout.write(text + "\n")
     else:
-        from boxpush2d.scenes.io import write_text_atomic
+        from boxpush2d.files import write_text_atomic
 
         write_text_atomic(out_file, text + "\n")
 
@@ -147,7 +157,7 @@ def scenes_generate(
         sys.stdout.write(spec.to_yaml())
     else:
         save(spec, out_file)
-        out.print(f"wrote {out_file}", highlight=False, soft_wrap=True)
+        say(f"wrote {out_file}")
 
 
 @app.command("demo")
@@ -168,8 +178,8 @@ def demo(
 
     study_dir = run_study(study, out_dir / "study", workers=workers)
     report = report_main(study_dir)
-    out.print(f"study results: {study_dir / 'results.sqlite'}", highlight=False, soft_wrap=True)
-    out.print(f"report: {report} (figures, videos and viewer.html beside it)", highlight=False, soft_wrap=True)
+    say(f"study results: {study_dir / 'results.sqlite'}")
+    say(f"report: {report} (figures, videos and viewer.html beside it)")
 
 
 def scenes_sheet(out_dir: Path, seed: int, per_family: int) -> None:
@@ -193,7 +203,7 @@ def scenes_sheet(out_dir: Path, seed: int, per_family: int) -> None:
         table.add_row(name, "catalog", "1/1", str(len(spec.obstacles)))
     save_png(sheet(frames, cols=5), out_dir / "scenes.png")
     out.print(table)
-    out.print(f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml", highlight=False, soft_wrap=True)
+    say(f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml")
 
 
 @app.command("train")
@@ -218,6 +228,7 @@ def train_cmd(
     out.print(
         f"{out_dir}: {summary['timesteps']:,} steps in {summary['wall_seconds']:.0f} s; "
         f"success rate {float(final['success_rate']):.2f}",
+        markup=False,
         highlight=False,
         soft_wrap=True,
     )
@@ -249,12 +260,12 @@ def eval_cmd(
         results[str(path)] = {"env": env_id, "aggregate": agg, "episodes": rows}
         all_rows += [{"model": str(path), **r} for r in rows]
     keys = list(next(iter(results.values()))["aggregate"])
-    table = Table("metric", *[Path(m).name or m for m in results])
+    table = Table("metric", *[Text(Path(m).name or m) for m in results])
     for k in keys:
-        table.add_row(k, *[format_value(r["aggregate"].get(k)) for r in results.values()])
+        table.add_row(Text(k), *[Text(format_value(r["aggregate"].get(k))) for r in results.values()])
     out.print(table)
     if json_out is not None:
-        from boxpush2d.scenes.io import write_text_atomic
+        from boxpush2d.files import write_text_atomic
 
         write_text_atomic(json_out, json.dumps(results, indent=2, default=lambda v: None))
     if csv_out is not None:
@@ -278,11 +289,7 @@ def record_cmd(
     env_id, kwargs, policy = load_policy(model, env, algo)
     _, agg, trajectories = evaluate(env_id, kwargs, policy, episodes, seed, rays=True)
     save_trajectory(out_file, trajectories, meta={"model": str(model)})
-    out.print(
-        f"wrote {out_file}: {episodes} episodes, success rate {agg['success_rate']:.2f}",
-        highlight=False,
-        soft_wrap=True,
-    )
+    say(f"wrote {out_file}: {episodes} episodes, success rate {agg['success_rate']:.2f}")
 
 
 @app.command("video")
@@ -300,7 +307,7 @@ def video_cmd(
     import itertools
 
     from boxpush2d.render.trajectory import load_trajectory, trajectory_path
-    from boxpush2d.render.video import episode_frames, grid_frames, parse_size, write_video
+    from boxpush2d.render.video import check_grid_size, episode_frames, grid_frames, parse_size, write_video
 
     wh = parse_size(size)
     chosen = []
@@ -312,6 +319,8 @@ def video_cmd(
             (e, f"{label} #{i}" if label else f"episode {i}")
             for i, e in zip(index, [eps[i] for i in index], strict=True)
         ]
+    if grid:
+        check_grid_size(wh, len(chosen))
     streams = [episode_frames(e, wh, title=t) for e, t in chosen]
     if grid:
         frames, total = grid_frames(streams), max(len(e.time) for e, _ in chosen)
@@ -319,8 +328,7 @@ def video_cmd(
         frames, total = itertools.chain(*streams), sum(len(e.time) for e, _ in chosen)
     info = write_video(frames, out_file, fps, total=total, progress=progress)
     note = " (padded by one pixel to even sides for H.264)" if info["padded"] else ""
-    out.print(f"wrote {out_file}: {info['frames']} frames of {info['size'][0]}x{info['size'][1]}{note}",
-              highlight=False, soft_wrap=True)  # fmt: skip
+    say(f"wrote {out_file}: {info['frames']} frames of {info['size'][0]}x{info['size'][1]}{note}")  # fmt: skip
 
 
 def _parse_indices(text: str | None, count: int, source: Path) -> list[int]:
@@ -346,6 +354,7 @@ def ablate_cmd(
     address: Annotated[str | None, typer.Option(help="Ray cluster address, e.g. auto.")] = None,
     dry_run: Annotated[bool, typer.Option(help="List the runs and stop.")] = False,
     progress: Annotated[bool, typer.Option(help="Show progress.")] = True,
+    wait: Annotated[bool, typer.Option(help="If another ablate holds the study directory, wait for it.")] = False,
 ) -> None:
     """Run a study: variants x seeds, resumable, results in SQLite; then `boxpush2d report`."""
     from boxpush2d.ablation.study import expand, load_study
@@ -355,18 +364,18 @@ def ablate_cmd(
     if dry_run:
         table = Table("run id", "variant", "seed", "timesteps")
         for r in runs:
-            table.add_row(r.id, r.variant, str(r.seed), f"{r.config.total_timesteps:,}")
+            table.add_row(r.id, Text(r.variant), str(r.seed), f"{r.config.total_timesteps:,}")
         out.print(table)
-        out.print(f"{len(runs)} runs", highlight=False)
+        say(f"{len(runs)} runs")
         return
     from boxpush2d.ablation.runner import run_study
     from boxpush2d.ablation.store import Store
 
-    directory = run_study(study, out_dir, backend, workers, address, progress)
+    directory = run_study(study, out_dir, backend, workers, address, progress, wait=wait,
+                          on_wait=lambda holder: say(f"waiting for {holder}, which holds the study directory"))  # fmt: skip
     with Store(directory / "results.sqlite") as store:
         counts = store.counts()
-    out.print(f"{directory}: {counts['done']} done, {counts['failed']} failed of {sum(counts.values())} runs",
-              highlight=False, soft_wrap=True)  # fmt: skip
+    say(f"{directory}: {counts['done']} done, {counts['failed']} failed of {sum(counts.values())} runs")  # fmt: skip
     if counts["failed"]:
         raise typer.Exit(1)
 
@@ -378,7 +387,7 @@ def report_cmd(study_dir: Annotated[Path, typer.Argument(help="A study directory
     from boxpush2d.ablation.report import report_main
 
     path = report_main(study_dir)
-    out.print(f"wrote {path}", highlight=False, soft_wrap=True)
+    say(f"wrote {path}")
 
 
 @app.command("view")

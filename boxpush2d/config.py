@@ -6,14 +6,136 @@ closest known key and all allowed keys, never a silent default.
 
 from __future__ import annotations
 
+import copy
 import difflib
-from typing import Any, TypeVar
+import os
+from collections.abc import Callable
+from pathlib import Path
+from types import UnionType
+from typing import Annotated, Any, TypeVar, Union, get_args, get_origin
 
+import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
 from boxpush2d.errors import ConfigError
 
 M = TypeVar("M", bound=BaseModel)
+
+# --- the one YAML reader ------------------------------------------------------------------------
+# Every YAML the project reads (scenes, run configs, studies, curricula, --param values) goes through
+# here: safe_load only, no key given twice, and bounded so that no file can hang or exhaust a reader
+# ("billion laughs" aliases, recursive aliases, deep nesting, huge documents).
+MAX_YAML_BYTES = 4 * 2**20
+MAX_YAML_DEPTH = 64  # nested mappings and lists
+MAX_YAML_NODES = 200_000  # values in the document once every alias is expanded
+
+
+class YamlLimitError(yaml.YAMLError):
+    pass
+
+
+class _BoundedLoader(yaml.SafeLoader):
+    """safe_load that refuses a key given twice, unhashable keys, and documents beyond the limits."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent, index):
+        self._depth += 1
+        try:
+            if self._depth > MAX_YAML_DEPTH:
+                raise YamlLimitError(f"{_mark(self.peek_event().start_mark)}nested deeper than {MAX_YAML_DEPTH} levels")
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def get_single_node(self):
+        node = super().get_single_node()
+        if node is not None:
+            _check_expanded_size(node)
+        return node
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                hash(key)
+            except TypeError:
+                raise YamlLimitError(
+                    f"{_mark(key_node.start_mark)}a key must be a plain value, not a list or mapping"
+                ) from None
+            if key in seen:
+                raise YamlLimitError(f"{_mark(key_node.start_mark)}key '{key}' is given twice")
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def _mark(mark) -> str:
+    return f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+
+
+def _check_expanded_size(root) -> None:
+    """Count the values of the document with aliases expanded (without expanding them), and find
+    aliases that contain themselves."""
+    sizes: dict[int, int] = {}
+    active: set[int] = set()
+
+    def size(node) -> int:
+        key = id(node)
+        if key in sizes:
+            return sizes[key]
+        if key in active:
+            raise YamlLimitError(f"{_mark(node.start_mark)}an alias refers to itself (a recursive alias)")
+        active.add(key)
+        total = 1
+        if isinstance(node, yaml.MappingNode):
+            total += sum(size(k) + size(v) for k, v in node.value)
+        elif isinstance(node, yaml.SequenceNode):
+            total += sum(size(v) for v in node.value)
+        active.discard(key)
+        if total > MAX_YAML_NODES:
+            raise YamlLimitError(
+                f"{_mark(node.start_mark)}more than {MAX_YAML_NODES:,} values once its aliases are expanded "
+                "(an alias bomb?)"
+            )
+        sizes[key] = total
+        return total
+
+    size(root)
+
+
+def parse_yaml(text: str, source: str | None = None) -> Any:
+    """Parse YAML text with the bounded safe loader; any problem is one ConfigError naming the line."""
+    if len(text) > MAX_YAML_BYTES:
+        raise ConfigError([f"larger than {MAX_YAML_BYTES // 2**20} MiB; not a config or scene file"], source)
+    try:
+        return yaml.load(text, Loader=_BoundedLoader)  # noqa: S506 (a SafeLoader subclass)
+    except YamlLimitError as err:
+        raise ConfigError([str(err)], source) from None
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        problem = getattr(err, "problem", None) or str(err)
+        raise ConfigError([f"{_mark(mark)}invalid YAML ({problem})"], source) from None
+    except RecursionError:
+        raise ConfigError([f"nested deeper than {MAX_YAML_DEPTH} levels"], source) from None
+
+
+def read_yaml(path: str | os.PathLike) -> Any:
+    """A YAML file through `parse_yaml`; a missing, unreadable or huge file names itself."""
+    p = Path(path)
+    try:
+        with p.open("rb") as f:
+            data = f.read(MAX_YAML_BYTES + 1)
+        text = data.decode("utf-8")
+    except FileNotFoundError:
+        raise ConfigError(["file not found"], str(p)) from None
+    except IsADirectoryError:
+        raise ConfigError(["is a directory, not a YAML file"], str(p)) from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise ConfigError([f"cannot read: {err}"], str(p)) from None
+    return parse_yaml(text, str(p))
 
 
 def suggest(name: str, known: list[str] | tuple[str, ...]) -> str:
@@ -39,7 +161,31 @@ class Closed(BaseModel):
             unknown = [k for k in data if k not in cls.model_fields]
             if unknown:
                 raise ValueError("; ".join(unknown_name_message("key", k, known) for k in unknown))
+            # Pydantic reads `true` as 1.0 for a number; in a config that is always a mistake.
+            flags = [k for k, v in data.items() if _bool_for_number(cls.model_fields[k].annotation, v)]
+            if flags:
+                raise ValueError("; ".join(f"{k}: must be a number, not true/false" for k in flags))
         return data
+
+
+def _bool_for_number(tp: Any, value: Any) -> bool:
+    """True where `value` holds a bool in a place the annotation `tp` wants an int or float."""
+    if get_origin(tp) is Annotated:
+        tp = get_args(tp)[0]
+    if tp is int or tp is float:
+        return isinstance(value, bool)
+    origin, args = get_origin(tp), get_args(tp)
+    if origin in (Union, UnionType):
+        if bool in args or any(a is Any for a in args):
+            return False
+        return any(_bool_for_number(a, value) for a in args if a is not type(None))
+    if origin in (tuple, list) and isinstance(value, list | tuple) and args:
+        if len(args) == 2 and args[1] is Ellipsis:
+            return any(_bool_for_number(args[0], v) for v in value)
+        if origin is list:
+            return any(_bool_for_number(args[0], v) for v in value)
+        return any(_bool_for_number(a, v) for a, v in zip(args, value, strict=False))
+    return False
 
 
 def _loc_text(loc: tuple[Any, ...], raw: Any) -> str:
@@ -96,3 +242,91 @@ def parse_model(model: type[M], raw: Any, source: str | None = None) -> M:
         return model.model_validate(raw)
     except ValidationError as err:
         raise ConfigError(format_validation_error(err, raw), source) from None
+
+
+# --- limits on what a user's number may allocate ------------------------------------------------
+MAX_ARENA_SIDE = 1000.0  # [m] arena width and height; the occupancy grid and rays are sized from it
+MAX_IMAGE_SIDE = 4096  # [px] width and height of any picture or video frame
+
+
+# --- dotted overrides ---------------------------------------------------------------------------
+# Where a config holds a free dict, a hook says which keys are valid under it: a model class, a list
+# of names, or None (any key). Everywhere else the keys are the pydantic models' own fields.
+KeyHook = Callable[[dict[str, Any]], "type[BaseModel] | list[str] | tuple[str, ...] | None"]
+
+
+def _field_model(model: type[BaseModel], name: str) -> type[BaseModel] | None:
+    """The model class a field holds (through Optional and unions), or None for plain values."""
+    field = model.model_fields.get(name)
+    if field is None:
+        return None
+    todo = [field.annotation]
+    while todo:
+        t = todo.pop()
+        if isinstance(t, type) and issubclass(t, BaseModel):
+            return t
+        todo.extend(get_args(t))
+    return None
+
+
+def keys_at(
+    root: type[BaseModel], path: list[str], raw: dict[str, Any], hooks: dict[tuple[str, ...], KeyHook] | None = None
+) -> list[str] | None:
+    """The valid keys at `path` inside a config of model `root`, or None where any key is allowed."""
+    hooks = hooks or {}
+    node: Any = root
+    for i in range(len(path) + 1):
+        prefix = tuple(path[:i])
+        if prefix in hooks:
+            node = hooks[prefix](raw)
+        elif i > 0:
+            node = _field_model(node, path[i - 1]) if isinstance(node, type) else None
+        if node is None:
+            return None
+    if isinstance(node, type) and issubclass(node, BaseModel):
+        return list(node.model_fields)
+    return list(node)
+
+
+def set_dotted(
+    raw: dict[str, Any],
+    dotted: str,
+    value: Any,
+    root: type[BaseModel],
+    hooks: dict[tuple[str, ...], KeyHook] | None = None,
+    where: str = "override",
+) -> None:
+    """Set `a.b.c = value` inside the plain-data config `raw` (a dict for model `root`), checking
+    every part against the keys valid there; intermediate dicts are created as needed."""
+    parts = str(dotted).split(".")
+    if not all(parts):
+        raise ConfigError([f"{where}: '{dotted}': an empty part in a dotted key"])
+    node = raw
+    for i, part in enumerate(parts):
+        known = keys_at(root, parts[:i], raw, hooks)
+        if known is not None and part not in known:
+            prefix = ".".join(parts[:i]) or "(top level)"
+            raise ConfigError(
+                [
+                    f"{where}: '{dotted}': no key '{part}' under {prefix}{suggest(part, known)}; "
+                    f"valid: {', '.join(sorted(known))}"
+                ]  # fmt: skip
+            )
+        if i == len(parts) - 1:
+            node[part] = copy.deepcopy(value)
+        else:
+            if not isinstance(node.get(part), dict):
+                node[part] = {}
+            node = node[part]
+
+
+def flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """{'a': {'b': 1}} -> {'a.b': 1}: leaves under their dotted keys (lists are leaves)."""
+    out: dict[str, Any] = {}
+    for k, v in data.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict) and v:
+            out.update(flatten(v, key + "."))
+        else:
+            out[key] = v
+    return out

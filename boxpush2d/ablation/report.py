@@ -24,6 +24,7 @@ import json
 import math
 import re
 import shlex
+import sqlite3
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +38,7 @@ from matplotlib.lines import Line2D
 from boxpush2d.ablation import stats
 from boxpush2d.ablation.store import RunRow, Store
 from boxpush2d.errors import BoxPushError
+from boxpush2d.files import atomic_path, write_text_atomic
 from boxpush2d.render.frames import TRAIL_COLORS, View, render_scene
 from boxpush2d.render.trajectory import Episode, load_trajectory
 from boxpush2d.render.video import episode_frames, grid_frames, write_video
@@ -98,7 +100,14 @@ def read_study(study_dir: str | Path) -> Study:
     if not db.is_file():  # Store() would create an empty one
         where = "no such directory" if not study_dir.is_dir() else f"no {STORE_FILE} in it"
         raise ReportError(f"{study_dir}: not a study directory ({where}); give the folder a study wrote")
-    with Store(db) as store:
+    try:
+        return _read_store(study_dir, db)
+    except sqlite3.DatabaseError as err:
+        raise ReportError(f"{db}: cannot read the results store ({err})") from None
+
+
+def _read_store(study_dir: Path, db: Path) -> Study:
+    with Store(db, create=False) as store:
         counts = store.counts()
         done = store.runs("done")
         if not done:
@@ -194,9 +203,9 @@ def _figure(width: float = 6.4, height: float = 4.0) -> Figure:
 
 
 def _save(fig: Figure, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=path.suffix.lstrip(".") or "png")
     return path
 
 
@@ -470,8 +479,4 @@ def _last_line(text: str | None) -> str:
 
 
 def _write_text(path: Path, text: str) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
-    return path
+    return write_text_atomic(path, text)

@@ -15,8 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from boxpush2d.ablation.store import Store
-from boxpush2d.ablation.study import Run, StudySpec, expand, load_study
+from boxpush2d.ablation.study import Run, StudySpec, eval_env_kwargs, expand, load_study
 from boxpush2d.errors import BoxPushError
+from boxpush2d.files import DirectoryLock
 
 CURVE_METRICS = ("success_rate", "return", "collisions", "path_optimality", "energy", "time_to_goal")
 
@@ -39,34 +40,31 @@ def execute(run_id: str, config: dict[str, Any], run_dir: str, evaluation: dict[
 def _execute(config: dict[str, Any], run_dir: Path, evaluation: dict[str, Any]) -> dict[str, Any]:
     import torch
 
-    from boxpush2d.scenes.generators import FAMILIES
-    from boxpush2d.training.config import RunConfig, algo_class
-    from boxpush2d.training.evaluate import evaluate, model_policy
-    from boxpush2d.training.train import latest_checkpoint, train
+    from boxpush2d.files import RunDir
+    from boxpush2d.training.config import RunConfig
+    from boxpush2d.training.evaluate import env_spaces, evaluate, model_policy
+    from boxpush2d.training.models import load_model
+    from boxpush2d.training.train import train
 
     cfg = RunConfig.model_validate(config)
     torch.set_num_threads(cfg.torch_threads)
-    if (run_dir / "config.yaml").exists() and latest_checkpoint(run_dir) is None:
+    run = RunDir(run_dir)
+    if run.config.exists() and run.latest_checkpoint() is None:
         shutil.rmtree(run_dir)  # interrupted before its first checkpoint: start again cleanly
-    train(cfg, run_dir, resume=(run_dir / "config.yaml").exists(), progress=False)
-    model = algo_class(cfg.algo).load(run_dir / "model.zip", device="cpu")
+    train(cfg, run_dir, resume=run.config.exists(), progress=False)
+    spaces = env_spaces(cfg.env.id, cfg.env_kwargs())
+    model = load_model(run.model, cfg.algo, spaces=spaces, hyperparameters=cfg.hyperparameters)
     metrics: dict[str, dict[str, float]] = {}
     own = cfg.env_kwargs()
     for scene in evaluation.get("scenes") or [""]:
-        kwargs = dict(own)
-        if scene:
-            old = kwargs.get("scene")
-            kwargs["scene"] = scene
-            same_params = old in FAMILIES and scene in FAMILIES and FAMILIES[old].params is FAMILIES[scene].params
-            if not same_params:
-                kwargs.pop("scene_params", None)
+        kwargs = eval_env_kwargs(own, scene)
         _, agg, _ = evaluate(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"], evaluation["seed"],
                              evaluation.get("wall"))  # fmt: skip
         metrics[scene] = agg
     curves = []
     import csv
 
-    with (run_dir / "eval.csv").open() as f:
+    with run.eval_csv.open() as f:
         for row in csv.DictReader(f):
             for k in CURVE_METRICS:
                 if k in row and row[k] not in ("", None):
@@ -117,12 +115,24 @@ def run_study(
     address: str | None = None,
     progress: bool = True,
     retry_failed: bool = True,
+    wait: bool = False,
+    on_wait=None,
 ) -> Path:
-    """Expand, register, run what is not done, and return the study directory."""
+    """Expand, register, run what is not done, and return the study directory. One process at a
+    time owns a study directory (a second one exits 2 naming the holder, or waits with `wait`)."""
     spec, base, _ = load_study(study_file)
     runs = expand(spec, base)
     out_dir = Path(out or Path("studies") / spec.name).resolve()
-    out_dir.mkdir(parents=True, exist_ok=True)
+    lock = DirectoryLock(out_dir, "study directory").acquire(wait=wait, on_wait=on_wait)
+    try:
+        _run_locked(spec, runs, out_dir, backend, workers, address, progress, retry_failed)
+    finally:
+        lock.release()
+    return out_dir
+
+
+def _run_locked(spec: StudySpec, runs: list[Run], out_dir: Path, backend: str, workers: int | None,
+                address: str | None, progress: bool, retry_failed: bool) -> None:  # fmt: skip
     workers = workers or max(1, multiprocessing.cpu_count())
     with Store(out_dir / "results.sqlite") as store:
         _register(store, spec, runs)
@@ -138,7 +148,6 @@ def run_study(
                 _run_ray(store, todo, out_dir, evaluation, workers, address, bar)
             else:
                 raise BoxPushError(f"--backend '{backend}'; allowed: local, ray")
-    return out_dir
 
 
 def _status(store: Store, run_id: str) -> str:

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from boxpush2d.errors import BoxPushError
+
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS study (key TEXT PRIMARY KEY, value TEXT);
 CREATE TABLE IF NOT EXISTS runs (
@@ -54,14 +56,60 @@ class RunRow:
     run_dir: str | None
 
 
+TABLES = ("study", "runs", "metrics", "curves")
+_SQLITE_HEADER = b"SQLite format 3\x00"
+
+
+class StoreError(BoxPushError):
+    """A results file that is not a boxpush2d results store (damaged, foreign, or missing)."""
+
+
 class Store:
-    def __init__(self, path: str | Path):
+    """`create=False` (readers such as `report`) opens read-only and never writes a schema into a
+    file; `create=True` (the study's main process) creates a missing or empty file. Either way a
+    damaged file or another program's database is a StoreError naming it."""
+
+    def __init__(self, path: str | Path, create: bool = True):
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
-        self.db.execute("PRAGMA journal_mode=WAL")
-        self.db.execute("PRAGMA synchronous=NORMAL")
-        self.db.executescript(SCHEMA)
+        tables = self._existing_tables(create)
+        if create:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
+            self.db.execute("PRAGMA journal_mode=WAL")
+            self.db.execute("PRAGMA synchronous=NORMAL")
+            if not tables:
+                self.db.executescript(SCHEMA)
+        else:
+            self.db = sqlite3.connect(f"{self.path.resolve().as_uri()}?mode=ro", uri=True, timeout=30.0)
+
+    def _existing_tables(self, create: bool) -> set[str]:
+        """Our tables in the file (empty for a new or empty file); StoreError for anything else."""
+        size = self.path.stat().st_size if self.path.is_file() else None
+        if size is None and self.path.exists():
+            raise StoreError(f"{self.path}: is not a file")
+        if not size:
+            if create:
+                return set()
+            raise StoreError(f"{self.path}: {'missing' if size is None else 'empty'}; not a results store")
+        with self.path.open("rb") as f:
+            if f.read(16) != _SQLITE_HEADER:
+                raise StoreError(f"{self.path}: not an SQLite file (damaged or not a results store)")
+        try:
+            db = sqlite3.connect(f"{self.path.resolve().as_uri()}?mode=ro", uri=True)
+            try:
+                names = {r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+            finally:
+                db.close()
+        except sqlite3.DatabaseError as err:
+            raise StoreError(f"{self.path}: damaged SQLite file ({err})") from None
+        if names and set(TABLES) - names or names - set(TABLES):
+            raise StoreError(
+                f"{self.path}: an SQLite file of another program (tables: {', '.join(sorted(names))}); "
+                "not a boxpush2d results store"
+            )
+        if not names and not create:
+            raise StoreError(f"{self.path}: an empty database; not a results store")
+        return names
 
     def close(self) -> None:
         self.db.close()

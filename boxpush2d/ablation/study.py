@@ -6,17 +6,17 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
 import gymnasium as gym
-from pydantic import Field
+from pydantic import Field, model_validator
 
-from boxpush2d.config import Closed, parse_model, suggest, unknown_name_message
-from boxpush2d.errors import ConfigError
-from boxpush2d.scenes.io import read_yaml
-from boxpush2d.training.config import RunConfig, hyperparameter_names
+from boxpush2d.config import Closed, parse_model, read_yaml, set_dotted, unknown_name_message
+from boxpush2d.errors import BoxPushError, ConfigError
+from boxpush2d.training.config import RunConfig, check_algo_action_space, check_env_id, hyperparameter_names
 
 
 class GenerateConfig(Closed):
@@ -42,6 +42,37 @@ class StudySpec(Closed):
     eval: StudyEval = StudyEval()
     metrics: list[str] = ["success_rate", "time_to_goal", "collisions", "path_optimality", "energy"]
     overrides: dict[str, Any] = {}  # dotted overrides applied to every variant (e.g. budgets)
+
+    @model_validator(mode="after")
+    def _names_seeds_metrics(self) -> StudySpec:
+        from boxpush2d.training.metrics import METRIC_NAMES
+
+        problems = []
+        if (why := name_problem(self.name)) is not None:
+            problems.append(f"name: {why}")
+        dup = sorted({s for s in self.seeds if self.seeds.count(s) > 1})
+        if dup:
+            problems.append(f"seeds: {', '.join(map(str, dup))} given twice; each seed is one run per variant")
+        problems += [f"variants: {why}" for v in self.variants if (why := name_problem(v)) is not None]
+        problems += [
+            f"metrics: {unknown_name_message('metric', m, METRIC_NAMES)}" for m in self.metrics if m not in METRIC_NAMES
+        ]
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self
+
+
+_SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._+-]{0,99}")
+
+
+def name_problem(name: str) -> str | None:
+    """Study and variant names become folder and file names: letters, digits and . _ + - only."""
+    if not _SAFE_NAME.fullmatch(name) or ".." in name:
+        return (
+            f"'{name}' is not a valid name: use 1-100 letters, digits, '.', '_', '+' or '-', "
+            "starting with a letter or digit (no '/', no '..')"
+        )
+    return None
 
 
 @dataclass(frozen=True)
@@ -69,70 +100,54 @@ def load_study(path: str | Path) -> tuple[StudySpec, RunConfig, Path]:
 
 # --- dotted overrides ---------------------------------------------------------------------------
 def _env_class(env_id: str):
-    entry = gym.spec(env_id).entry_point
+    entry = gym.spec(check_env_id(env_id)).entry_point
+    if not isinstance(entry, str):
+        return entry
     module, _, name = entry.partition(":")
     return getattr(__import__(module, fromlist=[name]), name)
 
 
-def _known_keys(cfg: dict[str, Any], path: list[str]) -> list[str] | None:
-    """Keys valid at `path` inside a resolved run config, or None where any key is allowed."""
-    from boxpush2d.envs.base import EnvConfig, SensorsConfig
-    from boxpush2d.physics.sensors import RaySensorConfig
-    from boxpush2d.rewards import TERMS, RewardParams
+def _reward_keys(raw: dict[str, Any]) -> list[str]:
+    from boxpush2d.rewards import TERMS
+
+    return [*TERMS, "preset"]
+
+
+def _scene_params_model(raw: dict[str, Any]):
     from boxpush2d.scenes.generators import FAMILIES
 
-    if not path:
-        return list(RunConfig.model_fields)
-    head = path[0]
-    if head == "hyperparameters":
-        return hyperparameter_names(cfg["algo"]) if len(path) == 1 else None
-    if head == "rewards":
-        return [*TERMS, "preset"] if len(path) == 1 else None
-    if head in ("network", "eval", "intrinsic"):
-        model = RunConfig.model_fields[head].annotation
-        model = getattr(model, "__args__", (model,))[0]
-        return list(model.model_fields) if len(path) == 1 else None
-    if head == "env":
-        if len(path) == 1:
-            return ["id", "kwargs"]
-        if path[1] != "kwargs":
-            return None
-        if len(path) == 2:
-            return list(EnvConfig.model_fields)
-        sub = path[2]
-        if sub == "sensors":
-            return list(SensorsConfig.model_fields) if len(path) == 3 else list(RaySensorConfig.model_fields)
-        if sub == "scene_params":
-            scene = cfg["env"]["kwargs"].get("scene") or _env_class(cfg["env"]["id"]).DEFAULTS.get("scene")
-            fam = FAMILIES.get(scene)
-            return list(fam.params.model_fields) if fam and len(path) == 3 else None
-        if sub == "rewards":
-            return [*TERMS, "preset"]
-        if sub == "reward_params":
-            return list(RewardParams.model_fields)
-        return None
-    return None
+    env = raw.get("env") if isinstance(raw.get("env"), dict) else {}
+    kwargs = env.get("kwargs") if isinstance(env.get("kwargs"), dict) else {}
+    scene = kwargs.get("scene") or _env_class(str(env.get("id", ""))).DEFAULTS.get("scene")
+    fam = FAMILIES.get(scene) if isinstance(scene, str) else None
+    return fam.params if fam else None
+
+
+def _env_config(raw: dict[str, Any]):
+    from boxpush2d.envs.base import EnvConfig
+
+    return EnvConfig
+
+
+def _curiosity_config(raw: dict[str, Any]):
+    from boxpush2d.training.curiosity import CuriosityConfig
+
+    return CuriosityConfig
+
+
+# The free dicts of a RunConfig and the keys valid under each (see config.set_dotted).
+RUN_CONFIG_HOOKS = {
+    ("hyperparameters",): lambda raw: hyperparameter_names(str(raw.get("algo", "ppo"))),
+    ("rewards",): _reward_keys,
+    ("env", "kwargs"): _env_config,
+    ("env", "kwargs", "rewards"): _reward_keys,
+    ("env", "kwargs", "scene_params"): _scene_params_model,
+    ("intrinsic", "curiosity"): _curiosity_config,
+}
 
 
 def apply_override(raw: dict[str, Any], dotted: str, value: Any, where: str) -> None:
-    parts = dotted.split(".")
-    node = raw
-    for i, part in enumerate(parts):
-        known = _known_keys(raw, parts[:i])
-        if known is not None and part not in known:
-            prefix = ".".join(parts[:i]) or "(top level)"
-            raise ConfigError(
-                [
-                    f"{where}: '{dotted}': no key '{part}' under {prefix}{suggest(part, known)}; "
-                    f"valid: {', '.join(sorted(known))}"
-                ]  # fmt: skip
-            )
-        if i == len(parts) - 1:
-            node[part] = copy.deepcopy(value)
-        else:
-            if not isinstance(node.get(part), dict):
-                node[part] = {}
-            node = node[part]
+    set_dotted(raw, dotted, value, RunConfig, RUN_CONFIG_HOOKS, where)
 
 
 def _resolved_weights(base: RunConfig) -> dict[str, float]:
@@ -179,6 +194,9 @@ def expand(spec: StudySpec, base: RunConfig) -> list[Run]:
     variants = variant_overrides(spec, base)
     if spec.baseline not in variants:
         raise ConfigError([unknown_name_message("baseline variant", spec.baseline, list(variants))])
+    bad = [why for v in variants if (why := name_problem(v)) is not None]
+    if bad:
+        raise ConfigError([f"generated variant: {why}" for why in bad])
     base_raw = base.model_dump(mode="json")
     runs = []
     for name, overrides in variants.items():
@@ -189,16 +207,42 @@ def expand(spec: StudySpec, base: RunConfig) -> list[Run]:
                 continue
             apply_override(raw, dotted, value, f"variants.{name}")
         cfg = parse_model(RunConfig, raw, f"variant '{name}'")
-        _check_env(cfg, name)
+        _check_env(cfg, name, spec.eval)
         for seed in spec.seeds:
             seeded = cfg.model_copy(update={"seed": seed})
             runs.append(Run(run_id(seeded.model_dump(mode="json")), name, seed, seeded))
     return runs
 
 
-def _check_env(cfg: RunConfig, variant: str) -> None:
-    """Build the env once so that a bad value fails now, not in a worker an hour later."""
-    try:
-        gym.make(cfg.env.id, **cfg.env_kwargs()).close()
-    except ConfigError as err:
-        raise ConfigError([f"variant '{variant}': {p}" for p in err.problems]) from None
+def eval_env_kwargs(own: dict[str, Any], scene: str) -> dict[str, Any]:
+    """The run's env kwargs with its scene replaced by an evaluation scene ('' keeps its own).
+    Family parameters carry over only between families that share their parameter model."""
+    from boxpush2d.scenes.generators import FAMILIES
+
+    kwargs = dict(own)
+    if scene:
+        old = kwargs.get("scene")
+        kwargs["scene"] = scene
+        same_params = old in FAMILIES and scene in FAMILIES and FAMILIES[old].params is FAMILIES[scene].params
+        if not same_params:
+            kwargs.pop("scene_params", None)
+    return kwargs
+
+
+def _check_env(cfg: RunConfig, variant: str, evaluation: StudyEval) -> None:
+    """Build the env, and every evaluation scene, now: a bad value fails here, not in a worker
+    after every run has trained."""
+    for scene in evaluation.scenes or [""]:
+        where = f"variant '{variant}'" + (f", eval scene '{scene}'" if scene else "")
+        try:
+            env = gym.make(cfg.env.id, **eval_env_kwargs(cfg.env_kwargs(), scene))
+            try:
+                if not scene:
+                    check_algo_action_space(cfg.algo, env.action_space, cfg.env.id)
+                env.reset(seed=evaluation.seed)
+            finally:
+                env.close()
+        except ConfigError as err:
+            raise ConfigError([f"{where}: {p}" for p in err.problems]) from None
+        except BoxPushError as err:
+            raise ConfigError([f"{where}: {err}"]) from None

@@ -103,8 +103,8 @@ def overlay(result: AnimationResult, size: tuple[int, int]) -> Callable[[np.ndar
 
 def write_outputs(result: AnimationResult, out: Path, video: bool = True, html: bool = True,
                   size: tuple[int, int] = (640, 640), fps: float = 10.0) -> dict[str, Path]:  # fmt: skip
+    from boxpush2d.files import write_text_atomic
     from boxpush2d.render.trajectory import save_trajectory
-    from boxpush2d.scenes.io import write_text_atomic
 
     out = Path(out)
     files = {"trajectory": save_trajectory(out / TRAJECTORY_FILE, [result.episode], meta={"animate": result.to_dict()})}

@@ -145,7 +145,7 @@ class Curriculum:
 
 def load_curriculum(path: str | os.PathLike) -> Curriculum:
     """Read a curriculum file; a bad file raises ConfigError naming the file and the field."""
-    from boxpush2d.scenes.io import read_yaml  # the repo's one YAML reader (duplicate keys, lines)
+    from boxpush2d.config import read_yaml  # the repo's one YAML reader (bounded, duplicate keys, lines)
 
     return Curriculum.from_dict(read_yaml(path), str(path))
 

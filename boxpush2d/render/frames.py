@@ -210,12 +210,9 @@ def sheet(images: Sequence[np.ndarray], cols: int = 4, pad: int = 4) -> np.ndarr
 
 
 def save_png(img: np.ndarray, path) -> None:
-    from pathlib import Path
+    from boxpush2d.files import write_bytes_atomic
 
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
     ok, buf = cv2.imencode(".png", cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
     if not ok:
         raise OSError(f"could not encode PNG for {path}")
-    tmp = Path(str(path) + ".tmp")
-    tmp.write_bytes(buf.tobytes())
-    tmp.replace(path)
+    write_bytes_atomic(path, buf.tobytes())

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -136,15 +135,10 @@ def save_trajectory(path: str | os.PathLike, episodes: list[Episode], meta: dict
     for i, ep in enumerate(episodes):
         for name, arr in _arrays(ep).items():
             arrays[f"e{i}/{name}"] = np.asarray(arr)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".npz")
-    os.close(fd)
-    try:
+    from boxpush2d.files import atomic_path
+
+    with atomic_path(path) as tmp:
         np.savez_compressed(tmp, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return path
 
 

@@ -9,11 +9,15 @@ from pathlib import Path
 import imageio.v2 as imageio
 import numpy as np
 
+from boxpush2d.config import MAX_IMAGE_SIDE
 from boxpush2d.errors import BoxPushError
+from boxpush2d.files import atomic_path
 from boxpush2d.render.frames import FrameRenderer, sheet
 from boxpush2d.render.trajectory import Episode
 
 FORMATS = (".mp4", ".gif")
+MAX_FPS = 240.0
+GRID_COLS = 4
 
 
 def episode_frames(
@@ -66,7 +70,7 @@ def _hud(ep: Episode, t: int) -> list[str]:
 
 def grid_frames(streams: Sequence[Iterator[np.ndarray]], cols: int | None = None) -> Iterator[np.ndarray]:
     """Tile several frame streams side by side; a stream that ends holds its last frame."""
-    cols = cols or min(len(streams), 4)
+    cols = cols or min(len(streams), GRID_COLS)
     last: list[np.ndarray | None] = [None] * len(streams)
     live = [True] * len(streams)
     while True:
@@ -95,37 +99,34 @@ def write_video(frames: Iterable[np.ndarray], out: str | Path, fps: float = 10.0
     out = Path(out)
     if out.suffix.lower() not in FORMATS:
         raise BoxPushError(f"{out}: unknown video format '{out.suffix}'; allowed: {', '.join(FORMATS)}")
-    if fps <= 0:
-        raise BoxPushError(f"--fps must be positive, got {fps}")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.stem}.tmp{out.suffix}")
-    if out.suffix.lower() == ".mp4":
-        # macro_block_size=1: imageio would otherwise resize to multiples of 16
-        writer = imageio.get_writer(tmp, format="FFMPEG", fps=fps, codec="libx264", pixelformat="yuv420p",
-                                    macro_block_size=1, ffmpeg_log_level="error")  # fmt: skip
-    else:
-        writer = imageio.get_writer(tmp, format="GIF", duration=1000.0 / fps, loop=0)
-    count, size, padded = 0, None, False
-    bar = _bar(total) if progress else None
-    try:
-        for frame in frames:
-            if out.suffix.lower() == ".mp4":
-                even = even_frame(frame)
-                padded |= even.shape != frame.shape
-                frame = even
-            writer.append_data(frame)
-            size = (frame.shape[1], frame.shape[0])
-            count += 1
+    if not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
+        raise BoxPushError(f"--fps must be a number in (0, {MAX_FPS}], got {fps}")
+    with atomic_path(out) as tmp:
+        if out.suffix.lower() == ".mp4":
+            # macro_block_size=1: imageio would otherwise resize to multiples of 16
+            writer = imageio.get_writer(tmp, format="FFMPEG", fps=fps, codec="libx264", pixelformat="yuv420p",
+                                        macro_block_size=1, ffmpeg_log_level="error")  # fmt: skip
+        else:
+            writer = imageio.get_writer(tmp, format="GIF", duration=1000.0 / fps, loop=0)
+        count, size, padded = 0, None, False
+        bar = _bar(total) if progress else None
+        try:
+            for frame in frames:
+                if out.suffix.lower() == ".mp4":
+                    even = even_frame(frame)
+                    padded |= even.shape != frame.shape
+                    frame = even
+                writer.append_data(frame)
+                size = (frame.shape[1], frame.shape[0])
+                count += 1
+                if bar is not None:
+                    bar[0].update(bar[1], advance=1)
+        finally:
+            writer.close()
             if bar is not None:
-                bar[0].update(bar[1], advance=1)
-    finally:
-        writer.close()
-        if bar is not None:
-            bar[0].stop()
-    if count == 0:
-        tmp.unlink(missing_ok=True)
-        raise BoxPushError("no frames to write (the episodes are empty)")
-    tmp.replace(out)
+                bar[0].stop()
+        if count == 0:
+            raise BoxPushError("no frames to write (the episodes are empty)")
     return {"frames": count, "size": size, "padded": padded}
 
 
@@ -149,6 +150,18 @@ def parse_size(text: str) -> tuple[int, int]:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
         raise BoxPushError(f"--size '{text}': expected WIDTHxHEIGHT, e.g. 512x512") from None
-    if w < 16 or h < 16:
-        raise BoxPushError(f"--size '{text}': width and height must be at least 16 pixels")
+    if not (16 <= w <= MAX_IMAGE_SIDE and 16 <= h <= MAX_IMAGE_SIDE):
+        raise BoxPushError(f"--size '{text}': width and height must be 16 to {MAX_IMAGE_SIDE} pixels")
     return w, h
+
+
+def check_grid_size(size: tuple[int, int], tiles: int) -> None:
+    """A grid of `tiles` frames of `size` must itself fit MAX_IMAGE_SIDE (checked before drawing)."""
+    cols = min(tiles, GRID_COLS)
+    rows = math.ceil(tiles / max(cols, 1))
+    w, h = cols * (size[0] + 2) + 2, rows * (size[1] + 2) + 2
+    if max(w, h) > MAX_IMAGE_SIDE:
+        raise BoxPushError(
+            f"--grid: {tiles} episodes of {size[0]}x{size[1]} make a {w}x{h} frame, over the "
+            f"{MAX_IMAGE_SIDE} px limit; choose fewer --episodes or a smaller --size"
+        )

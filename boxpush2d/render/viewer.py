@@ -554,11 +554,9 @@ def export_html(input_path: str | Path, out_file: str | Path) -> Path:
     finally:
         with _quiet():
             server.stop()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp")
-    tmp.write_text(html, encoding="utf-8")
-    tmp.replace(out)
-    return out
+    from boxpush2d.files import write_text_atomic
+
+    return write_text_atomic(out, html)
 
 
 # --- the CLI entry point --------------------------------------------------------------------------

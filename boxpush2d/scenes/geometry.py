@@ -36,7 +36,10 @@ def is_convex(poly) -> bool:
     edges = np.roll(p, -1, axis=0) - p
     nxt = np.roll(edges, -1, axis=0)
     cross = edges[:, 0] * nxt[:, 1] - edges[:, 1] * nxt[:, 0]
-    return bool(np.all(cross >= -1e-12)) and abs(signed_area(p)) > 1e-12
+    # Turning always left is not enough: a pentagram does, but winds twice (turns 4*pi in all).
+    turning = np.arctan2(cross, np.einsum("ij,ij->i", edges, nxt)).sum()
+    simple = abs(turning - 2 * np.pi) < 1e-6
+    return bool(np.all(cross >= -1e-12)) and simple and abs(signed_area(p)) > 1e-12
 
 
 def centroid(poly) -> np.ndarray:

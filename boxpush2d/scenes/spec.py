@@ -12,9 +12,14 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import Field, model_serializer, model_validator
 
-from boxpush2d.config import Closed, unknown_name_message
+from boxpush2d.config import MAX_ARENA_SIDE, Closed, unknown_name_message
 
 PosFloat = Annotated[float, Field(gt=0)]
+# Bounds that keep a user's number from deciding a huge allocation (grids and rays are sized from
+# the arena) or a meaningless one (an angle of 1e20 rad has no float resolution left).
+MAX_ANGLE = 4 * math.pi  # [rad]
+Side = Annotated[float, Field(gt=0, le=MAX_ARENA_SIDE)]
+Angle = Annotated[float, Field(ge=-MAX_ANGLE, le=MAX_ANGLE)]  # [rad]
 Friction = Annotated[float, Field(ge=0.0, le=2.0)]  # Coulomb coefficient, dimensionless
 Vec2 = tuple[float, float]
 Size2 = tuple[PosFloat, PosFloat]
@@ -29,8 +34,8 @@ GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_outside_circle", "
 
 
 class Arena(Closed):
-    width: PosFloat  # [m]
-    height: PosFloat  # [m]
+    width: Side  # [m] at most MAX_ARENA_SIDE
+    height: Side  # [m] at most MAX_ARENA_SIDE
     wall_thickness: PosFloat = 1.0  # [m] walls lie outside [0, width] x [0, height]
 
 
@@ -50,7 +55,7 @@ class Floor(Closed):
 class Agent(Closed):
     name: str = "agent"
     position: Vec2
-    angle: float = 0.0  # [rad]
+    angle: Angle = 0.0  # [rad], within +-MAX_ANGLE
     radius: PosFloat = 0.5  # [m]
     mass: PosFloat = 10.0  # [kg]
     max_force: PosFloat = 400.0  # [N] the drive's force limit
@@ -64,7 +69,7 @@ class Agent(Closed):
 class Box(Closed):
     name: str = "box"
     position: Vec2
-    angle: float = 0.0  # [rad]
+    angle: Angle = 0.0  # [rad], within +-MAX_ANGLE
     size: Size2  # [m] along the box's x and y axes
     mass: PosFloat = 10.0  # [kg]
     friction: Friction = 0.5  # contact friction of its sides; floor friction comes from the floor
@@ -78,7 +83,7 @@ class Obstacle(Closed):
     name: str
     position: Vec2 | None = None
     size: Size2 | None = None
-    angle: float = 0.0  # [rad]
+    angle: Angle = 0.0  # [rad], within +-MAX_ANGLE
     polygon: Polygon | None = None
     friction: Friction = 0.5
     tag: str = "obstacle"
@@ -123,7 +128,7 @@ class Goal(Closed):
     agent: str | None = None  # default: the first agent
     boxes: tuple[str, ...] | None = None  # box_outside_circle: which boxes count (default all)
     position: Vec2 | None = None
-    angle: float | None = None  # omitted: orientation is ignored (epsilon_phi -> infinity)
+    angle: Angle | None = None  # omitted: orientation is ignored (epsilon_phi -> infinity)
     symmetric: bool = False  # a box's pose also matches when turned by pi
     tolerance: Tolerance = Tolerance()
     target: Target | None = None

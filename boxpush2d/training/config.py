@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import inspect
+import math
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -12,8 +13,6 @@ from boxpush2d.config import Closed, parse_model, unknown_name_message
 from boxpush2d.errors import ConfigError
 
 ALGOS = ("ppo", "sac", "dqn", "recurrent_ppo")
-DISCRETE_ONLY = {"dqn"}
-CONTINUOUS_ONLY = {"sac"}
 
 
 def algo_class(name: str):
@@ -52,9 +51,164 @@ def hyperparameter_names(algo: str) -> list[str]:
     return sorted(k for k in params if k not in _RESERVED and k != "self")
 
 
+def check_env_id(env_id: str) -> str:
+    """`env_id` when it names a boxpush2d env, else a ConfigError; nothing is imported or built first.
+
+    `module:Id` would make gymnasium import any installed module, and a foreign id (CartPole-v1)
+    fails deep inside SB3, so only ids registered with a BoxPushEnv entry point are accepted.
+    """
+    import gymnasium as gym
+
+    from boxpush2d.envs import ENV_IDS, BoxPushEnv
+
+    text = str(env_id)
+    name = text.removeprefix("boxpush2d:")
+    spec = gym.registry.get(name) if ":" not in name else None
+    entry = getattr(spec, "entry_point", None)
+    if isinstance(entry, str):
+        ok = entry.startswith("boxpush2d.")
+    else:
+        ok = isinstance(entry, type) and issubclass(entry, BoxPushEnv)
+    if not ok:
+        raise ConfigError([f"env id: {unknown_name_message('boxpush2d env id', text, list(ENV_IDS))}"])
+    return name
+
+
+def _number(lo: float | None = None, hi: float | None = None, lo_open: bool = False, integer: bool = False):
+    """A check of one hyperparameter: a finite (integer) number within bounds; returns a problem or None."""
+    kind = "an integer" if integer else "a number"
+
+    def check(v: Any) -> str | None:
+        ok_type = isinstance(v, int) if integer else isinstance(v, int | float)
+        if isinstance(v, bool) or not ok_type or not math.isfinite(v):
+            return f"must be {kind}, got {v!r}"
+        if lo is not None and (v <= lo if lo_open else v < lo):
+            return f"must be {'>' if lo_open else '>='} {lo:g}, got {v!r}"
+        if hi is not None and v > hi:
+            return f"must be <= {hi:g}, got {v!r}"
+        return None
+
+    return check
+
+
+def _optional(check):
+    return lambda v: None if v is None else check(v)
+
+
+def _boolean(v: Any) -> str | None:
+    return None if isinstance(v, bool) else f"must be true or false, got {v!r}"
+
+
+def _ent_coef(v: Any) -> str | None:
+    if isinstance(v, str):
+        head, _, init = v.partition("_")
+        if head == "auto" and (not init or _number(0, lo_open=True)(_float_or_none(init)) is None):
+            return None
+        return f"must be a number >= 0, 'auto' or 'auto_<initial value>', got {v!r}"
+    return _number(0)(v)
+
+
+def _float_or_none(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def _train_freq(v: Any) -> str | None:
+    if isinstance(v, list | tuple) and len(v) == 2 and v[1] in ("step", "episode"):
+        return _number(1, integer=True)(v[0])
+    if _number(1, integer=True)(v) is None:
+        return None
+    return f"must be an integer >= 1 or [n, step|episode], got {v!r}"
+
+
+def _gradient_steps(v: Any) -> str | None:
+    return None if v == -1 and not isinstance(v, bool) else _number(1, integer=True)(v)
+
+
+_UNIT = _number(0, 1)
+# SB3 checks few of these itself, and those late (a NaN gamma surfaces as NaN logits mid-training).
+HYPERPARAMETER_RULES = {
+    "learning_rate": _number(0, lo_open=True),
+    "n_steps": _number(1, integer=True),
+    "batch_size": _number(1, integer=True),
+    "n_epochs": _number(1, integer=True),
+    "gamma": _UNIT,
+    "gae_lambda": _UNIT,
+    "clip_range": _number(0, lo_open=True),
+    "clip_range_vf": _optional(_number(0, lo_open=True)),
+    "normalize_advantage": _boolean,
+    "ent_coef": _ent_coef,
+    "vf_coef": _number(0),
+    "max_grad_norm": _number(0, lo_open=True),
+    "use_sde": _boolean,
+    "sde_sample_freq": _number(-1, integer=True),
+    "target_kl": _optional(_number(0, lo_open=True)),
+    "stats_window_size": _number(1, integer=True),
+    "buffer_size": _number(1, 10_000_000, integer=True),
+    "learning_starts": _number(0, integer=True),
+    "tau": _UNIT,
+    "train_freq": _train_freq,
+    "gradient_steps": _gradient_steps,
+    "optimize_memory_usage": _boolean,
+    "target_update_interval": _number(1, integer=True),
+    "target_entropy": lambda v: None if v == "auto" else _number()(v),
+    "use_sde_at_warmup": _boolean,
+    "exploration_fraction": _UNIT,
+    "exploration_initial_eps": _UNIT,
+    "exploration_final_eps": _UNIT,
+    "n_quantiles": _number(1, integer=True),
+}
+
+
+def hyperparameter_problems(algo: str, hyper: dict[str, Any], n_envs: int) -> list[str]:
+    """What SB3 would reject (or silently mistrain on) for this algorithm, found before training."""
+    problems = []
+    for key, value in hyper.items():
+        rule = HYPERPARAMETER_RULES.get(key)
+        if rule is None:
+            problems.append(f"hyperparameters.{key}: cannot be set from a run config; settable: "
+                            f"{', '.join(k for k in hyperparameter_names(algo) if k in HYPERPARAMETER_RULES)}")  # fmt: skip
+        elif (why := rule(value)) is not None:
+            problems.append(f"hyperparameters.{key}: {why}")
+    if problems or algo not in ("ppo", "recurrent_ppo"):
+        return problems
+    n_steps = hyper.get("n_steps", 2048 if algo == "ppo" else 128)
+    batch = hyper.get("batch_size", 64 if algo == "ppo" else 128)
+    if n_steps * n_envs < 2:
+        problems.append(f"hyperparameters.n_steps: n_steps x n_envs must be > 1, got {n_steps} x {n_envs}")
+    if batch < 2 and hyper.get("normalize_advantage", True):
+        problems.append("hyperparameters.batch_size: must be > 1 when advantages are normalised")
+    return problems
+
+
+def check_algo_action_space(algo: str, action_space, env_id: str) -> None:
+    """sac needs continuous actions and dqn discrete ones: say so before SB3 fails inside."""
+    import gymnasium as gym
+
+    supported = {"sac": (gym.spaces.Box,), "dqn": (gym.spaces.Discrete,)}.get(algo)
+    if supported and not isinstance(action_space, supported):
+        want = "continuous (Box)" if algo == "sac" else "Discrete"
+        raise ConfigError(
+            [
+                f"algo '{algo}' needs a {want} action space, but {env_id} with these env.kwargs has {action_space}; "
+                "choose env.kwargs.action_mode to match (continuous for sac, discrete6 for dqn)"
+            ]  # fmt: skip
+        )
+
+
 class EnvSection(Closed):
     id: str = "boxpush2d/Push-v0"
     kwargs: dict[str, Any] = {}
+
+    @model_validator(mode="after")
+    def _boxpush_id(self) -> EnvSection:
+        try:
+            check_env_id(self.id)
+        except ConfigError as err:
+            raise ValueError(err.problems[0].removeprefix("env id: ")) from None
+        return self
 
 
 class NetworkConfig(Closed):
@@ -101,6 +255,9 @@ class RunConfig(Closed):
         ]
         if bad:
             raise ValueError("hyperparameters: " + "; ".join(bad))
+        problems = hyperparameter_problems(self.algo, self.hyperparameters, self.n_envs)
+        if problems:
+            raise ValueError("; ".join(problems))
         return self
 
     def env_kwargs(self) -> dict[str, Any]:
@@ -111,7 +268,7 @@ class RunConfig(Closed):
 
 
 def load_run_config(path: str | Path, overrides: dict[str, Any] | None = None) -> RunConfig:
-    from boxpush2d.scenes.io import read_yaml
+    from boxpush2d.config import read_yaml
 
     raw = read_yaml(path)
     if not isinstance(raw, dict):

@@ -94,7 +94,7 @@ def write_csv(path: Path, rows: list[dict]) -> None:
     import csv
     import io
 
-    from boxpush2d.scenes.io import write_text_atomic
+    from boxpush2d.files import write_text_atomic
 
     keys = list(dict.fromkeys(k for r in rows for k in r))
     buf = io.StringIO()
@@ -104,21 +104,39 @@ def write_csv(path: Path, rows: list[dict]) -> None:
     write_text_atomic(Path(path), buf.getvalue())
 
 
+def env_spaces(env_id: str, env_kwargs: dict[str, Any]) -> tuple[gym.Space, gym.Space]:
+    """(observation, action) space of an env built like `gym.make(env_id, **env_kwargs)`."""
+    from boxpush2d.training.config import check_env_id
+
+    env = gym.make(check_env_id(env_id), **env_kwargs)
+    try:
+        return env.observation_space, env.action_space
+    finally:
+        env.close()
+
+
 def load_policy(path: Path, env_id: str | None, algo: str | None):
-    """(env id, env kwargs, policy) from a run directory or a model file (inside a run or bare)."""
+    """(env id, env kwargs, policy) from a run directory or a model file (inside a run or bare).
+    Nothing pickled in the file is loaded (training.models)."""
     from boxpush2d.config import unknown_name_message
     from boxpush2d.errors import BoxPushError
-    from boxpush2d.training.config import ALGOS, algo_class, load_run_config
+    from boxpush2d.files import RunDir
+    from boxpush2d.training.config import ALGOS, check_env_id, load_run_config
+    from boxpush2d.training.models import ModelFileError, load_model, read_model_data
 
     path = Path(path)
-    run_dir = path if path.is_dir() else path.parent
-    if (run_dir / "config.yaml").exists():  # the run's config holds the env's settings
-        cfg = load_run_config(run_dir / "config.yaml")
-        model_file = path if path.is_file() else run_dir / "model.zip"
+    run = RunDir(path if path.is_dir() else path.parent)
+    if env_id is not None:
+        check_env_id(env_id)
+    if run.is_run():  # the run's config holds the env's settings
+        cfg = load_run_config(run.config)
+        model_file = path if path.is_file() else run.model
         if not model_file.exists():
             raise BoxPushError(f"{path}: no model.zip (is the run finished?)")
-        model = algo_class(cfg.algo).load(model_file, device="cpu")
-        return env_id or cfg.env.id, cfg.env_kwargs(), model_policy(model)
+        env_id = env_id or cfg.env.id
+        spaces = env_spaces(env_id, cfg.env_kwargs())
+        model = load_model(model_file, cfg.algo, spaces=spaces, hyperparameters=cfg.hyperparameters)
+        return env_id, cfg.env_kwargs(), model_policy(model)
     if path.is_dir():
         raise BoxPushError(f"{path}: not a run directory (no config.yaml)")
     if not path.exists():
@@ -127,12 +145,17 @@ def load_policy(path: Path, env_id: str | None, algo: str | None):
         raise BoxPushError(f"{path}: a bare model file needs --env")
     if algo is not None and algo not in ALGOS:
         raise BoxPushError(unknown_name_message("algorithm", algo, list(ALGOS)))
+    read_model_data(path)  # a damaged file is named as such, not as a mismatch with every algorithm
+    spaces = env_spaces(env_id, {})
+    errors = []
     for name in [algo] if algo else list(ALGOS):
         try:
-            return env_id, {}, model_policy(algo_class(name).load(path, device="cpu"))
-        except Exception:  # noqa: BLE001 - try the next algorithm's file layout
-            continue
-    raise BoxPushError(f"{path}: not a model file of {', '.join(ALGOS)}")
+            return env_id, {}, model_policy(load_model(path, name, spaces=spaces))
+        except ModelFileError as err:  # try the next algorithm's file layout
+            errors.append(f"{name}: {str(err).removeprefix(f'{path}: ')}")
+    raise BoxPushError(
+        f"{path}: not a model file of {', '.join([algo] if algo else ALGOS)} for {env_id}\n  " + "\n  ".join(errors)
+    )
 
 
 def _check_spaces(env: gym.Env, policy: Policy) -> None:

@@ -160,6 +160,15 @@ def min_clearance(record: EpisodeRecord) -> float:
     return float(max(0.0, min(values)))
 
 
+# Every metric a study may report: per-episode means (episode_metrics) and the aggregates.
+METRIC_NAMES = (
+    "episodes", "success_rate", "return", "time_to_goal", "duration", "collisions", "targets", "energy",
+    "path_optimality", "smoothness", "final_position_error", "final_orientation_error", "min_clearance",
+    "low_band_fraction", "heavy_pushed_rate", "collisions_per_minute", "targets_per_minute",
+    "collisions_per_target",
+)  # fmt: skip
+
+
 def episode_metrics(record: EpisodeRecord) -> dict[str, float | str | bool | None]:
     scene = record.scene
     out: dict[str, float | str | bool | None] = {

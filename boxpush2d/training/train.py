@@ -17,11 +17,12 @@ from stable_baselines3.common.logger import configure
 from stable_baselines3.common.utils import set_random_seed
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-from boxpush2d.errors import BoxPushError
+from boxpush2d.errors import BoxPushError, ConfigError
+from boxpush2d.files import RunDir, atomic_path, write_text_atomic
 from boxpush2d.render.trajectory import save_trajectory
-from boxpush2d.scenes.io import write_text_atomic
-from boxpush2d.training.config import RunConfig, algo_class
+from boxpush2d.training.config import RunConfig, algo_class, check_algo_action_space, load_run_config
 from boxpush2d.training.evaluate import evaluate, model_policy, write_csv
+from boxpush2d.training.models import load_model
 
 ACTIVATIONS = {"silu": torch.nn.SiLU, "tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
 EVAL_COLUMNS = (
@@ -70,7 +71,7 @@ class TaskEval(BaseCallback):
         super().__init__()
         self.curriculum = None  # set by train(): evaluation follows the current lesson
         self.cfg = cfg
-        self.path = run_dir / "eval.csv"
+        self.path = RunDir(run_dir).eval_csv
         self.rows: list[dict[str, Any]] = _read_csv(self.path)
         self._next = None
 
@@ -121,7 +122,7 @@ class Checkpoints(BaseCallback):
     def __init__(self, every: int, run_dir: Path, curriculum_cb=None):
         super().__init__()
         self.every = every
-        self.dir = run_dir / "checkpoints"
+        self.run = RunDir(run_dir)
         self.curriculum_cb = curriculum_cb
         self._next = None
 
@@ -135,19 +136,19 @@ class Checkpoints(BaseCallback):
         return True
 
     def save(self) -> Path:
-        self.dir.mkdir(parents=True, exist_ok=True)
-        stem = f"model_{self.num_timesteps:012d}"
-        tmp = self.dir / f".{stem}.tmp.zip"
-        self.model.save(tmp)
-        state = {"timesteps": int(self.num_timesteps)}
+        """The state JSON first, then the model: a checkpoint .zip always has its state beside it."""
+        path = self.run.checkpoint(int(self.num_timesteps))
+        state = {"timesteps": int(self.num_timesteps), "rng": rng_state()}
         if self.curriculum_cb is not None:
             state["curriculum"] = self.curriculum_cb.curriculum.state_dict()
         if hasattr(self.training_env, "state_dict"):
-            state["curiosity"] = str(self.dir / f"{stem}.curiosity.pt")
-            self.training_env.save(state["curiosity"])
-        write_text_atomic(self.dir / f"{stem}.json", json.dumps(state))
-        tmp.replace(self.dir / f"{stem}.zip")
-        return self.dir / f"{stem}.zip"
+            state["curiosity"] = str(path.with_suffix(".curiosity.pt"))
+            with atomic_path(state["curiosity"]) as tmp:
+                self.training_env.save(str(tmp))
+        write_text_atomic(self.run.checkpoint_state(path), json.dumps(state))
+        with atomic_path(path) as tmp:
+            self.model.save(tmp)
+        return path
 
 
 class Progress(BaseCallback):
@@ -190,8 +191,46 @@ def _read_csv(path: Path) -> list[dict[str, Any]]:
 
 
 def latest_checkpoint(run_dir: Path) -> Path | None:
-    found = sorted((run_dir / "checkpoints").glob("model_*.zip"))
-    return found[-1] if found else None
+    return RunDir(run_dir).latest_checkpoint()
+
+
+def rng_state() -> dict[str, Any]:
+    """The process-wide RNGs SB3 draws from (torch for actions, numpy for minibatches, random)."""
+    import base64
+    import random
+
+    return {
+        "torch": base64.b64encode(torch.get_rng_state().numpy().tobytes()).decode(),
+        "numpy": _jsonable(np.random.get_state()),  # noqa: NPY002 - SB3 draws minibatches from the legacy global RNG
+        "random": _jsonable(random.getstate()),
+    }
+
+
+def restore_rng_state(state: dict[str, Any]) -> None:
+    import base64
+    import random
+
+    torch.set_rng_state(torch.frombuffer(bytearray(base64.b64decode(state["torch"])), dtype=torch.uint8))
+    kind, keys, pos, has_gauss, cached = state["numpy"]
+    np.random.set_state((kind, np.asarray(keys, dtype=np.uint32), pos, has_gauss, cached))  # noqa: NPY002
+    version, internal, gauss = state["random"]
+    random.setstate((version, tuple(internal), gauss))
+
+
+def _jsonable(v: Any) -> Any:
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, tuple | list):
+        return [_jsonable(x) for x in v]
+    return v.item() if isinstance(v, np.generic) else v
+
+
+def config_differences(old: RunConfig, new: RunConfig, allowed: tuple[str, ...] = ("total_timesteps",)) -> list[str]:
+    """Dotted fields in which two run configs differ (`allowed` ones excepted)."""
+    from boxpush2d.config import flatten
+
+    a, b = flatten(old.model_dump(mode="json")), flatten(new.model_dump(mode="json"))
+    return sorted(k for k in set(a) | set(b) if a.get(k, "<unset>") != b.get(k, "<unset>") and k not in allowed)
 
 
 def make_env(cfg: RunConfig):
@@ -236,64 +275,109 @@ def _new_model(cfg: RunConfig, venv):
 
 
 def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: bool = True) -> Path:
-    """Train, evaluate and save; returns the run directory."""
-    run_dir = Path(run_dir)
-    checkpoint = latest_checkpoint(run_dir) if resume else None
-    if not resume and (run_dir / "config.yaml").exists():
-        raise BoxPushError(f"{run_dir} already holds a run; pass --resume to continue it or choose another --run-dir")
-    if resume and checkpoint is None and (run_dir / "model.zip").exists():
-        raise BoxPushError(f"{run_dir} is finished and has no checkpoint to resume from")
+    """Train, evaluate and save; returns the run directory.
+
+    A resumed run restarts the episodes that were in flight at the checkpoint (the envs' physics
+    state is not saved) and then continues the saved RNG streams and curriculum: it is
+    reproducible (the same checkpoint resumes the same way), but not step-identical to a run that
+    was never interrupted.
+    """
+    run = RunDir(run_dir)
+    checkpoint = run.latest_checkpoint() if resume else None
+    if not resume and run.config.exists():
+        raise BoxPushError(f"{run.root} already holds a run; pass --resume to continue it or choose another --run-dir")
+    if resume and checkpoint is None and run.model.exists():
+        raise BoxPushError(f"{run.root} is finished and has no checkpoint to resume from")
+    if resume and run.config.exists():
+        changed = config_differences(load_run_config(run.config), cfg)
+        if changed:
+            raise ConfigError(
+                [
+                    f"--resume with a changed config: {', '.join(changed)} differ from the run's config.yaml; "
+                    "resume with the same config (only total_timesteps may change) or train into a new --run-dir"
+                ],  # fmt: skip
+                str(run.root),
+            )
+    fresh_dir = not run.root.exists()
     torch.set_num_threads(cfg.torch_threads)
     set_random_seed(cfg.seed)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(run_dir / "config.yaml", yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
-
     venv = make_env(cfg)
-    state: dict[str, Any] = {}
-    if checkpoint is not None:
-        model = algo_class(cfg.algo).load(checkpoint, env=venv, device="cpu")
-        state = json.loads(checkpoint.with_suffix(".json").read_text())
-        if "curiosity" in state:
-            venv.load(state["curiosity"])
-        old = run_dir / "progress.csv"
-        if old.exists():  # SB3's CSV writer truncates; keep the earlier part beside it
-            old.replace(run_dir / f"progress.until_{state['timesteps']}.csv")
-    else:
-        model = _new_model(cfg, venv)
-    model.set_logger(configure(str(run_dir), ["csv", "tensorboard"]))
-
-    stats = TermStats()
-    evaluator = TaskEval(cfg, run_dir)
-    callbacks: list[BaseCallback] = [stats, evaluator]
-    curriculum_cb = _curriculum_callback(cfg, run_dir, state.get("curriculum"))
-    if curriculum_cb is not None:
-        callbacks.insert(0, curriculum_cb)  # lessons move before the evaluation reads them
-        evaluator.curriculum = curriculum_cb.curriculum
-    saver = Checkpoints(cfg.checkpoint_every, run_dir, curriculum_cb)
-    callbacks.append(saver)
-    if progress:
-        callbacks.append(Progress(cfg.total_timesteps, stats))
-
-    started = time.perf_counter()
-    remaining = max(0, cfg.total_timesteps - model.num_timesteps)
     try:
+        check_algo_action_space(cfg.algo, venv.action_space, cfg.env.id)
+        run.root.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(run.config, yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
+    except BaseException:
+        venv.close()
+        raise
+    try:
+        return _train(cfg, run, venv, checkpoint, progress)
+    except BaseException:
+        if checkpoint is None and run.latest_checkpoint() is None:
+            _forget_failed_start(run, fresh_dir)
+        raise
+
+
+def _forget_failed_start(run: RunDir, fresh_dir: bool) -> None:
+    """A run that failed before its first checkpoint leaves nothing that blocks (or pollutes) a rerun."""
+    import shutil
+
+    if fresh_dir:
+        shutil.rmtree(run.root, ignore_errors=True)
+    else:
+        for f in (run.config, run.eval_csv):
+            f.unlink(missing_ok=True)
+
+
+def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress: bool) -> Path:
+    state: dict[str, Any] = {}
+    try:
+        if checkpoint is not None:
+            state_file = run.checkpoint_state(checkpoint)
+            try:
+                state = json.loads(state_file.read_text())
+            except (OSError, ValueError):
+                raise BoxPushError(f"{state_file}: missing or damaged checkpoint state; cannot resume") from None
+            model = load_model(checkpoint, cfg.algo, env=venv, hyperparameters=cfg.hyperparameters)
+            if "rng" in state:
+                restore_rng_state(state["rng"])
+            if "curiosity" in state:
+                venv.load(state["curiosity"])
+            if run.progress_csv.exists():  # SB3's CSV writer truncates; keep the earlier part beside it
+                run.progress_csv.replace(run.root / f"progress.until_{state['timesteps']}.csv")
+        else:
+            model = _new_model(cfg, venv)
+        model.set_logger(configure(str(run.root), ["csv", "tensorboard"]))
+
+        stats = TermStats()
+        evaluator = TaskEval(cfg, run.root)
+        callbacks: list[BaseCallback] = [stats, evaluator]
+        curriculum_cb = _curriculum_callback(cfg, run.root, state.get("curriculum"))
+        if curriculum_cb is not None:
+            callbacks.insert(0, curriculum_cb)  # lessons move before the evaluation reads them
+            evaluator.curriculum = curriculum_cb.curriculum
+        saver = Checkpoints(cfg.checkpoint_every, run.root, curriculum_cb)
+        callbacks.append(saver)
+        if progress:
+            callbacks.append(Progress(cfg.total_timesteps, stats))
+
+        started = time.perf_counter()
+        remaining = max(0, cfg.total_timesteps - model.num_timesteps)
         model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=checkpoint is None)
     finally:
         venv.close()
     saver.save()
-    tmp = run_dir / ".model.tmp.zip"
-    model.save(tmp)
-    tmp.replace(run_dir / "model.zip")
+    with atomic_path(run.model) as tmp:
+        model.save(tmp)
     final = evaluator.run(rays=True)
-    write_csv(run_dir / "final_episodes.csv", evaluator.last_episodes)
-    save_trajectory(run_dir / "trajectories.npz", evaluator.last_trajectories, meta={"run": str(run_dir)})
+    write_csv(run.final_episodes, evaluator.last_episodes)
+    save_trajectory(run.trajectories, evaluator.last_trajectories, meta={"run": str(run.root)})
     summary = {
         "timesteps": int(model.num_timesteps),
         "wall_seconds": time.perf_counter() - started,
         "final_eval": final,
     }
-    write_text_atomic(run_dir / "summary.json", json.dumps(summary, indent=2, default=float))
-    return run_dir
+    write_text_atomic(run.summary, json.dumps(summary, indent=2, default=float))
+    return run.root
 
 
 def _curriculum_callback(cfg: RunConfig, run_dir: Path, state: dict | None):
