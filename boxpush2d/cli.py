@@ -240,7 +240,7 @@ def eval_cmd(
     models: Annotated[list[Path], typer.Argument(help="Run directories or model .zip files.")],
     env: Annotated[str | None, typer.Option(help="Env id (default: the run's).")] = None,
     scene: Annotated[str | None, typer.Option(help="Scene for the evaluation (default: the run's).")] = None,
-    episodes: Annotated[int, typer.Option(help="Episodes per model.")] = 50,
+    episodes: Annotated[int, typer.Option(min=1, max=100_000, help="Episodes per model.")] = 50,
     seed: Annotated[int, typer.Option(help="Seed of the first evaluation scene.")] = 10_000,
     wall: Annotated[float | None, typer.Option(help="Simulated seconds for CPM/TPM/CPT.")] = None,
     json_out: Annotated[Path | None, typer.Option("--json", help="Write results as JSON.")] = None,
@@ -277,7 +277,7 @@ def eval_cmd(
 def record_cmd(
     model: Annotated[Path, typer.Argument(help="Run directory or model .zip.")],
     out_file: Annotated[Path, typer.Option("--out", help="Trajectory file (.npz) to write.")],
-    episodes: Annotated[int, typer.Option(help="Episodes to record.")] = 5,
+    episodes: Annotated[int, typer.Option(min=1, max=10_000, help="Episodes to record.")] = 5,
     env: Annotated[str | None, typer.Option(help="Env id (default: the run's).")] = None,
     seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 10_000,
     algo: Annotated[str | None, typer.Option(help="Algorithm of a bare .zip.")] = None,

@@ -12,13 +12,15 @@ from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, ValidationError
 
-from boxpush2d.config import Closed, parse_model, unknown_name_message
+from boxpush2d.config import Closed, format_validation_error, parse_model, unknown_name_message
 from boxpush2d.errors import ConfigError, SceneGenerationError
 from boxpush2d.scenes.builder import SceneBuilder
-from boxpush2d.scenes.spec import PosFloat, SceneSpec, Size2, Vec2
+from boxpush2d.scenes.spec import PosFloat, SceneSpec, Side, Size2, Vec2
 from boxpush2d.scenes.validation import check_scene
+
+ArenaSize = tuple[Side, Side]  # [m] width, height; each at most config.MAX_ARENA_SIDE
 
 BOX_LEVELS = tuple(range(1, 12))  # LV1 ... LV11, small to large
 
@@ -32,7 +34,7 @@ def box_level_scale(level: int) -> float:
 # Box-manipulation study: sparse and dense
 # --------------------------------------------------------------------------------------------
 class BoxSceneParams(Closed):
-    arena: Size2 = (24.0, 16.0)  # [m]
+    arena: ArenaSize = (24.0, 16.0)  # [m]
     box_position: Vec2 = (6.0, 8.0)  # fixed across episodes, as in the study
     goal_position: Vec2 = (18.0, 8.0)
     box_angle: float | None = None  # [rad]; None: drawn uniformly
@@ -132,7 +134,7 @@ def dense(rng: np.random.Generator, p: BoxSceneParams) -> SceneSpec:
 # Exploration study: random arena and structured transfer scenes
 # --------------------------------------------------------------------------------------------
 class ExploreParams(Closed):
-    arena: Size2 = (50.0, 50.0)  # [m]
+    arena: ArenaSize = (50.0, 50.0)  # [m]
     n_obstacles: Annotated[int, Field(ge=0, le=60)] = 10
     obstacle_size: PosFloat = 3.0  # [m] square side
     min_spawn_distance: Annotated[float, Field(ge=0)] = 2.0  # [m] free gap around every object
@@ -218,7 +220,7 @@ def corridor_tight(rng: np.random.Generator, p: TightCorridorParams) -> SceneSpe
 
 
 class RoomsParams(_WalkerParams):
-    arena: Size2 = (40.0, 20.0)
+    arena: ArenaSize = (40.0, 20.0)
     wall_thickness: PosFloat = 1.0
     gap: PosFloat = 3.0  # [m] the opening between the rooms
 
@@ -242,7 +244,7 @@ def rooms(rng: np.random.Generator, p: RoomsParams) -> SceneSpec:
 
 
 class TurnParams(_WalkerParams):
-    arena: Size2 = (30.0, 30.0)
+    arena: ArenaSize = (30.0, 30.0)
     width: PosFloat = 6.0  # [m] corridor width
 
 
@@ -259,7 +261,7 @@ def turn(rng: np.random.Generator, p: TurnParams) -> SceneSpec:
 
 
 class CrossroadParams(_WalkerParams):
-    arena: Size2 = (40.0, 40.0)
+    arena: ArenaSize = (40.0, 40.0)
     width: PosFloat = 6.0
     exit: Literal["random", "left", "straight", "right"] = "random"
 
@@ -295,7 +297,7 @@ def crossroad(rng: np.random.Generator, p: CrossroadParams) -> SceneSpec:
 # Physics-aware study: friction bands and variable mass
 # --------------------------------------------------------------------------------------------
 class FrictionBandsParams(Closed):
-    arena: Size2 = (16.0, 8.0)  # [m]
+    arena: ArenaSize = (16.0, 8.0)  # [m]
     low_friction: Annotated[float, Field(ge=0, le=2)] = 0.2
     high_friction: Annotated[float, Field(ge=0, le=2)] = 0.8
     start_band: Literal["low", "high"] = "low"
@@ -356,7 +358,7 @@ VARIABLE_MASS_CONFIGURATIONS = 16  # 2 choices (light box left/right) for each o
 
 
 class VariableMassParams(Closed):
-    arena: Size2 = (12.0, 12.0)
+    arena: ArenaSize = (12.0, 12.0)
     circle_radius: PosFloat = 4.0  # [m]
     box_distance: PosFloat = 2.0  # [m] from the agent (the circle's centre)
     box_size: Size2 = (1.0, 1.0)
@@ -459,7 +461,10 @@ def generate(
     gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     problems: list[str] = []
     for _ in range(max_tries):
-        spec = fam.make(gen, p)
+        try:
+            spec = fam.make(gen, p)
+        except ValidationError as err:  # parameters that make a scene the schema refuses
+            raise ConfigError(format_validation_error(err, None), f"scene_params of '{name}'") from None
         problems = check_scene(spec)
         if not problems:
             meta = {"family": name, "params": p.model_dump(mode="json"), **spec.meta}

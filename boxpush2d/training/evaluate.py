@@ -65,6 +65,10 @@ def evaluate(
 ) -> tuple[list[dict], dict[str, float], list[Episode]]:
     """Episodes on seeds seed, seed + 1, ... so that every policy meets the same scenes;
     `parameters` go through the env's curriculum channel first (e.g. the current lesson)."""
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
+        from boxpush2d.errors import BoxPushError
+
+        raise BoxPushError(f"episodes: need at least 1 evaluation episode, got {episodes!r}")
     env = RecordEpisodes(gym.make(env_id, **env_kwargs), rays=rays, env_id=env_id, env_kwargs=env_kwargs)
     if parameters:
         env.unwrapped.set_parameters(parameters)

@@ -269,4 +269,9 @@ def load_model(
     except ModelFileError:
         raise
     except Exception as err:  # noqa: BLE001 - anything a damaged or foreign file raises inside SB3 or torch
+        if "state_dict" in str(err) or "spaces do not match" in str(err).lower():
+            raise ModelFileError(
+                f"{path}: the {algo} model's weights do not fit this env (observations {spaces[0].shape}, "
+                f"actions {spaces[1]}); evaluate it on the env it was trained on"
+            ) from None
         raise ModelFileError(f"{path}: cannot load this {algo} model ({_why(err).splitlines()[0][:300]})") from None

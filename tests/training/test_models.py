@@ -134,9 +134,13 @@ def test_damaged_model_files_are_exit_2(tmp_path, content):
     assert "model" in result.output and "Traceback" not in result.output
 
 
-def test_a_bare_model_file_of_another_env_is_named_as_a_mismatch(tmp_path):
+def test_a_model_evaluated_on_another_env_is_named_as_a_mismatch(tmp_path):
     result = runner.invoke(app, ["eval", str(POLICY / "model.zip"), "--env", "boxpush2d/Explore-v0", "--episodes", "1"])
-    assert result.exit_code == 2 and "not a model file" in result.output, result.output
+    assert result.exit_code == 2 and "do not fit this env" in result.output, result.output
+    bare = tmp_path / "model.zip"
+    shutil.copy(POLICY / "model.zip", bare)
+    result = runner.invoke(app, ["eval", str(bare), "--env", "boxpush2d/Explore-v0", "--episodes", "1"])
+    assert result.exit_code == 2 and "not a model file of" in result.output, result.output
 
 
 def test_the_pickle_scanner_reads_imports_without_running_them(tmp_path):
