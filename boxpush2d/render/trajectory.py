@@ -163,77 +163,161 @@ def trajectory_path(path: str | os.PathLike) -> Path:
     return path
 
 
+MAX_FILE_BYTES = 2 * 2**30  # uncompressed, all arrays together
+
+
 def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, Any]]:
     """Episodes and the file's meta; a clear TrajectoryError for anything that is not a valid file."""
     path = Path(path)
-    if not path.exists():
-        raise TrajectoryError(f"{path}: file not found")
+    if not path.is_file():
+        raise TrajectoryError(f"{path}: {'is a directory' if path.is_dir() else 'file not found'}")
     try:
+        with zipfile.ZipFile(path) as z:
+            if sum(i.file_size for i in z.infolist()) > MAX_FILE_BYTES:
+                raise TrajectoryError(f"{path}: over {MAX_FILE_BYTES // 2**30} GiB uncompressed; not a trajectory file")
         with np.load(path, allow_pickle=False) as data:
             files = dict(data.items())
-    except (zipfile.BadZipFile, EOFError, OSError, ValueError) as err:
+    except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError) as err:
         raise TrajectoryError(f"{path}: not a readable trajectory file (truncated or corrupt: {err})") from None
     if "header" not in files:
         raise TrajectoryError(f"{path}: no header; not a {FORMAT} file")
     try:
         header = json.loads(files["header"].tobytes().decode())
-    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as err:
         raise TrajectoryError(f"{path}: corrupt header ({err})") from None
+    if not isinstance(header, dict):
+        raise TrajectoryError(f"{path}: the header is a JSON {type(header).__name__}, not an object")
     if header.get("format") != FORMAT:
         raise TrajectoryError(f"{path}: format '{header.get('format')}', expected '{FORMAT}'")
     if header.get("version") != VERSION:
         raise TrajectoryError(
             f"{path}: trajectory version {header.get('version')}; this boxpush2d reads version {VERSION}"
         )
-    episodes = []
-    for i, h in enumerate(header.get("episodes", [])):
-        missing = [n for n in ARRAYS if f"e{i}/{n}" not in files]
-        if missing:
-            raise TrajectoryError(f"{path}: episode {i} lacks arrays {', '.join(missing)}")
-        a = {n: files[f"e{i}/{n}"] for n in ARRAYS}
-        t = len(a["reward"])
-        bad = [n for n in ("time", "pose", "velocity") if len(a[n]) != t + 1]
-        bad += [n for n in ("action", "terms", "began", "touching", "energy", "success") if len(a[n]) != t]
-        if bad or a["pose"].shape[1:] != (len(h["bodies"]), 3) or a["terms"].shape[1:] != (len(h["terms"]),):
-            raise TrajectoryError(
-                f"{path}: episode {i} has arrays of inconsistent length: {', '.join(bad) or 'pose/terms'}"
-            )
-        if not all(np.isfinite(a[n]).all() for n in ("time", "pose", "velocity", "reward")):
-            raise TrajectoryError(f"{path}: episode {i} holds non-finite values")
-        try:
-            scene = SceneSpec.model_validate(h["scene"])
-        except Exception as err:  # noqa: BLE001 - any schema problem means a corrupt header
-            raise TrajectoryError(f"{path}: episode {i} has an invalid scene ({err})") from None
-        rays = files.get(f"e{i}/rays")
-        episodes.append(
-            Episode(
-                scene=scene,
-                bodies=list(h["bodies"]),
-                terms=list(h["terms"]),
-                time=a["time"],
-                pose=a["pose"],
-                velocity=a["velocity"],
-                action=a["action"],
-                reward=a["reward"],
-                term_values=a["terms"],
-                began=a["began"],
-                touching=a["touching"],
-                energy=a["energy"],
-                success=a["success"],
-                collisions=a["collisions"],
-                targets=a["targets"],
-                rays=rays,
-                ray_tags=files.get(f"e{i}/ray_tags"),
-                ray_tag_names=list(h.get("ray_tags", [])),
-                ray_angles=list(h.get("ray_angles", [])),
-                ray_length=float(h.get("ray_length", 0.0)),
-                env_id=h.get("env_id", ""),
-                env_kwargs=h.get("env_kwargs", {}),
-                seed=h.get("seed"),
-                meta=h.get("meta", {}),
-            )  # fmt: skip
-        )
+    headers = header.get("episodes", [])
+    if not isinstance(headers, list) or not all(isinstance(h, dict) for h in headers):
+        raise TrajectoryError(f"{path}: header 'episodes' must be a list of objects")
+    if not isinstance(header.get("meta", {}), dict):
+        raise TrajectoryError(f"{path}: header 'meta' must be an object")
+    episodes = [_episode(path, i, h, files) for i, h in enumerate(headers)]
     return episodes, header.get("meta", {})
+
+
+def _strings(v: Any) -> bool:
+    return isinstance(v, list) and all(isinstance(x, str) for x in v)
+
+
+def _numbers(v: Any) -> bool:
+    return isinstance(v, list) and all(isinstance(x, int | float) and not isinstance(x, bool) for x in v)
+
+
+def _episode(path: Path, i: int, h: dict[str, Any], files: dict[str, np.ndarray]) -> Episode:
+    """One episode's header and arrays, checked for type, shape, range and names."""
+
+    def fail(problem: str):
+        raise TrajectoryError(f"{path}: episode {i}: {problem}")
+
+    for key, ok, want in (
+        ("bodies", _strings, "a list of body names"),
+        ("terms", _strings, "a list of reward term names"),
+        ("ray_tags", _strings, "a list of tag names"),
+        ("ray_angles", _numbers, "a list of angles"),
+    ):
+        if key not in h:
+            if key in ("bodies", "terms"):
+                fail(f"the header lacks '{key}'")
+        elif not ok(h[key]):
+            fail(f"header '{key}' must be {want}")
+    for key in ("env_kwargs", "meta"):
+        if not isinstance(h.get(key, {}), dict):
+            fail(f"header '{key}' must be an object")
+    if not isinstance(h.get("ray_length", 0.0), int | float) or isinstance(h.get("ray_length"), bool):
+        fail("header 'ray_length' must be a number")
+    if not isinstance(h.get("env_id", ""), str):
+        fail("header 'env_id' must be a string")
+    if not isinstance(h.get("seed"), int | None) or isinstance(h.get("seed"), bool):
+        fail("header 'seed' must be an integer or null")
+    try:
+        scene = SceneSpec.model_validate(h.get("scene"))
+    except Exception as err:  # noqa: BLE001 - any schema problem means a corrupt header
+        fail(f"invalid scene ({str(err).splitlines()[0]})")
+    known = {a.name for a in scene.agents} | {b.name for b in scene.boxes}
+    unknown = [b for b in h["bodies"] if b not in known]
+    if unknown:
+        fail(f"bodies {', '.join(unknown)} are not agents or boxes of its scene")
+    missing = [n for n in ARRAYS if f"e{i}/{n}" not in files]
+    if missing:
+        fail(f"lacks arrays {', '.join(missing)}")
+    a = {n: files[f"e{i}/{n}"] for n in ARRAYS}
+    for n in ("rays", "ray_tags"):
+        if f"e{i}/{n}" in files:
+            a[n] = files[f"e{i}/{n}"]
+    not_numeric = [n for n, v in a.items() if v.dtype.kind not in "biuf"]
+    if not_numeric:
+        fail(f"arrays {', '.join(not_numeric)} are not numeric")
+    if a["reward"].ndim != 1:
+        fail(f"'reward' must be 1-d, got shape {a['reward'].shape}")
+    t, nb, nc = len(a["reward"]), len(h["bodies"]), len(CONTACT_KINDS)
+    shapes = {
+        "time": (t + 1,), "pose": (t + 1, nb, 3), "velocity": (t + 1, nb, 3), "terms": (t, len(h["terms"])),
+        "began": (t, nc), "touching": (t, nc), "energy": (t,), "success": (t,), "collisions": (t,), "targets": (t,),
+    }  # fmt: skip
+    if "rays" in a or "ray_tags" in a:
+        n_rays = len(h.get("ray_angles", []))
+        shapes.update(rays=(t + 1, n_rays), ray_tags=(t + 1, n_rays))
+    bad = [
+        f"{n} {a[n].shape} (expected {want})" for n, want in shapes.items() if a.get(n, np.empty(want)).shape != want
+    ]
+    if a["action"].ndim != 2 or len(a["action"]) != t:
+        bad.append(f"action {a['action'].shape} (expected ({t}, A))")
+    if bad:
+        fail(f"arrays of inconsistent shape: {'; '.join(bad)}")
+    if ("rays" in a) != ("ray_tags" in a):
+        fail("'rays' and 'ray_tags' come together")
+    nonfinite = [n for n, v in a.items() if v.dtype.kind == "f" and not np.isfinite(v).all()]
+    if nonfinite:
+        fail(f"non-finite values in {', '.join(nonfinite)}")
+    reach = 10 * max(scene.arena.width, scene.arena.height)  # far outside the arena: not a recording
+    if np.abs(a["pose"][..., :2]).max(initial=0.0) > reach or np.abs(a["pose"][..., 2]).max(initial=0.0) > 1e6:
+        fail(f"poses lie far outside the {scene.arena.width} x {scene.arena.height} m arena")
+    if "rays" in a:
+        if a["rays"].size and (a["rays"].min() < 0 or a["rays"].max() > 1):
+            fail("ray hit fractions must lie in [0, 1]")
+        if a["ray_tags"].dtype.kind not in "iu" or (
+            a["ray_tags"].size and not (a["ray_tags"].min() >= -1 and a["ray_tags"].max() < len(h.get("ray_tags", [])))
+        ):
+            fail(
+                f"ray_tags must be integers in -1..{len(h.get('ray_tags', [])) - 1} (indices into the header's ray_tags)"
+            )
+    meta = h.get("meta", {})
+    for role in ("agent", "box"):
+        if meta.get(role) is not None and meta[role] not in h["bodies"]:
+            fail(f"meta.{role} '{meta[role]}' is not one of its bodies ({', '.join(h['bodies'])})")
+    return Episode(
+        scene=scene,
+        bodies=list(h["bodies"]),
+        terms=list(h["terms"]),
+        time=a["time"],
+        pose=a["pose"].astype(float),
+        velocity=a["velocity"],
+        action=a["action"],
+        reward=a["reward"],
+        term_values=a["terms"],
+        began=a["began"],
+        touching=a["touching"],
+        energy=a["energy"],
+        success=a["success"],
+        collisions=a["collisions"],
+        targets=a["targets"],
+        rays=a.get("rays"),
+        ray_tags=a.get("ray_tags"),
+        ray_tag_names=list(h.get("ray_tags", [])),
+        ray_angles=list(h.get("ray_angles", [])),
+        ray_length=float(h.get("ray_length", 0.0)),
+        env_id=h.get("env_id", ""),
+        env_kwargs=h.get("env_kwargs", {}),
+        seed=h.get("seed"),
+        meta=meta,
+    )  # fmt: skip
 
 
 class RecordEpisodes(gym.Wrapper):

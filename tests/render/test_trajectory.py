@@ -90,7 +90,7 @@ def test_wrong_version_format_and_missing_arrays(tmp_path):
         load_trajectory(_rewrite(src, tmp_path / "v.npz", lambda h: h.update(version=99)))
     with pytest.raises(TrajectoryError, match="format 'movie'"):
         load_trajectory(_rewrite(src, tmp_path / "f.npz", lambda h: h.update(format="movie")))
-    with pytest.raises(TrajectoryError, match="episode 0 lacks arrays pose"):
+    with pytest.raises(TrajectoryError, match="episode 0: lacks arrays pose"):
         load_trajectory(_rewrite(src, tmp_path / "m.npz", drop=["e0/pose"]))
     with pytest.raises(TrajectoryError, match="invalid scene"):
         load_trajectory(_rewrite(src, tmp_path / "s.npz", lambda h: h["episodes"][0]["scene"].pop("arena")))
