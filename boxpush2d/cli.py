@@ -108,18 +108,33 @@ def scenes_show(
 
 
 @scenes_app.command("validate")
-def scenes_validate(files: Annotated[list[Path], typer.Argument(help="Scene YAML files.")]) -> None:
-    """Exit 0 when every file is valid; print each problem and exit 2 otherwise."""
+def scenes_validate(
+    files: Annotated[list[Path], typer.Argument(help="Scene YAML files.")],
+    tasks: Annotated[bool, typer.Option(help="Also build every task's env on the scene and say which suit it.")] = True,
+) -> None:
+    """Exit 0 when every file is valid and some task can run it; print each problem and exit 2 otherwise."""
     from boxpush2d.scenes import load
+    from boxpush2d.scenes.suitability import task_fit
 
     bad = 0
     for f in files:
         try:
-            load(f)
-            say(f"ok: {f}")
+            spec = load(f)
         except BoxPushError as e:
             bad += 1
             err.print(str(e), highlight=False, markup=False, soft_wrap=True)
+            continue
+        if not tasks:
+            say(f"ok: {f}")
+            continue
+        fit = task_fit(spec)
+        suits = [k for k, v in fit.items() if v is None]
+        if suits:
+            say(f"ok: {f} (suits {', '.join(suits)})")
+            continue
+        bad += 1
+        reasons = "\n".join(f"  - {k}: {v}" for k, v in fit.items())
+        err.print(f"{f}: valid, but no task can run it:\n{reasons}", highlight=False, markup=False, soft_wrap=True)
     if bad:
         raise typer.Exit(EXIT_USER_ERROR)
 

@@ -20,9 +20,14 @@ PosFloat = Annotated[float, Field(gt=0)]
 MAX_ANGLE = 4 * math.pi  # [rad]
 Side = Annotated[float, Field(gt=0, le=MAX_ARENA_SIDE)]
 Angle = Annotated[float, Field(ge=-MAX_ANGLE, le=MAX_ANGLE)]  # [rad]
+# Physical ranges outside which no env can simulate the scene (a 1e-9 m wall forces a 1e-10 s step).
+MIN_FEATURE = 0.01  # [m] the thinnest box side, wall, obstacle side or agent radius
+Feature = Annotated[float, Field(ge=MIN_FEATURE, le=MAX_ARENA_SIDE)]  # [m]
+Speed = Annotated[float, Field(gt=0, le=100.0)]  # [m/s] or [rad/s]
+Mass = Annotated[float, Field(gt=0, le=1e6)]  # [kg]
 Friction = Annotated[float, Field(ge=0.0, le=2.0)]  # Coulomb coefficient, dimensionless
 Vec2 = tuple[float, float]
-Size2 = tuple[PosFloat, PosFloat]
+Size2 = tuple[Feature, Feature]
 Polygon = Annotated[tuple[Vec2, ...], Field(min_length=3)]
 Color = tuple[
     Annotated[int, Field(ge=0, le=255)],
@@ -36,7 +41,7 @@ GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_outside_circle", "
 class Arena(Closed):
     width: Side  # [m] at most MAX_ARENA_SIDE
     height: Side  # [m] at most MAX_ARENA_SIDE
-    wall_thickness: PosFloat = 1.0  # [m] walls lie outside [0, width] x [0, height]
+    wall_thickness: Feature = 1.0  # [m] walls lie outside [0, width] x [0, height]
 
 
 class Zone(Closed):
@@ -56,11 +61,11 @@ class Agent(Closed):
     name: str = "agent"
     position: Vec2
     angle: Angle = 0.0  # [rad], within +-MAX_ANGLE
-    radius: PosFloat = 0.5  # [m]
-    mass: PosFloat = 10.0  # [kg]
-    max_force: PosFloat = 400.0  # [N] the drive's force limit
-    max_speed: PosFloat = 3.0  # [m/s]
-    max_angular_speed: PosFloat = 3.0  # [rad/s]
+    radius: Feature = 0.5  # [m]
+    mass: Mass = 10.0  # [kg]
+    max_force: Annotated[float, Field(gt=0, le=1e8)] = 400.0  # [N] the drive's force limit
+    max_speed: Speed = 3.0  # [m/s]
+    max_angular_speed: Speed = 3.0  # [rad/s]
     friction: Friction = 0.5  # contact friction against other bodies
     tag: str = "agent"
     color: Color = (40, 110, 220)
@@ -71,7 +76,7 @@ class Box(Closed):
     position: Vec2
     angle: Angle = 0.0  # [rad], within +-MAX_ANGLE
     size: Size2  # [m] along the box's x and y axes
-    mass: PosFloat = 10.0  # [kg]
+    mass: Mass = 10.0  # [kg]
     friction: Friction = 0.5  # contact friction of its sides; floor friction comes from the floor
     tag: str = "box"
     color: Color = (235, 140, 40)
