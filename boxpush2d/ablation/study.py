@@ -230,8 +230,17 @@ def eval_env_kwargs(own: dict[str, Any], scene: str) -> dict[str, Any]:
 
 
 def _check_env(cfg: RunConfig, variant: str, evaluation: StudyEval) -> None:
-    """Build the env, and every evaluation scene, now: a bad value fails here, not in a worker
-    after every run has trained."""
+    """Build the env, every evaluation scene, the curriculum and the curiosity config now: a bad
+    value fails here (and at --dry-run), not in a worker after every run has trained."""
+    from boxpush2d.training.curiosity import CuriosityConfig
+    from boxpush2d.training.train import load_run_curriculum
+
+    try:
+        load_run_curriculum(cfg)
+        if cfg.intrinsic is not None and cfg.intrinsic.curiosity is not None:
+            parse_model(CuriosityConfig, cfg.intrinsic.curiosity, "intrinsic.curiosity")
+    except ConfigError as err:
+        raise ConfigError([f"variant '{variant}': {p}" for p in err.problems], err.source) from None
     for scene in evaluation.scenes or [""]:
         where = f"variant '{variant}'" + (f", eval scene '{scene}'" if scene else "")
         try:

@@ -12,7 +12,7 @@ import numpy as np
 from gymnasium import spaces
 from pydantic import Field
 
-from boxpush2d.config import Closed, parse_model, unknown_name_message
+from boxpush2d.config import MAX_IMAGE_SIDE, Closed, parse_model, set_dotted, unknown_name_message
 from boxpush2d.envs import goals
 from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.observations import PARTS, require_parts
@@ -57,7 +57,9 @@ class EnvConfig(Closed):
     physics_dt: Annotated[float, Field(gt=0, le=0.1)] = 0.02  # [s]
     reward_floor: float | None = None  # end the episode when the return drops below this
     render_mode: Literal["rgb_array"] | None = None
-    render_size: tuple[Annotated[int, Field(ge=16)], Annotated[int, Field(ge=16)]] = (512, 512)
+    render_size: tuple[
+        Annotated[int, Field(ge=16, le=MAX_IMAGE_SIDE)], Annotated[int, Field(ge=16, le=MAX_IMAGE_SIDE)]
+    ] = (512, 512)
 
 
 def deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
@@ -185,21 +187,17 @@ class BoxPushEnv(gym.Env):
         raw = copy.deepcopy(self._pending if self._pending is not None else self._raw_config)
         problems = []
         for key, value in params.items():
-            head, _, rest = key.partition(".")
+            head = key.partition(".")[0]
             if head not in TUNABLE:
                 problems.append(f"{key}: " + unknown_name_message("tunable parameter", head, list(TUNABLE)))
                 continue
             if head == "rewards" and not isinstance(raw.get("rewards"), dict):
                 preset = raw.get("rewards") or self.DEFAULT_PRESET
                 raw["rewards"] = {"preset": preset}
-            if rest:
-                node = raw.setdefault(head, {})
-                *path, leaf = rest.split(".")
-                for part in path:
-                    node = node.setdefault(part, {})
-                node[leaf] = value
-            else:
-                raw[head] = value
+            try:
+                set_dotted(raw, key, value, EnvConfig, where="set_parameters")
+            except ConfigError as err:
+                problems += err.problems
         if problems:
             raise ConfigError(problems, "set_parameters")
         config = parse_model(EnvConfig, raw, source="set_parameters")

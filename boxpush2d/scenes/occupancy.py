@@ -26,6 +26,9 @@ class OccupancyGrid:
 
     @classmethod
     def of(cls, spec: SceneSpec, cell: float, boxes: bool = False) -> OccupancyGrid:
+        """The grid at `cell` [m], coarsened where needed so that no side exceeds MAX_GRID_SIDE
+        cells (a 1000 m arena at 4 cm would be 25,000 x 25,000): callers read `grid.cell`."""
+        cell = max(cell, max(spec.arena.width, spec.arena.height) / MAX_GRID_SIDE)
         cols = max(1, int(np.ceil(spec.arena.width / cell)))
         rows = max(1, int(np.ceil(spec.arena.height / cell)))
         img = np.zeros((rows, cols), dtype=np.uint8)
@@ -80,6 +83,9 @@ class OccupancyGrid:
     def outside_circle(self, center, radius: float) -> np.ndarray:
         c = self.centres()
         return np.hypot(c[..., 0] - center[0], c[..., 1] - center[1]) > radius
+
+
+MAX_GRID_SIDE = 2048  # cells; reached only by arenas over about 80 m at the finest cell
 
 
 def grid_cell(spec: SceneSpec) -> float:

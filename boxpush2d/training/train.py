@@ -380,15 +380,23 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
     return run.root
 
 
-def _curriculum_callback(cfg: RunConfig, run_dir: Path, state: dict | None):
+def load_run_curriculum(cfg: RunConfig):
+    """The run's curriculum (from its file or inline), or None."""
     if cfg.curriculum is None:
         return None
-    from boxpush2d.curriculum import Curriculum, CurriculumCallback, load_curriculum
+    from boxpush2d.curriculum import Curriculum, load_curriculum
 
     if isinstance(cfg.curriculum, str):
-        curriculum = load_curriculum(cfg.curriculum)
-    else:
-        curriculum = Curriculum.from_dict(cfg.curriculum, source="run config curriculum")
+        return load_curriculum(cfg.curriculum)
+    return Curriculum.from_dict(cfg.curriculum, source="run config curriculum")
+
+
+def _curriculum_callback(cfg: RunConfig, run_dir: Path, state: dict | None):
+    curriculum = load_run_curriculum(cfg)
+    if curriculum is None:
+        return None
+    from boxpush2d.curriculum import CurriculumCallback
+
     if state is not None:
         curriculum.load_state_dict(state)
     return CurriculumCallback(curriculum, run_dir, seed=cfg.seed)

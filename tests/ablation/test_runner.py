@@ -11,6 +11,7 @@ import pytest
 
 from boxpush2d.ablation.runner import run_study
 from boxpush2d.ablation.store import Store
+from boxpush2d.ablation.study import expand, load_study
 
 
 def records(store: Store):
@@ -31,12 +32,16 @@ def test_a_study_runs_and_rerunning_skips_what_is_done(tiny_study, tmp_path):
 
 
 def test_a_failing_run_is_recorded_and_the_study_goes_on(tiny_study, tmp_path):
-    study = tiny_study(variants={"full": {}, "broken": {"hyperparameters.batch_size": 1}}, seeds=(0,))
+    """Bad values fail at expansion now; a run can still fail at run time (here: its folder is a file)."""
+    study = tiny_study(variants={"full": {}, "broken": {"eval.episodes": 2}}, seeds=(0,))
+    broken = next(r for r in expand(*load_study(study)[:2]) if r.variant == "broken")
+    (tmp_path / "out" / "runs").mkdir(parents=True)
+    (tmp_path / "out" / "runs" / broken.id).write_text("a file where the run's folder goes")
     out = run_study(study, tmp_path / "out", workers=2, progress=False)
     with Store(out / "results.sqlite") as store:
         rows = {r.variant: r for r in store.runs()}
         assert rows["full"].status == "done"
-        assert rows["broken"].status == "failed" and "batch_size" in rows["broken"].error
+        assert rows["broken"].status == "failed" and "FileExistsError" in rows["broken"].error
 
 
 def _counts(db_path):

@@ -1,5 +1,7 @@
 """Study files: expansion, generated variants, validation of dotted paths, stable ids."""
 
+import re
+
 import pytest
 import yaml
 
@@ -77,3 +79,34 @@ def test_study_file_errors(tiny_study, tmp_path):
     path.write_text(yaml.safe_dump(raw))
     with pytest.raises(ConfigError, match="did you mean 'seeds'"):
         load_study(path)
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"seeds": [0, 0]}, "seeds: 0 given twice"),
+        ({"variants": {"full": {}, "": {}}}, "'' is not a valid name"),
+        ({"name": "../../.."}, "name: '../../..' is not a valid name"),
+        ({"variants": {"full": {}, "a/b": {}}}, "'a/b' is not a valid name"),
+        (
+            {"metrics": ["success_rate", "sucess_rate"]},
+            "unknown metric 'sucess_rate' \\(did you mean 'success_rate'\\?\\)",
+        ),
+        ({"eval": {"episodes": 3, "scenes": ["sparse", "corridr"]}}, "eval scene 'corridr'.*unknown scene 'corridr'"),
+        ({"variants": {"full": {}, "c": {"curriculum": "no_such_curriculum.yaml"}}}, "no_such_curriculum.yaml"),
+        (
+            {"variants": {"full": {}, "lr": {"hyperparameters.learning_rate": "fast"}}},
+            "learning_rate: must be a number",
+        ),
+        ({"variants": {"full": {}, "sac": {"algo": "sac"}}}, "algo 'sac' needs a continuous"),
+    ],
+)
+def test_study_mistakes_fail_at_dry_run(tiny_study, changes, message):
+    """Each of these used to surface only after every run had trained (or never)."""
+    from typer.testing import CliRunner
+
+    from boxpush2d.cli import app
+
+    result = CliRunner().invoke(app, ["ablate", str(tiny_study(**changes)), "--dry-run"])
+    assert result.exit_code == 2, result.output
+    assert re.search(message, " ".join(result.output.split())), result.output
