@@ -238,7 +238,9 @@ def train_cmd(
     cfg = load_run_config(config, {"seed": seed, "total_timesteps": total_timesteps})
     out_dir = run_dir or Path("runs") / config.stem
     train(cfg, out_dir, resume=resume, progress=progress)
-    summary = json.loads((out_dir / "summary.json").read_text())
+    from boxpush2d.files import RunDir
+
+    summary = json.loads(RunDir(out_dir).summary.read_text())
     final = summary["final_eval"]
     out.print(
         f"{out_dir}: {summary['timesteps']:,} steps in {summary['wall_seconds']:.0f} s; "

@@ -16,6 +16,7 @@ import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
 from boxpush2d.errors import BoxPushError
 
@@ -76,44 +77,28 @@ class RunDir:
 
     root: Path
 
+    CONFIG: ClassVar[str] = "config.yaml"
+    MODEL: ClassVar[str] = "model.zip"
+    CHECKPOINTS: ClassVar[str] = "checkpoints"
+    SUMMARY: ClassVar[str] = "summary.json"
+    EVAL_CSV: ClassVar[str] = "eval.csv"
+    FINAL_EPISODES: ClassVar[str] = "final_episodes.csv"
+    TRAJECTORIES: ClassVar[str] = "trajectories.npz"
+    PROGRESS_CSV: ClassVar[str] = "progress.csv"
+    CURRICULUM_CSV: ClassVar[str] = "curriculum.csv"
+
     def __init__(self, root: str | os.PathLike):
         object.__setattr__(self, "root", Path(root))
 
-    @property
-    def config(self) -> Path:
-        return self.root / "config.yaml"
-
-    @property
-    def model(self) -> Path:
-        return self.root / "model.zip"
-
-    @property
-    def checkpoints(self) -> Path:
-        return self.root / "checkpoints"
-
-    @property
-    def summary(self) -> Path:
-        return self.root / "summary.json"
-
-    @property
-    def eval_csv(self) -> Path:
-        return self.root / "eval.csv"
-
-    @property
-    def final_episodes(self) -> Path:
-        return self.root / "final_episodes.csv"
-
-    @property
-    def trajectories(self) -> Path:
-        return self.root / "trajectories.npz"
-
-    @property
-    def progress_csv(self) -> Path:
-        return self.root / "progress.csv"
-
-    @property
-    def curriculum_csv(self) -> Path:
-        return self.root / "curriculum.csv"
+    config = property(lambda self: self.root / self.CONFIG)
+    model = property(lambda self: self.root / self.MODEL)
+    checkpoints = property(lambda self: self.root / self.CHECKPOINTS)
+    summary = property(lambda self: self.root / self.SUMMARY)
+    eval_csv = property(lambda self: self.root / self.EVAL_CSV)
+    final_episodes = property(lambda self: self.root / self.FINAL_EPISODES)
+    trajectories = property(lambda self: self.root / self.TRAJECTORIES)
+    progress_csv = property(lambda self: self.root / self.PROGRESS_CSV)
+    curriculum_csv = property(lambda self: self.root / self.CURRICULUM_CSV)
 
     def checkpoint(self, timesteps: int) -> Path:
         return self.checkpoints / f"model_{timesteps:012d}.zip"

@@ -38,7 +38,7 @@ from matplotlib.lines import Line2D
 from boxpush2d.ablation import stats
 from boxpush2d.ablation.store import RunRow, Store
 from boxpush2d.errors import BoxPushError
-from boxpush2d.files import atomic_path, write_text_atomic
+from boxpush2d.files import RunDir, atomic_path, write_text_atomic
 from boxpush2d.render.frames import TRAIL_COLORS, View, render_scene
 from boxpush2d.render.trajectory import Episode, load_trajectory
 from boxpush2d.render.video import episode_frames, grid_frames, write_video
@@ -49,7 +49,7 @@ SUMMARY_FILE = "summary.json"
 VIEWER_FILE = "viewer.html"
 FIGURES = "figures"
 VIDEOS = "videos"
-TRAJECTORY_FILE = "trajectories.npz"
+TRAJECTORY_FILE = RunDir.TRAJECTORIES
 OWN_SCENE = ""  # the scene label of a run's own evaluation scene
 SUMMARY_KEYS = ("mean", "ci_low", "ci_high", "iqm", "iqm_ci_low", "iqm_ci_high", "n", "p_improvement")
 VIDEO_EPISODES = 4

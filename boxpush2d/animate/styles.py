@@ -14,6 +14,7 @@ from pathlib import Path
 
 from boxpush2d.config import unknown_name_message
 from boxpush2d.errors import BoxPushError
+from boxpush2d.files import RunDir
 
 POLICY_DIR = Path(__file__).resolve().parents[2] / "experiments" / "animation" / "policies"
 SCRIPTED = "scripted"
@@ -28,7 +29,7 @@ class Style:
     navigate: Path | None
 
     def missing(self) -> list[Path]:
-        return [p for p in (self.push, self.navigate) if p is not None and not (p / "model.zip").exists()]
+        return [p for p in (self.push, self.navigate) if p is not None and not RunDir(p).model.exists()]
 
 
 STYLES: dict[str, Style] = {

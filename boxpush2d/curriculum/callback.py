@@ -29,8 +29,9 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 from boxpush2d.curriculum.core import Curriculum
 from boxpush2d.curriculum.lessons import LessonChange
+from boxpush2d.files import RunDir
 
-CSV_NAME = "curriculum.csv"
+CSV_NAME = RunDir.CURRICULUM_CSV
 CSV_COLUMNS = ("timesteps", "parameter", "lesson", "lesson_name", "measure", "value")
 
 

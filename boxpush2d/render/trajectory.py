@@ -34,6 +34,7 @@ import gymnasium as gym
 import numpy as np
 
 from boxpush2d.errors import BoxPushError
+from boxpush2d.files import RunDir
 from boxpush2d.scenes.spec import SceneSpec
 
 FORMAT = "boxpush2d-trajectory"
@@ -156,7 +157,7 @@ def trajectory_path(path: str | os.PathLike) -> Path:
     """A trajectory file itself, or the final evaluation's trajectories of a run directory."""
     path = Path(path)
     if path.is_dir():
-        found = path / "trajectories.npz"
+        found = RunDir(path).trajectories
         if not found.exists():
             raise TrajectoryError(f"{path}: a folder without trajectories.npz (is it a finished run?)")
         return found

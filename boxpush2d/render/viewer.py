@@ -23,12 +23,13 @@ import numpy as np
 import viser
 
 from boxpush2d.errors import BoxPushError
+from boxpush2d.files import RunDir
 from boxpush2d.render.frames import GOAL, RAY_COLORS, TARGET, WALL, friction_shade
 from boxpush2d.render.trajectory import Episode, load_trajectory
 from boxpush2d.scenes.geometry import ccw, obstacle_polygon, rect_polygon, target_polygon
 from boxpush2d.scenes.spec import SceneSpec
 
-TRAJECTORY_FILE = "trajectories.npz"
+TRAJECTORY_FILE = RunDir.TRAJECTORIES
 WALL_HEIGHT = 0.6  # [m]
 OBSTACLE_HEIGHT = 1.0  # [m]
 BOX_HEIGHT = 0.7  # [m]

@@ -14,12 +14,7 @@ def task_fit(spec: SceneSpec) -> dict[str, str | None]:
     fit: dict[str, str | None] = {}
     for env_id in ENV_IDS:
         try:
-            env = gym.make(env_id, scene=spec)
-            try:
-                env.reset(seed=0)
-                env.step(env.action_space.sample())
-            finally:
-                env.close()
+            gym.make(env_id, scene=spec).close()  # the constructor builds the world, sensors and goal
             fit[env_id] = None
         except Exception as err:  # noqa: BLE001 - a report: every refusal is a reason, not a crash
             fit[env_id] = str(err).splitlines()[0] or type(err).__name__

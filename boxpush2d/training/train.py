@@ -139,6 +139,9 @@ class Checkpoints(BaseCallback):
         """The state JSON first, then the model: a checkpoint .zip always has its state beside it."""
         path = self.run.checkpoint(int(self.num_timesteps))
         state = {"timesteps": int(self.num_timesteps), "rng": rng_state()}
+        env_rngs = env_rng_state(self.training_env)
+        if env_rngs is not None:
+            state["env_rng"] = env_rngs
         if self.curriculum_cb is not None:
             state["curriculum"] = self.curriculum_cb.curriculum.state_dict()
         if hasattr(self.training_env, "state_dict"):
@@ -217,6 +220,30 @@ def restore_rng_state(state: dict[str, Any]) -> None:
     random.setstate((version, tuple(internal), gauss))
 
 
+def env_rng_state(venv) -> list[dict[str, Any]] | None:
+    """Each env's np_random state (None where the vec env does not expose its envs' RNGs)."""
+    try:
+        gens = venv.get_attr("np_random")
+    except Exception:  # noqa: BLE001 - a vec env without per-env attributes (the batched core)
+        return None
+    if not all(isinstance(g, np.random.Generator) for g in gens):
+        return None
+    return [_jsonable(g.bit_generator.state) for g in gens]
+
+
+def restore_env_rng_state(venv, states: list[dict[str, Any]]) -> None:
+    """Give each env its saved RNG and stop the vec env from re-seeding them at the next reset."""
+    if len(states) != venv.num_envs:
+        return
+    for i, st in enumerate(states):
+        bit = getattr(np.random, st["bit_generator"])()
+        bit.state = st
+        venv.set_attr("np_random", np.random.Generator(bit), indices=[i])
+    base = venv.unwrapped if hasattr(venv, "unwrapped") else venv
+    if hasattr(base, "_reset_seeds"):
+        base._reset_seeds()
+
+
 def _jsonable(v: Any) -> Any:
     if isinstance(v, np.ndarray):
         return v.tolist()
@@ -278,7 +305,8 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     """Train, evaluate and save; returns the run directory.
 
     A resumed run restarts the episodes that were in flight at the checkpoint (the envs' physics
-    state is not saved) and then continues the saved RNG streams and curriculum: it is
+    state is not saved) and then continues the saved RNG streams (torch, numpy, random and each
+    env's np_random) and curriculum: it is
     reproducible (the same checkpoint resumes the same way), but not step-identical to a run that
     was never interrupted.
     """
@@ -340,6 +368,8 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
             model = load_model(checkpoint, cfg.algo, env=venv, hyperparameters=cfg.hyperparameters)
             if "rng" in state:
                 restore_rng_state(state["rng"])
+            if "env_rng" in state:
+                restore_env_rng_state(venv, state["env_rng"])
             if "curiosity" in state:
                 venv.load(state["curiosity"])
             if run.progress_csv.exists():  # SB3's CSV writer truncates; keep the earlier part beside it

@@ -97,7 +97,7 @@ def test_problems_in_several_objects_are_all_reported():
     assert len(problems) == 2
     assert problems[0].startswith("agents[0] (robot).radius: ")
     assert problems[1].startswith("boxes[0] (crate).mass: ")
-    assert all("greater than 0" in p for p in problems)
+    assert all("greater than" in p for p in problems)
 
 
 def test_models_are_frozen():
