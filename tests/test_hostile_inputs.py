@@ -375,3 +375,39 @@ def test_real_processes_exit_2_without_a_traceback(tmp_path, content, args):
                           timeout=120, env=env)  # fmt: skip
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr and "hostile.yaml" in proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("scene", "message"),
+    [
+        ({}, "no task can run it"),  # no goal: every task refuses it, and says why
+        ({"boxes": [{"position": [5, 5], "size": [1e-9, 1e-9]}]}, "greater than or equal to 0.01"),
+        ({"arena": {"width": 20, "height": 20, "wall_thickness": 1e-9}}, "wall_thickness"),
+        ({"agents": [{"position": [2, 2], "max_speed": 1e300}]}, "max_speed"),
+        ({"agents": [{"position": [2, 2], "angle": 1e20}]}, "angle"),
+        ({"boxes": [{"position": [5, 5], "size": [True, True], "mass": True}]}, "must be a number, not true/false"),
+        (
+            {
+                "obstacles": [
+                    {"name": "star", "polygon": [[10, 14], [7.6, 6.8], [13.8, 11.2], [6.2, 11.2], [12.4, 6.8]]}
+                ]
+            },
+            "must be convex",
+        ),
+    ],
+    ids=["no-goal", "tiny-box", "tiny-wall", "absurd-speed", "huge-angle", "bools", "pentagram"],
+)
+def test_validate_reports_what_no_env_could_run(tmp_path, scene, message):
+    raw = {"name": "s", "arena": {"width": 20, "height": 20}, "agents": [{"position": [2, 2]}], **scene}
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    result = runner.invoke(app, ["scenes", "validate", str(path)])
+    assert result.exit_code == 2 and message in " ".join(result.output.split()), result.output
+
+
+def test_validate_names_the_tasks_a_scene_suits():
+    result = runner.invoke(
+        app, ["scenes", "validate", str(ROOT / "boxpush2d" / "scenes" / "catalog" / "explore_0.yaml")]
+    )
+    assert result.exit_code == 0 and "suits boxpush2d/Explore-v0" in " ".join(result.output.split()), result.output
+    assert "boxpush2d/Push-v0" not in result.output  # no box to push

@@ -311,6 +311,8 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     was never interrupted.
     """
     run = RunDir(run_dir)
+    if run.root.exists() and not run.root.is_dir():
+        raise BoxPushError(f"--run-dir {run.root}: is a file, not a folder")
     checkpoint = run.latest_checkpoint() if resume else None
     if not resume and run.config.exists():
         raise BoxPushError(f"{run.root} already holds a run; pass --resume to continue it or choose another --run-dir")
@@ -366,10 +368,14 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
             except (OSError, ValueError):
                 raise BoxPushError(f"{state_file}: missing or damaged checkpoint state; cannot resume") from None
             model = load_model(checkpoint, cfg.algo, env=venv, hyperparameters=cfg.hyperparameters)
-            if "rng" in state:
-                restore_rng_state(state["rng"])
-            if "env_rng" in state:
-                restore_env_rng_state(venv, state["env_rng"])
+            try:
+                if "rng" in state:
+                    restore_rng_state(state["rng"])
+                if "env_rng" in state:
+                    restore_env_rng_state(venv, state["env_rng"])
+                int(state["timesteps"])
+            except (KeyError, TypeError, ValueError, AttributeError, RuntimeError) as err:
+                raise BoxPushError(f"{state_file}: damaged checkpoint state ({err!r}); cannot resume") from None
             if "curiosity" in state:
                 venv.load(state["curiosity"])
             if run.progress_csv.exists():  # SB3's CSV writer truncates; keep the earlier part beside it

@@ -41,7 +41,7 @@ def test_a_failing_run_is_recorded_and_the_study_goes_on(tiny_study, tmp_path):
     with Store(out / "results.sqlite") as store:
         rows = {r.variant: r for r in store.runs()}
         assert rows["full"].status == "done"
-        assert rows["broken"].status == "failed" and "FileExistsError" in rows["broken"].error
+        assert rows["broken"].status == "failed" and "is a file, not a folder" in rows["broken"].error
 
 
 def _counts(db_path):

@@ -19,7 +19,7 @@ runner = CliRunner()
 def config(tmp_path, hyper=None, name="c.yaml", **changes) -> Path:
     raw = yaml.safe_load(EASY.read_text())
     raw.update(total_timesteps=512, n_envs=2, eval={"every": 256, "episodes": 2}, checkpoint_every=256)
-    raw["hyperparameters"].update(n_steps=128, batch_size=128, **(hyper or {}))
+    raw["hyperparameters"].update({"n_steps": 128, "batch_size": 128, **(hyper or {})})
     raw.update(changes)
     path = tmp_path / name
     path.write_text(yaml.safe_dump(raw))
