@@ -9,10 +9,12 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-import yaml
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
+from rich.text import Text
 
+from boxpush2d.config import parse_yaml
 from boxpush2d.errors import BoxPushError
 
 app = typer.Typer(no_args_is_help=True, add_completion=False, help=__doc__)
@@ -32,10 +34,15 @@ def user_errors(fn):
         try:
             return fn(*args, **kwargs)
         except BoxPushError as e:
-            err.print(f"[bold red]error:[/] {e}", markup=True, highlight=False, soft_wrap=True)
+            err.print(f"[bold red]error:[/] {escape(str(e))}", markup=True, highlight=False, soft_wrap=True)
             raise typer.Exit(EXIT_USER_ERROR) from None
 
     return wrapper
+
+
+def say(text: str) -> None:
+    """Print a line that may hold user text (paths, names) literally: no markup, no highlighting."""
+    out.print(text, markup=False, highlight=False, soft_wrap=True)
 
 
 def parse_params(pairs: list[str] | None) -> dict[str, Any]:
@@ -45,10 +52,7 @@ def parse_params(pairs: list[str] | None) -> dict[str, Any]:
         key, sep, value = pair.partition("=")
         if not sep or not key:
             raise BoxPushError(f"--param '{pair}': expected key=value")
-        try:
-            params[key.strip()] = yaml.safe_load(value)
-        except yaml.YAMLError:
-            raise BoxPushError(f"--param '{pair}': the value is not valid YAML") from None
+        params[key.strip()] = parse_yaml(value, f"--param '{pair}'")
     return params
 
 
@@ -66,7 +70,7 @@ def scenes_list() -> None:
     for name, fam in FAMILIES.items():
         table.add_row(name, "family", fam.doc)
     for name in catalog_names():
-        table.add_row(name, "catalog", "")
+        table.add_row(Text(name), "catalog", "")
     out.print(table)
 
 
@@ -88,28 +92,49 @@ def scenes_show(
         f"{spec.name}: arena {spec.arena.width} x {spec.arena.height} m, {len(spec.agents)} agent(s), "
         f"{len(spec.boxes)} box(es), {len(spec.obstacles)} obstacle(s), {len(spec.floor.zones)} zone(s), "
         f"goal {g.kind if g else 'none'}",
+        markup=False,
         highlight=False,
     )
     if png is not None:
+        from boxpush2d.config import MAX_IMAGE_SIDE
         from boxpush2d.render.frames import render_scene, save_png
 
+        if not 16 <= size <= MAX_IMAGE_SIDE:
+            raise BoxPushError(f"--size {size}: the picture's side must be 16 to {MAX_IMAGE_SIDE} pixels")
+        if png.is_dir():
+            raise BoxPushError(f"--png {png}: is a directory; give a file name such as scene.png")
         save_png(render_scene(spec, size=(size, size), title=spec.name), png)
-        out.print(f"wrote {png}", highlight=False, soft_wrap=True)
+        say(f"wrote {png}")
 
 
 @scenes_app.command("validate")
-def scenes_validate(files: Annotated[list[Path], typer.Argument(help="Scene YAML files.")]) -> None:
-    """Exit 0 when every file is valid; print each problem and exit 2 otherwise."""
+def scenes_validate(
+    files: Annotated[list[Path], typer.Argument(help="Scene YAML files.")],
+    tasks: Annotated[bool, typer.Option(help="Also build every task's env on the scene and say which suit it.")] = True,
+) -> None:
+    """Exit 0 when every file is valid and some task can run it; print each problem and exit 2 otherwise."""
     from boxpush2d.scenes import load
+    from boxpush2d.scenes.suitability import task_fit
 
     bad = 0
     for f in files:
         try:
-            load(f)
-            out.print(f"ok: {f}", highlight=False, soft_wrap=True)
+            spec = load(f)
         except BoxPushError as e:
             bad += 1
             err.print(str(e), highlight=False, markup=False, soft_wrap=True)
+            continue
+        if not tasks:
+            say(f"ok: {f}")
+            continue
+        fit = task_fit(spec)
+        suits = [k for k, v in fit.items() if v is None]
+        if suits:
+            say(f"ok: {f} (suits {', '.join(suits)})")
+            continue
+        bad += 1
+        reasons = "\n".join(f"  - {k}: {v}" for k, v in fit.items())
+        err.print(f"{f}: valid, but no task can run it:\n{reasons}", highlight=False, markup=False, soft_wrap=True)
     if bad:
         raise typer.Exit(EXIT_USER_ERROR)
 
@@ -126,7 +151,7 @@ def scenes_schema(
     if out_file is None:
         sys.stdout.write(text + "\n")
     else:
-        from boxpush2d.scenes.io import write_text_atomic
+        from boxpush2d.files import write_text_atomic
 
         write_text_atomic(out_file, text + "\n")
 
@@ -147,7 +172,7 @@ def scenes_generate(
         sys.stdout.write(spec.to_yaml())
     else:
         save(spec, out_file)
-        out.print(f"wrote {out_file}", highlight=False, soft_wrap=True)
+        say(f"wrote {out_file}")
 
 
 @app.command("demo")
@@ -168,8 +193,8 @@ def demo(
 
     study_dir = run_study(study, out_dir / "study", workers=workers)
     report = report_main(study_dir)
-    out.print(f"study results: {study_dir / 'results.sqlite'}", highlight=False, soft_wrap=True)
-    out.print(f"report: {report} (figures, videos and viewer.html beside it)", highlight=False, soft_wrap=True)
+    say(f"study results: {study_dir / 'results.sqlite'}")
+    say(f"report: {report} (figures, videos and viewer.html beside it)")
 
 
 def scenes_sheet(out_dir: Path, seed: int, per_family: int) -> None:
@@ -193,7 +218,7 @@ def scenes_sheet(out_dir: Path, seed: int, per_family: int) -> None:
         table.add_row(name, "catalog", "1/1", str(len(spec.obstacles)))
     save_png(sheet(frames, cols=5), out_dir / "scenes.png")
     out.print(table)
-    out.print(f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml", highlight=False, soft_wrap=True)
+    say(f"wrote {out_dir / 'scenes.png'} and {out_dir / 'scenes'}/*.yaml")
 
 
 @app.command("train")
@@ -213,11 +238,14 @@ def train_cmd(
     cfg = load_run_config(config, {"seed": seed, "total_timesteps": total_timesteps})
     out_dir = run_dir or Path("runs") / config.stem
     train(cfg, out_dir, resume=resume, progress=progress)
-    summary = json.loads((out_dir / "summary.json").read_text())
+    from boxpush2d.files import RunDir
+
+    summary = json.loads(RunDir(out_dir).summary.read_text())
     final = summary["final_eval"]
     out.print(
         f"{out_dir}: {summary['timesteps']:,} steps in {summary['wall_seconds']:.0f} s; "
         f"success rate {float(final['success_rate']):.2f}",
+        markup=False,
         highlight=False,
         soft_wrap=True,
     )
@@ -229,7 +257,7 @@ def eval_cmd(
     models: Annotated[list[Path], typer.Argument(help="Run directories or model .zip files.")],
     env: Annotated[str | None, typer.Option(help="Env id (default: the run's).")] = None,
     scene: Annotated[str | None, typer.Option(help="Scene for the evaluation (default: the run's).")] = None,
-    episodes: Annotated[int, typer.Option(help="Episodes per model.")] = 50,
+    episodes: Annotated[int, typer.Option(min=1, max=100_000, help="Episodes per model.")] = 50,
     seed: Annotated[int, typer.Option(help="Seed of the first evaluation scene.")] = 10_000,
     wall: Annotated[float | None, typer.Option(help="Simulated seconds for CPM/TPM/CPT.")] = None,
     json_out: Annotated[Path | None, typer.Option("--json", help="Write results as JSON.")] = None,
@@ -249,12 +277,12 @@ def eval_cmd(
         results[str(path)] = {"env": env_id, "aggregate": agg, "episodes": rows}
         all_rows += [{"model": str(path), **r} for r in rows]
     keys = list(next(iter(results.values()))["aggregate"])
-    table = Table("metric", *[Path(m).name or m for m in results])
+    table = Table("metric", *[Text(Path(m).name or m) for m in results])
     for k in keys:
-        table.add_row(k, *[format_value(r["aggregate"].get(k)) for r in results.values()])
+        table.add_row(Text(k), *[Text(format_value(r["aggregate"].get(k))) for r in results.values()])
     out.print(table)
     if json_out is not None:
-        from boxpush2d.scenes.io import write_text_atomic
+        from boxpush2d.files import write_text_atomic
 
         write_text_atomic(json_out, json.dumps(results, indent=2, default=lambda v: None))
     if csv_out is not None:
@@ -266,7 +294,7 @@ def eval_cmd(
 def record_cmd(
     model: Annotated[Path, typer.Argument(help="Run directory or model .zip.")],
     out_file: Annotated[Path, typer.Option("--out", help="Trajectory file (.npz) to write.")],
-    episodes: Annotated[int, typer.Option(help="Episodes to record.")] = 5,
+    episodes: Annotated[int, typer.Option(min=1, max=10_000, help="Episodes to record.")] = 5,
     env: Annotated[str | None, typer.Option(help="Env id (default: the run's).")] = None,
     seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 10_000,
     algo: Annotated[str | None, typer.Option(help="Algorithm of a bare .zip.")] = None,
@@ -278,11 +306,7 @@ def record_cmd(
     env_id, kwargs, policy = load_policy(model, env, algo)
     _, agg, trajectories = evaluate(env_id, kwargs, policy, episodes, seed, rays=True)
     save_trajectory(out_file, trajectories, meta={"model": str(model)})
-    out.print(
-        f"wrote {out_file}: {episodes} episodes, success rate {agg['success_rate']:.2f}",
-        highlight=False,
-        soft_wrap=True,
-    )
+    say(f"wrote {out_file}: {episodes} episodes, success rate {agg['success_rate']:.2f}")
 
 
 @app.command("video")
@@ -301,7 +325,7 @@ def video_cmd(
 
     from boxpush2d.episodes import load_trajectory
     from boxpush2d.export.run import parse_indices
-    from boxpush2d.render.video import episode_frames, grid_frames, parse_size, write_video
+    from boxpush2d.render.video import check_grid_size, episode_frames, grid_frames, parse_size, write_video
 
     wh = parse_size(size)
     chosen = []
@@ -313,6 +337,8 @@ def video_cmd(
             (e, f"{label} #{i}" if label else f"episode {i}")
             for i, e in zip(index, [eps[i] for i in index], strict=True)
         ]
+    if grid:
+        check_grid_size(wh, len(chosen))
     streams = [episode_frames(e, wh, title=t) for e, t in chosen]
     if grid:
         frames, total = grid_frames(streams), max(len(e.time) for e, _ in chosen)
@@ -320,8 +346,7 @@ def video_cmd(
         frames, total = itertools.chain(*streams), sum(len(e.time) for e, _ in chosen)
     info = write_video(frames, out_file, fps, total=total, progress=progress)
     note = " (padded by one pixel to even sides for H.264)" if info["padded"] else ""
-    out.print(f"wrote {out_file}: {info['frames']} frames of {info['size'][0]}x{info['size'][1]}{note}",
-              highlight=False, soft_wrap=True)  # fmt: skip
+    say(f"wrote {out_file}: {info['frames']} frames of {info['size'][0]}x{info['size'][1]}{note}")  # fmt: skip
 
 
 @app.command("ablate")
@@ -334,6 +359,7 @@ def ablate_cmd(
     address: Annotated[str | None, typer.Option(help="Ray cluster address, e.g. auto.")] = None,
     dry_run: Annotated[bool, typer.Option(help="List the runs and stop.")] = False,
     progress: Annotated[bool, typer.Option(help="Show progress.")] = True,
+    wait: Annotated[bool, typer.Option(help="If another ablate holds the study directory, wait for it.")] = False,
 ) -> None:
     """Run a study: variants x seeds, resumable, results in SQLite; then `boxpush2d report`."""
     from boxpush2d.ablation.study import expand, load_study
@@ -343,18 +369,18 @@ def ablate_cmd(
     if dry_run:
         table = Table("run id", "variant", "seed", "timesteps")
         for r in runs:
-            table.add_row(r.id, r.variant, str(r.seed), f"{r.config.total_timesteps:,}")
+            table.add_row(r.id, Text(r.variant), str(r.seed), f"{r.config.total_timesteps:,}")
         out.print(table)
-        out.print(f"{len(runs)} runs", highlight=False)
+        say(f"{len(runs)} runs")
         return
     from boxpush2d.ablation.runner import run_study
     from boxpush2d.ablation.store import Store
 
-    directory = run_study(study, out_dir, backend, workers, address, progress)
+    directory = run_study(study, out_dir, backend, workers, address, progress, wait=wait,
+                          on_wait=lambda holder: say(f"waiting for {holder}, which holds the study directory"))  # fmt: skip
     with Store(directory / "results.sqlite") as store:
         counts = store.counts()
-    out.print(f"{directory}: {counts['done']} done, {counts['failed']} failed of {sum(counts.values())} runs",
-              highlight=False, soft_wrap=True)  # fmt: skip
+    say(f"{directory}: {counts['done']} done, {counts['failed']} failed of {sum(counts.values())} runs")  # fmt: skip
     if counts["failed"]:
         raise typer.Exit(1)
 
@@ -366,7 +392,7 @@ def report_cmd(study_dir: Annotated[Path, typer.Argument(help="A study directory
     from boxpush2d.ablation.report import report_main
 
     path = report_main(study_dir)
-    out.print(f"wrote {path}", highlight=False, soft_wrap=True)
+    say(f"wrote {path}")
 
 
 @app.command("view")
