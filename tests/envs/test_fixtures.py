@@ -1,0 +1,109 @@
+"""Every registered id under every action mode against rollouts recorded before the batched core.
+
+tests/envs/fixtures/rollouts.npz was written by tests/envs/fixtures/make_rollouts.py from the
+single envs of that time. Each case is replayed here through the vector entry point (one env per
+seed, same-step autoreset so that the reset observation comes back at the step that ends an
+episode) and, for one seed, through `gymnasium.make`; observations, rewards, every reward term,
+terminations, truncations and the key infos must agree to 1e-6.
+"""
+
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from tests.envs.fixtures.make_rollouts import SCALARS, SEEDS, STEPS, STRINGS, as_text, cases, key, record
+
+FIXTURE = Path(__file__).parent / "fixtures" / "rollouts.npz"
+TOL = 1e-6
+CASES = cases()
+
+
+@pytest.fixture(scope="module")
+def fixture():
+    return np.load(FIXTURE)
+
+
+def expected(data, env_id: str, label: str, seed: int) -> dict[str, np.ndarray]:
+    head = key(env_id, label, seed, "")
+    return {k[len(head) :]: data[k] for k in data.files if k.startswith(head)}
+
+
+def vector_rollouts(env_id: str, kwargs: dict, actions: np.ndarray) -> list[dict[str, np.ndarray]]:
+    """What `record` gives, for every seed at once through the vector entry point."""
+    n = len(SEEDS)
+    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", autoreset_mode="SameStep",
+                        **kwargs)  # fmt: skip
+    obs0, info0 = venv.reset(seed=list(SEEDS))
+    out = [{"reset_obs0": obs0[i], **{f"info0/{k}": np.asarray(info0[k][i]) for k in SCALARS}} for i in range(n)]
+    cols = [{} for _ in range(n)]
+    resets: list[list] = [[] for _ in range(n)]
+    for t in range(STEPS):
+        obs, reward, terminated, truncated, info = venv.step(actions[:, t])
+        done = terminated | truncated
+        for i in range(n):
+            step_info, step_obs = info, obs[i]
+            if done[i]:
+                step_info, step_obs = info["final_info"], info["final_obs"][i]
+                resets[i].append((t, obs[i]))
+            c = cols[i]
+            c.setdefault("obs", []).append(step_obs)
+            for name, value in (("reward", reward), ("terminated", terminated), ("truncated", truncated)):
+                c.setdefault(name, []).append(value[i])
+            for k in step_info:
+                if k.startswith("reward/") and step_info[f"_{k}"][i]:
+                    c.setdefault(k, []).append(step_info[k][i])
+            for k in SCALARS:
+                c.setdefault(k, []).append(step_info[k][i])
+            for k in STRINGS:
+                present = k in step_info and step_info[f"_{k}"][i]
+                c.setdefault(k, []).append(as_text(step_info[k][i] if present else None))
+    venv.close()
+    for i in range(n):
+        out[i].update({k: np.array(v) for k, v in cols[i].items()})
+        out[i]["reset_steps"] = np.array([t for t, _ in resets[i]], dtype=np.int64)
+        out[i]["reset_obs"] = np.array([o for _, o in resets[i]], dtype=np.float32).reshape(len(resets[i]), -1)
+    return out
+
+
+def assert_matches(want: dict[str, np.ndarray], got: dict[str, np.ndarray], where: str) -> None:
+    fields = set(want) - {"actions"}
+    assert fields == set(got), f"{where}: fields differ: {sorted(fields ^ set(got))}"
+    for k in sorted(fields):
+        a, b = want[k], np.asarray(got[k])
+        assert a.shape == b.shape, f"{where} {k}: shape {a.shape} vs {b.shape}"
+        if a.dtype.kind == "f":
+            bad = np.flatnonzero(~np.isclose(a, b, atol=TOL, rtol=0).reshape(len(a), -1).all(axis=1)) if a.ndim else []
+            assert len(bad) == 0 and np.allclose(a, b, atol=TOL, rtol=0), (
+                f"{where} {k}: differs first at row {bad[0] if len(bad) else '-'}"
+            )
+        else:
+            np.testing.assert_array_equal(a, b.astype(a.dtype), err_msg=f"{where} {k}")
+
+
+@pytest.mark.parametrize(("env_id", "label", "kwargs"), CASES, ids=[f"{e.split('/')[1]}-{m}" for e, m, _ in CASES])
+def test_vector_env_reproduces_the_fixture(fixture, env_id, label, kwargs):
+    want = [expected(fixture, env_id, label, s) for s in SEEDS]
+    actions = np.stack([w["actions"] for w in want])
+    for seed, w, g in zip(SEEDS, want, vector_rollouts(env_id, kwargs, actions), strict=True):
+        assert_matches(w, g, f"{env_id} {label} seed {seed}")
+
+
+@pytest.mark.parametrize(
+    ("env_id", "label", "kwargs"), CASES[::4], ids=[f"{e.split('/')[1]}-{m}" for e, m, _ in CASES[::4]]
+)
+def test_single_env_reproduces_the_fixture(fixture, env_id, label, kwargs):
+    want = expected(fixture, env_id, label, SEEDS[0])
+    got = record(env_id, kwargs, SEEDS[0])
+    np.testing.assert_array_equal(got.pop("actions"), want["actions"])  # the same draws
+    assert_matches(want, got, f"{env_id} {label} single env")
+
+
+def test_the_fixture_covers_resets_terminations_and_every_term(fixture):
+    ends = sum(int(fixture[k].sum()) for k in fixture.files if k.endswith("|terminated"))
+    cuts = sum(int(fixture[k].sum()) for k in fixture.files if k.endswith("|truncated"))
+    from boxpush2d.rewards import TERMS
+
+    terms = {k.rsplit("|", 1)[1].removeprefix("reward/") for k in fixture.files if "|reward/" in k}
+    assert ends >= 20 and cuts >= 100 and terms == set(TERMS)
