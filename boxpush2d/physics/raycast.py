@@ -480,7 +480,7 @@ class RayBatch:
         bodies = list(world.names if bodies is None else bodies)
         self._loaded[i] = (world, list(sensors), bodies)
         static, moving = [], []
-        for shape in world.space.shapes:
+        for shape in world.shapes:
             (moving if shape.body.body_type != pymunk.Body.STATIC else static).append(shape)
         nverts = [len(s.get_vertices()) for s in static + moving if isinstance(s, pymunk.Poly)]
         if self._grow(len(static), len(bodies), max(nverts, default=1)):

@@ -45,13 +45,26 @@ class _Body:
 
 
 class World:
-    """Physics of one scene. Small public surface: step, forces, drive, poses, energy, contacts."""
+    """Physics of one scene. Small public surface: step, forces, drive, poses, energy, contacts.
 
-    def __init__(self, spec: SceneSpec):
+    By default the world owns its Space. Given `space` and `offset`, it lives in a Space shared with
+    other worlds (the batched core steps them all at once), shifted by `offset` [m] in the plane so
+    that the worlds never meet; every pose it reports stays in the scene's own frame. A shared
+    world gives each static shape its own static body, so that a contact read by body ids
+    (`pymunk.batch`) names the wall or obstacle touched; `detach()` takes it out of the Space.
+    """
+
+    def __init__(self, spec: SceneSpec, space: pymunk.Space | None = None, offset: tuple[float, float] = (0.0, 0.0)):
         self.spec = spec
-        self.space = pymunk.Space()
-        self.space.gravity = (0.0, 0.0)
-        self.space.iterations = ITERATIONS
+        self.shared = space is not None
+        if space is None:
+            space = pymunk.Space()
+            space.gravity = (0.0, 0.0)
+            space.iterations = ITERATIONS
+        self.space = space
+        self.offset = (float(offset[0]), float(offset[1]))
+        self._objects: list = []  # everything this world added to the space, for detach()
+        self.static_bodies: dict[str, pymunk.Body] = {}  # shared worlds: one per static shape, by name
         self.time = 0.0  # [s]
         self.steps = 0
         self.contacts = ContactLedger()
@@ -69,12 +82,28 @@ class World:
         self.max_dt = self._max_safe_dt()
 
     # --- construction -----------------------------------------------------------------------
+    def _add(self, *objects) -> None:
+        self.space.add(*objects)
+        self._objects.extend(objects)
+
+    def _static_body(self, name: str) -> pymunk.Body:
+        if not self.shared:
+            return self.space.static_body
+        body = pymunk.Body(body_type=pymunk.Body.STATIC)
+        self._add(body)
+        self.static_bodies[name] = body
+        return body
+
+    def _shift(self, points) -> list[tuple[float, float]]:
+        ox, oy = self.offset
+        return [(float(x) + ox, float(y) + oy) for x, y in points]
+
     def _static_poly(self, verts, kind: str, name: str, tag: str, friction: float = 0.5, sensor: bool = False):
-        shape = pymunk.Poly(self.space.static_body, [tuple(v) for v in verts])
+        shape = pymunk.Poly(self._static_body(name), self._shift(verts))
         shape.friction = friction
         shape.sensor = sensor
         shape.filter = pymunk.ShapeFilter(categories=cat.KIND_CATEGORY[kind])
-        self.space.add(shape)
+        self._add(shape)
         self._kind_of[shape] = (name, kind, tag)
         return shape
 
@@ -96,20 +125,20 @@ class World:
         if g.target is not None:
             self._static_poly(target_polygon(g.target), "target", "target", g.target.tag, sensor=True)
         if g.kind in ("box_pose", "agent_reach"):
-            shape = pymunk.Circle(self.space.static_body, g.tolerance.position, tuple(g.position))
+            shape = pymunk.Circle(self._static_body("goal"), g.tolerance.position, self._shift([g.position])[0])
         elif g.kind == "box_in_region":
-            shape = pymunk.Poly(self.space.static_body, [tuple(p) for p in g.polygon])
+            shape = pymunk.Poly(self._static_body("goal"), self._shift(g.polygon))
         else:
             return
         shape.sensor = True
         shape.filter = pymunk.ShapeFilter(categories=cat.GOAL)
-        self.space.add(shape)
+        self._add(shape)
         self._kind_of[shape] = ("goal", "goal", "goal")
 
     def _add_agent(self, a, group: int) -> None:
         moment = pymunk.moment_for_circle(a.mass, 0.0, a.radius)
         body = pymunk.Body(a.mass, moment)
-        body.position = tuple(a.position)
+        body.position = self._shift([a.position])[0]
         body.angle = a.angle
         shape = pymunk.Circle(body, a.radius)
         shape.friction = a.friction
@@ -122,7 +151,7 @@ class World:
         gear = pymunk.GearJoint(control, body, 0.0, 1.0)
         gear.max_bias = 0.0
         gear.max_force = a.max_force * a.radius  # [N m] torque limit of the drive
-        self.space.add(body, shape, control, pivot, gear)
+        self._add(body, shape, control, pivot, gear)
         k = a.radius / math.sqrt(2.0)
         self._register(_Body(a.name, "agent", body, shape, group, a.mass, k, pivot, gear, control,
                              a.max_speed, a.max_angular_speed))  # fmt: skip
@@ -130,7 +159,7 @@ class World:
     def _add_box(self, b, group: int) -> None:
         w, h = b.size
         body = pymunk.Body(b.mass, pymunk.moment_for_box(b.mass, (w, h)))
-        body.position = tuple(b.position)
+        body.position = self._shift([b.position])[0]
         body.angle = b.angle
         shape = pymunk.Poly.create_box(body, (w, h))
         shape.friction = b.friction
@@ -140,7 +169,7 @@ class World:
         pivot.max_bias = 0.0
         gear = pymunk.GearJoint(static, body, 0.0, 1.0)
         gear.max_bias = 0.0
-        self.space.add(body, shape, pivot, gear)
+        self._add(body, shape, pivot, gear)
         k = math.sqrt((w * w + h * h) / 12.0)
         self._register(_Body(b.name, "box", body, shape, group, b.mass, k, pivot, gear))
 
@@ -161,10 +190,24 @@ class World:
         features.append(0.5 * self.spec.arena.wall_thickness)
         return TUNNEL_FRACTION * min(features) / v
 
+    def detach(self) -> None:
+        """Take this world's bodies, shapes and joints out of its (shared) Space."""
+        self.space.remove(*self._objects)
+        self._objects = []
+
     # --- queries ----------------------------------------------------------------------------
     @property
     def names(self) -> list[str]:
         return list(self._bodies)
+
+    @property
+    def shapes(self) -> list[pymunk.Shape]:
+        """This world's shapes (a shared Space also holds other worlds')."""
+        return list(self._kind_of)
+
+    def record(self, name: str) -> _Body:
+        """The body's record: pymunk body, shape, floor joints, drive, mass and gyration."""
+        return self._record(name)
 
     def body(self, name: str) -> pymunk.Body:
         return self._record(name).body
@@ -178,7 +221,7 @@ class World:
     def pose(self, name: str) -> tuple[float, float, float]:
         b = self._record(name).body
         x, y = b.position
-        return (x, y, b.angle)
+        return (x - self.offset[0], y - self.offset[1], b.angle)
 
     def velocity(self, name: str) -> tuple[float, float, float]:
         b = self._record(name).body
@@ -250,7 +293,7 @@ class World:
         for rec in self._bodies.values():
             if rec.kind == "box":
                 x, y = rec.body.position
-                mu = self.friction_at(x, y)
+                mu = self.friction_at(x - self.offset[0], y - self.offset[1])
                 if mu != rec.mu:
                     rec.mu = mu
                     rec.pivot.max_force = mu * rec.mass * G
@@ -296,6 +339,7 @@ class World:
         out = []
         for rec in self._bodies.values():
             x, y = rec.body.position
+            x, y = x - self.offset[0], y - self.offset[1]
             vx, vy = rec.body.velocity
             values = (x, y, rec.body.angle, vx, vy, rec.body.angular_velocity)
             if not all(math.isfinite(v) for v in values):
@@ -311,8 +355,10 @@ class World:
         # The hot path reads poses only: a non-finite velocity makes the pose non-finite within a
         # step, and NaN fails every comparison below. The full report is built only on trouble.
         w, h = self.spec.arena.width, self.spec.arena.height
+        ox, oy = self.offset
         for rec in self._bodies.values():
             x, y = rec.body.position
+            x, y = x - ox, y - oy
             a = rec.body.angle
             if not (0.0 <= x <= w and 0.0 <= y <= h and a - a == 0.0):
                 raise PhysicsGuardError("; ".join(self.problems()))
