@@ -19,6 +19,7 @@ from boxpush2d.envs.observations import PARTS, require_parts
 from boxpush2d.errors import ConfigError
 from boxpush2d.physics import RaySensor, RaySensorConfig, World
 from boxpush2d.rewards import RewardFn, RewardParams, Snapshot, StepContext, resolve_weights
+from boxpush2d.rewards.context import stack_params
 from boxpush2d.scenes import FAMILIES, resolve
 from boxpush2d.scenes.generators import family_params
 from boxpush2d.scenes.geometry import wrap_angle
@@ -166,11 +167,12 @@ class BoxPushEnv(gym.Env):
     def _snap(self) -> Snapshot:
         w = self.world
         return Snapshot(
-            agent=w.pose(self.agent_name),
-            agent_velocity=w.velocity(self.agent_name),
-            box=w.pose(self.box_name) if self.box_name else None,
-            goal_distance=goals.goal_distance(self.scene, w, self.agent_name),
-            orientation_error=self.orientation_error(),
+            agent=np.array([w.pose(self.agent_name)]),
+            agent_velocity=np.array([w.velocity(self.agent_name)]),
+            box=np.array([w.pose(self.box_name) if self.box_name else (0.0, 0.0, 0.0)]),
+            has_box=np.array([self.box_name is not None]),
+            goal_distance=np.array([goals.goal_distance(self.scene, w, self.agent_name)]),
+            orientation_error=np.array([self.orientation_error()]),
         )
 
     def _observe(self) -> np.ndarray:
@@ -273,26 +275,27 @@ class BoxPushEnv(gym.Env):
         prev, cur = self._snapshot, self._snap()
         self._snapshot = cur
         rays = self.sensors.get("agent")
+        one = np.array  # the reward terms are array functions: this env is a batch of one
         ctx = StepContext(
             prev=prev,
             cur=cur,
             dt=decision_dt,
-            step=self.steps,
-            params=cfg.reward_params,
-            box_radius=self._box_radius(),
-            collided=collided,
-            collisions_began=collisions_began,
-            agent_collisions_began=agent_began,
-            episode_collisions=self.episode_collisions,
-            impact_speed=impact,
-            pushing=pushing,
-            energy=energy,
+            step=one([self.steps]),
+            params=stack_params([cfg.reward_params]),
+            box_radius=one([self._box_radius()]),
+            collided=one([collided]),
+            collisions_began=one([collisions_began]),
+            agent_collisions_began=one([agent_began]),
+            episode_collisions=one([self.episode_collisions]),
+            impact_speed=one([impact]),
+            pushing=one([pushing]),
+            energy=one([energy]),
             energy_cost=self.reward_fn.energy_cost(energy, pushing),
             episode_energy_cost=self.reward_fn.episode_energy_cost(self.episode_energy, success),
-            success=success,
-            target_reached=touched,
-            action=self.mode.normalised(action),
-            nearest_obstacle=self._nearest_obstacle(rays),
+            success=one([success]),
+            target_reached=one([touched]),
+            action=self.mode.normalised(action)[None, :],
+            nearest_obstacle=one([self._nearest_obstacle(rays)]),
         )
         reward, parts = self.reward_fn(ctx)
         self.episode_return += reward
@@ -322,8 +325,8 @@ class BoxPushEnv(gym.Env):
             touching=list(touching),
             energy=float(energy),
             episode_energy=float(self.episode_energy),
-            goal_distance=float(self._snapshot.goal_distance),
-            orientation_error=float(self._snapshot.orientation_error),
+            goal_distance=float(self._snapshot.goal_distance[0]),
+            orientation_error=float(self._snapshot.orientation_error[0]),
             collisions=int(self.episode_collisions),
             targets=int(self.targets),
             time=float(self.world.time),

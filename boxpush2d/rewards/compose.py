@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 from boxpush2d.config import unknown_name_message
 from boxpush2d.errors import ConfigError
 from boxpush2d.rewards.context import StepContext
@@ -40,50 +42,76 @@ def resolve_weights(spec: dict[str, Any] | str | None, default_preset: str) -> d
 
 
 class MinMax:
-    """Running min and max of a history, kept across episodes (the study's normalisation)."""
+    """Running min and max of a history per world, kept across episodes (the study's normalisation)."""
 
-    def __init__(self) -> None:
-        self.lo = math.inf
-        self.hi = -math.inf
+    def __init__(self, n: int = 1) -> None:
+        self.lo = np.full(n, math.inf)
+        self.hi = np.full(n, -math.inf)
 
-    def update(self, value: float) -> None:
-        self.lo = min(self.lo, value)
-        self.hi = max(self.hi, value)
+    def update(self, value: np.ndarray, where: np.ndarray) -> None:
+        self.lo = np.where(where, np.minimum(self.lo, value), self.lo)
+        self.hi = np.where(where, np.maximum(self.hi, value), self.hi)
 
-    def normalise(self, value: float) -> float:
-        """(v - min) / (max - min), and 1 when min == max (the study's convention)."""
-        if not self.hi > self.lo:
-            return 1.0
-        return min(max((value - self.lo) / (self.hi - self.lo), 0.0), 1.0)
+    def spread(self) -> np.ndarray:
+        return self.hi > self.lo
+
+    def normalise(self, value: np.ndarray) -> np.ndarray:
+        """(v - min) / (max - min), and 1 where min == max (the study's convention)."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            scaled = np.clip((value - self.lo) / (self.hi - self.lo), 0.0, 1.0)
+        return np.where(self.spread(), scaled, 1.0)
+
+    def reset(self, worlds: np.ndarray) -> None:
+        """Forget the history of some worlds (a fresh env in that slot)."""
+        self.lo[worlds], self.hi[worlds] = math.inf, -math.inf
+
+
+class EnergyNormaliser:
+    """c(t) over pushing decisions and the relative episode energy over successful episodes."""
+
+    def __init__(self, n: int = 1) -> None:
+        self.step_energy = MinMax(n)  # E(t) over pushing decisions
+        self.episode_energy = MinMax(n)  # sum of E(t) over successful episodes
+
+    def energy_cost(self, energy: np.ndarray, pushing: np.ndarray) -> np.ndarray:
+        self.step_energy.update(energy, pushing)
+        return np.where(pushing, self.step_energy.normalise(energy), 0.0)
+
+    def episode_energy_cost(self, episode_energy: np.ndarray, success: np.ndarray) -> np.ndarray:
+        self.episode_energy.update(episode_energy, success)
+        ok = success & self.episode_energy.spread()
+        return np.where(ok, self.episode_energy.normalise(episode_energy), 0.0)
+
+
+def weighted_terms(weights: dict[str, float], ctx: StepContext) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """(Σ weight·term, every weighted term by name), each (N,); the terms add up to the total exactly
+    (summed in the weights' order from 0, as a plain Python sum would)."""
+    parts = {name: w * TERMS[name].fn(ctx) for name, w in weights.items()}
+    total = np.zeros(len(ctx.step))
+    for value in parts.values():
+        total = total + value
+    return total, parts
 
 
 class RewardFn:
-    """Sum of weight x term; `__call__` returns the total and every weighted term by name."""
+    """Sum of weight x term for one env; `__call__` returns the total and every weighted term by name."""
 
     def __init__(self, weights: dict[str, float]):
         self.weights = dict(weights)
-        self._terms = [(name, TERMS[name].fn, w) for name, w in self.weights.items()]
-        self.step_energy = MinMax()  # E(t) over pushing decisions
-        self.episode_energy = MinMax()  # sum of E(t) over successful episodes
+        self.energy = EnergyNormaliser(1)
 
     def with_weights(self, weights: dict[str, float]) -> RewardFn:
         """New weights, the same energy history (it is kept across episodes of one env)."""
         fn = RewardFn(weights)
-        fn.step_energy, fn.episode_energy = self.step_energy, self.episode_energy
+        fn.energy = self.energy
         return fn
 
-    def energy_cost(self, energy: float, pushing: bool) -> float:
-        if pushing:
-            self.step_energy.update(energy)
-            return self.step_energy.normalise(energy)
-        return 0.0
+    def energy_cost(self, energy: float, pushing: bool) -> np.ndarray:
+        return self.energy.energy_cost(np.array([energy]), np.array([pushing]))
 
-    def episode_energy_cost(self, episode_energy: float, success: bool) -> float:
-        if not success:
-            return 0.0
-        self.episode_energy.update(episode_energy)
-        return self.episode_energy.normalise(episode_energy) if self.episode_energy.hi > self.episode_energy.lo else 0.0
+    def episode_energy_cost(self, episode_energy: float, success: bool) -> np.ndarray:
+        return self.energy.episode_energy_cost(np.array([episode_energy]), np.array([success]))
 
     def __call__(self, ctx: StepContext) -> tuple[float, dict[str, float]]:
-        parts = {name: w * fn(ctx) for name, fn, w in self._terms}
-        return sum(parts.values()), parts  # plain sum: the info values add up to it exactly
+        total, parts = weighted_terms(self.weights, ctx)
+        return float(total[0]), {k: float(v[0]) for k, v in parts.items()}

@@ -1,12 +1,12 @@
-"""Reward terms: small pure functions of a StepContext, registered by name.
+"""Reward terms: small pure array functions of a StepContext, registered by name.
 
-A term returns its unweighted value; the env multiplies by the user's weight. Progress terms are
-positive when things improve; costs are positive and take a negative weight.
+A term returns its unweighted value for each of the N worlds of the context (an (N,) array); the
+env multiplies by the user's weight. Progress terms are positive when things improve; costs are
+positive and take a negative weight.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -14,7 +14,7 @@ import numpy as np
 
 from boxpush2d.rewards.context import StepContext
 
-TermFn = Callable[[StepContext], float]
+TermFn = Callable[[StepContext], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -37,134 +37,138 @@ def term(name: str):
     return register
 
 
+def _flag(mask: np.ndarray) -> np.ndarray:
+    return np.where(mask, 1.0, 0.0)
+
+
 # --- box-manipulation study (appendix) -------------------------------------------------------
 @term("forward")
-def forward(c: StepContext) -> float:
+def forward(c: StepContext) -> np.ndarray:
     """Forward progress d^{t-1} - d^t [m] of the goal box (or agent) to its goal; 0 on a collision."""
-    return 0.0 if c.collided else c.prev.goal_distance - c.cur.goal_distance
+    return np.where(c.collided, 0.0, c.prev.goal_distance - c.cur.goal_distance)
 
 
 @term("orientation")
-def orientation(c: StepContext) -> float:
+def orientation(c: StepContext) -> np.ndarray:
     """Orientation progress r_o / w_2: tau when aligned within theta_alpha, else +-tau |dphi|."""
-    if c.collided:
-        return 0.0
     p = c.params
-    tau = math.exp(-p.lambda1 * (c.cur.goal_distance / (p.lambda2 * c.box_radius)) ** 2)
+    tau = np.exp(-p.lambda1 * (c.cur.goal_distance / (p.lambda2 * c.box_radius)) ** 2)
     phi_prev, phi = c.prev.orientation_error, c.cur.orientation_error
-    if abs(phi) <= p.theta_alpha:
-        return tau
-    change = abs(phi_prev - phi)
-    return tau * change if abs(phi_prev) >= abs(phi) else -tau * change
+    change = np.abs(phi_prev - phi)
+    moved = np.where(np.abs(phi_prev) >= np.abs(phi), tau * change, -tau * change)
+    return np.where(c.collided, 0.0, np.where(np.abs(phi) <= p.theta_alpha, tau, moved))
 
 
 @term("collision")
-def collision(c: StepContext) -> float:
+def collision(c: StepContext) -> np.ndarray:
     """Cost dt [s] while the agent or the box touches an obstacle or wall (touching the box is free)."""
-    return c.dt if c.collided else 0.0
+    return np.where(c.collided, c.dt, 0.0)
 
 
 @term("time")
-def finish_time(c: StepContext) -> float:
+def finish_time(c: StepContext) -> np.ndarray:
     """Cost dt [s] every decision: finishing sooner pays."""
-    return c.dt
+    return np.full(len(c.step), c.dt)
 
 
 @term("success")
-def success(c: StepContext) -> float:
+def success(c: StepContext) -> np.ndarray:
     """1 on the decision that finishes the goal."""
-    return 1.0 if c.success else 0.0
+    return _flag(c.success)
 
 
 # --- physics-aware study ---------------------------------------------------------------------
 @term("energy")
-def energy(c: StepContext) -> float:
+def energy(c: StepContext) -> np.ndarray:
     """Adaptive energy cost c(t) = (E - E_min) / (E_max - E_min) while pushing, else 0."""
-    return c.energy_cost if c.pushing else 0.0
+    return np.where(c.pushing, c.energy_cost, 0.0)
 
 
 @term("raw_energy")
-def raw_energy(c: StepContext) -> float:
+def raw_energy(c: StepContext) -> np.ndarray:
     """Cost E(t) [J]: work against floor friction on the boxes in the decision."""
-    return c.energy
+    return np.asarray(c.energy, dtype=float)
 
 
 @term("pushing")
-def pushing(c: StepContext) -> float:
+def pushing(c: StepContext) -> np.ndarray:
     """1 on decisions in which the agent touches a box."""
-    return 1.0 if c.pushing else 0.0
+    return _flag(c.pushing)
 
 
 @term("not_pushing")
-def not_pushing(c: StepContext) -> float:
+def not_pushing(c: StepContext) -> np.ndarray:
     """1 on decisions in which the agent does not touch a box (the studies' 'otherwise')."""
-    return 0.0 if c.pushing or c.success else 1.0
+    return _flag(~(c.pushing | c.success))
 
 
 @term("wall_collision")
-def wall_collision(c: StepContext) -> float:
+def wall_collision(c: StepContext) -> np.ndarray:
     """Count of agent or box contacts with obstacles or walls that began in the decision."""
-    return float(c.collisions_began)
+    return np.asarray(c.collisions_began, dtype=float)
 
 
 @term("success_energy")
-def success_energy(c: StepContext) -> float:
+def success_energy(c: StepContext) -> np.ndarray:
     """On success, 1 - c(tau)/2: the success reward falls (to half) with the relative episode energy."""
-    return 1.0 - 0.5 * c.episode_energy_cost if c.success else 0.0
+    return np.where(c.success, 1.0 - 0.5 * c.episode_energy_cost, 0.0)
 
 
 # --- exploration study -----------------------------------------------------------------------
 @term("target")
-def target(c: StepContext) -> float:
+def target(c: StepContext) -> np.ndarray:
     """1 when the agent touches the target."""
-    return 1.0 if c.target_reached else 0.0
+    return _flag(c.target_reached)
 
 
 @term("collisions")
-def collisions(c: StepContext) -> float:
+def collisions(c: StepContext) -> np.ndarray:
     """Count of the agent's contacts with obstacles or walls that began in the decision."""
-    return float(c.agent_collisions_began)
+    return np.asarray(c.agent_collisions_began, dtype=float)
 
 
 @term("collision_hard")
-def collision_hard(c: StepContext) -> float:
+def collision_hard(c: StepContext) -> np.ndarray:
     """Escalating cost: each new collision costs offset + growth x (the episode's count so far)."""
-    n, k = c.agent_collisions_began, c.episode_collisions
+    n = np.asarray(c.agent_collisions_began, dtype=float)
+    k = np.asarray(c.episode_collisions, dtype=float)
     p = c.params
-    # the collisions of this decision are numbers k-n+1 ... k of the episode
-    return sum(p.penalty_offset + p.penalty_growth * i for i in range(k - n + 1, k + 1))
+    # the collisions of this decision are numbers k-n+1 ... k of the episode; their sum in closed form
+    return n * p.penalty_offset + p.penalty_growth * (n * (2.0 * k - n + 1.0) / 2.0)
 
 
 @term("soft_collision")
-def soft_collision(c: StepContext) -> float:
+def soft_collision(c: StepContext) -> np.ndarray:
     """Cost: impact speed [m/s] of the agent's collisions that began in the decision."""
-    return c.impact_speed
+    return np.asarray(c.impact_speed, dtype=float)
 
 
 @term("step")
-def step(c: StepContext) -> float:
+def step(c: StepContext) -> np.ndarray:
     """Cost 1 per decision."""
-    return 1.0
+    return np.ones(len(c.step))
 
 
 # --- common shaping --------------------------------------------------------------------------
+def _reach(s) -> np.ndarray:
+    return np.hypot(s.agent[:, 0] - s.box[:, 0], s.agent[:, 1] - s.box[:, 1])
+
+
 @term("approach")
-def approach(c: StepContext) -> float:
+def approach(c: StepContext) -> np.ndarray:
     """Progress [m] of the agent towards the goal box's centre; 0 without a box or once touching it."""
-    if c.prev.box is None or c.cur.box is None or c.pushing:
-        return 0.0
-    before = math.dist(c.prev.agent[:2], c.prev.box[:2])
-    return before - math.dist(c.cur.agent[:2], c.cur.box[:2])
+    return np.where(c.cur.has_box & ~c.pushing, _reach(c.prev) - _reach(c.cur), 0.0)
 
 
 @term("proximity")
-def proximity(c: StepContext) -> float:
+def proximity(c: StepContext) -> np.ndarray:
     """Cost in [0, 1]: how far inside the safe distance the nearest obstacle is."""
     d = c.nearest_obstacle
-    return max(0.0, 1.0 - d / c.params.safe_distance) if math.isfinite(d) else 0.0
+    with np.errstate(invalid="ignore"):
+        return np.where(np.isfinite(d), np.maximum(0.0, 1.0 - d / c.params.safe_distance), 0.0)
 
 
 @term("action")
-def action_magnitude(c: StepContext) -> float:
+def action_magnitude(c: StepContext) -> np.ndarray:
     """Cost: squared norm of the normalised action."""
-    return float(np.sum(np.square(c.action)))
+    return np.sum(np.square(c.action), axis=-1)

@@ -1,4 +1,5 @@
-"""Each reward term against hand-computed values in constructed contexts."""
+"""Each reward term against hand-computed values in constructed contexts (batches of one world,
+and one batch of several worlds computed at once)."""
 
 import math
 
@@ -16,33 +17,36 @@ from boxpush2d.rewards import (
     StepContext,
     resolve_weights,
 )
+from boxpush2d.rewards.context import stack_params
 
 
-def snap(d=2.0, phi=0.0):
+def snap(d=2.0, phi=0.0, agent=(0, 0, 0), box=(1, 0, 0)):
     return Snapshot(
-        agent=(0, 0, 0),
-        agent_velocity=(0, 0, 0),
-        box=(1, 0, 0),
-        goal_distance=d,
-        orientation_error=phi,
+        agent=np.array([agent], dtype=float),
+        agent_velocity=np.zeros((1, 3)),
+        box=np.array([box if box is not None else (0, 0, 0)], dtype=float),
+        has_box=np.array([box is not None]),
+        goal_distance=np.array([d], dtype=float),
+        orientation_error=np.array([phi], dtype=float),
     )
 
 
-def ctx(prev=None, cur=None, **kw):
-    base = dict(
-        prev=prev or snap(),
-        cur=cur or snap(),
-        dt=0.1,
-        step=1,
-        params=RewardParams(),
-        box_radius=1.0,
-    )
-    base.update(kw)
-    return StepContext(**base)
+DEFAULTS = dict(collided=False, collisions_began=0, agent_collisions_began=0, episode_collisions=0,
+                impact_speed=0.0, pushing=False, energy=0.0, energy_cost=0.0, episode_energy_cost=0.0,
+                success=False, target_reached=False, nearest_obstacle=math.inf)  # fmt: skip
+
+
+def ctx(prev=None, cur=None, params=None, action=(0.0,), dt=0.1, **kw):
+    fields = {k: np.array([kw.get(k, v)]) for k, v in DEFAULTS.items()}
+    return StepContext(prev=prev or snap(), cur=cur or snap(), dt=dt, step=np.array([1]),
+                       params=stack_params([params or RewardParams()]), box_radius=np.array([1.0]),
+                       action=np.array([action], dtype=float), **fields)  # fmt: skip
 
 
 def value(name, c):
-    return TERMS[name].fn(c)
+    out = TERMS[name].fn(c)
+    assert out.shape == (1,), name
+    return float(out[0])
 
 
 def test_forward_progress_and_its_zero_on_collision():
@@ -73,18 +77,24 @@ def test_collision_and_time_are_costs_of_dt():
 
 def test_energy_min_max_normalisation_including_the_equal_case():
     mm = MinMax()
-    assert mm.normalise(3.0) == 1.0  # empty history: equal min and max
-    mm.update(3.0)
-    assert mm.normalise(3.0) == 1.0  # min == max
-    mm.update(1.0)
-    mm.update(5.0)
-    assert mm.normalise(2.0) == pytest.approx(0.25)
+    yes = np.array([True])
+    assert mm.normalise(np.array([3.0]))[0] == 1.0  # empty history: equal min and max
+    mm.update(np.array([3.0]), yes)
+    assert mm.normalise(np.array([3.0]))[0] == 1.0  # min == max
+    mm.update(np.array([1.0]), yes)
+    mm.update(np.array([5.0]), yes)
+    mm.update(np.array([99.0]), np.array([False]))  # not recorded
+    assert mm.normalise(np.array([2.0]))[0] == pytest.approx(0.25)
+    both = MinMax(2)  # two worlds, two histories
+    both.update(np.array([1.0, 10.0]), np.array([True, True]))
+    both.update(np.array([3.0, 0.0]), np.array([True, False]))
+    np.testing.assert_allclose(both.normalise(np.array([2.0, 10.0])), [0.5, 1.0])
     fn = RewardFn({"energy": -0.5})
     assert fn.energy_cost(2.0, pushing=True) == 1.0  # first pushing step: equal case
     assert fn.energy_cost(4.0, pushing=True) == 1.0
     assert fn.energy_cost(3.0, pushing=True) == pytest.approx(0.5)
     assert fn.energy_cost(9.0, pushing=False) == 0.0  # not pushing: no cost, history untouched
-    assert fn.step_energy.hi == 4.0
+    assert fn.energy.step_energy.hi[0] == 4.0
     c = ctx(pushing=True, energy_cost=0.5)
     assert fn(c) == (pytest.approx(-0.25), {"energy": pytest.approx(-0.25)})
     assert value("energy", ctx(pushing=False, energy_cost=0.5)) == 0.0
@@ -116,18 +126,18 @@ def test_shaping_terms():
     assert value("proximity", ctx(nearest_obstacle=0.5, params=p)) == pytest.approx(0.75)
     assert value("proximity", ctx(nearest_obstacle=3.0, params=p)) == 0.0
     assert value("proximity", ctx(params=p)) == 0.0  # nothing seen
-    assert value("action", ctx(action=np.array([0.5, -1.0]))) == pytest.approx(1.25)
+    assert value("action", ctx(action=(0.5, -1.0))) == pytest.approx(1.25)
 
 
 def test_approach_is_the_agents_progress_towards_the_box():
     def at(x):
-        return Snapshot(agent=(x, 0, 0), agent_velocity=(0, 0, 0), box=(3, 4, 0), goal_distance=2, orientation_error=0)
+        return snap(agent=(x, 0, 0), box=(3, 4, 0))
 
     # from 5 m (3-4-5 triangle) to sqrt(4 + 16) m
     assert value("approach", ctx(at(0.0), at(1.0))) == pytest.approx(5.0 - math.sqrt(20.0))
     assert value("approach", ctx(at(1.0), at(0.0))) == pytest.approx(math.sqrt(20.0) - 5.0)
     assert value("approach", ctx(at(0.0), at(1.0), pushing=True)) == 0.0
-    no_box = Snapshot(agent=(0, 0, 0), agent_velocity=(0, 0, 0), box=None, goal_distance=2, orientation_error=0)
+    no_box = snap(box=None)
     assert value("approach", ctx(no_box, no_box)) == 0.0
 
 
@@ -144,6 +154,34 @@ def test_weighted_terms_sum_to_the_reward():
     assert parts["time"] == pytest.approx(-0.1 * 0.1)
     assert sum(parts.values()) == total
     assert set(parts) == set(PRESETS["box_manipulation"])
+
+
+def test_a_batch_of_worlds_gets_each_worlds_own_values():
+    prev = Snapshot(agent=np.zeros((3, 3)), agent_velocity=np.zeros((3, 3)), box=np.zeros((3, 3)),
+                    has_box=np.ones(3, bool), goal_distance=np.array([3.0, 3.0, 2.0]),
+                    orientation_error=np.array([0.9, 0.1, -0.6]))  # fmt: skip
+    cur = Snapshot(agent=np.zeros((3, 3)), agent_velocity=np.zeros((3, 3)), box=np.zeros((3, 3)),
+                   has_box=np.ones(3, bool), goal_distance=np.array([2.75, 3.0, 2.5]),
+                   orientation_error=np.array([0.6, 0.05, -0.9]))  # fmt: skip
+    c = StepContext(prev=prev, cur=cur, dt=0.1, step=np.ones(3, int), params=stack_params([RewardParams()] * 3),
+                    box_radius=np.ones(3), collided=np.array([False, True, False]), collisions_began=np.zeros(3),
+                    agent_collisions_began=np.array([0, 2, 0]), episode_collisions=np.array([0, 4, 1]),
+                    impact_speed=np.zeros(3), pushing=np.zeros(3, bool), energy=np.zeros(3),
+                    energy_cost=np.zeros(3), episode_energy_cost=np.zeros(3), success=np.array([False, False, True]),
+                    target_reached=np.zeros(3, bool), action=np.zeros((3, 2)),
+                    nearest_obstacle=np.array([0.5, math.inf, 2.0]))  # fmt: skip
+    for name in TERMS:  # world by world, the same as each world alone
+        batch = TERMS[name].fn(c)
+        for i in range(3):
+            alone = StepContext(**{
+                k: (v if k == "dt" else Snapshot(**{f: getattr(v, f)[i : i + 1] for f in Snapshot.__dataclass_fields__})
+                    if isinstance(v, Snapshot) else type(v)(**{f: a[i : i + 1] for f, a in vars(v).items()})
+                    if k == "params" else v[i : i + 1])
+                for k, v in vars(c).items()
+            })  # fmt: skip
+            assert batch[i] == pytest.approx(TERMS[name].fn(alone)[0]), (name, i)
+    np.testing.assert_allclose(TERMS["forward"].fn(c), [0.25, 0.0, -0.5])
+    np.testing.assert_allclose(TERMS["collision_hard"].fn(c), [0.0, (0.5 + 3) + (0.5 + 4), 0.0])
 
 
 def test_unknown_terms_presets_and_bad_weights_are_named():
