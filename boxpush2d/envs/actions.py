@@ -1,7 +1,10 @@
-"""Action modes, chosen by name: each turns a policy's action into a command for the agent's drive.
+"""Action modes, chosen by name: each turns a batch of policy actions into commands for the agents' drives.
 
-Every mode holds its own small state (reset per episode) and commands the force-limited servo of
-`World.drive`; none sets a velocity directly.
+A mode serves N worlds at once (N = 1 for one env): `command(actions, dt)` takes actions of shape
+(N, ...) and gives (forward [m/s], left [m/s], turn rate [rad/s]) arrays in each agent's frame for
+the force-limited servo of `World.drive`; none sets a velocity directly. Per-world limits live in
+arrays that `set_limits` fills when a world gets a new scene; `reset` forgets per-episode state.
+`check` refuses actions outside the action space with a ValueError that names the value and the space.
 """
 
 from __future__ import annotations
@@ -19,21 +22,62 @@ class ActionMode:
     name: str = ""
     space: spaces.Space
 
-    def __init__(self, max_speed: float, max_angular_speed: float, radius: float):
-        self.max_speed = max_speed  # [m/s]
-        self.max_angular_speed = max_angular_speed  # [rad/s]
-        self.radius = radius  # [m]
+    def __init__(self, max_speed: float, max_angular_speed: float, radius: float, n: int = 1):
+        self.max_speed = np.full(n, float(max_speed))  # [m/s]
+        self.max_angular_speed = np.full(n, float(max_angular_speed))  # [rad/s]
+        self.radius = np.full(n, float(radius))  # [m]
 
-    def reset(self) -> None:
-        """Forget state from the previous episode."""
+    def set_limits(self, i: int, max_speed: float, max_angular_speed: float, radius: float) -> None:
+        self.max_speed[i], self.max_angular_speed[i], self.radius[i] = max_speed, max_angular_speed, radius
 
-    def command(self, action, dt: float) -> tuple[float, float, float]:
-        """(forward [m/s], left [m/s], turn rate [rad/s]) in the agent frame, for one decision."""
+    def reset(self, worlds=None) -> None:
+        """Forget state from the previous episode (of every world, or of `worlds`)."""
+
+    def command(self, actions: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(forward, left, turn rate), each (N,), for one decision of every world."""
         raise NotImplementedError
 
-    def normalised(self, action) -> np.ndarray:
-        """The action in [-1, 1] per component, for costs such as `action`."""
+    def normalised(self, actions: np.ndarray) -> np.ndarray:
+        """The actions in [-1, 1] per component, (N, k), for costs such as `action`."""
         raise NotImplementedError
+
+    def check(self, actions: np.ndarray, who: str = "") -> np.ndarray:
+        """The actions as an (N, ...) array, or a ValueError naming the first one outside the space."""
+        return _check(self.space, actions, who)
+
+
+def _refuse(space: spaces.Space, value, who: str) -> ValueError:
+    where = f" of {who}" if who else ""
+    return ValueError(f"action{where} {value!r} is outside the action space {space}")
+
+
+def _check(space: spaces.Space, actions, who: str) -> np.ndarray:
+    shape = space.shape or ()
+    try:
+        a = np.asarray(actions)
+    except (TypeError, ValueError):  # ragged or not numeric
+        raise _refuse(space, actions, who) from None
+    k = len(shape)
+    if a.dtype.kind not in "biuf" or a.size == 0 or a.ndim < k or a.shape[a.ndim - k :] != shape:
+        raise _refuse(space, actions, who)
+    a = a.reshape(-1, *shape)
+    if isinstance(space, spaces.Box):
+        with np.errstate(invalid="ignore"):
+            bad = ~(np.isfinite(a) & (a >= space.low) & (a <= space.high))
+    else:
+        high = space.n if isinstance(space, spaces.Discrete) else space.nvec
+        with np.errstate(invalid="ignore"):
+            bad = (
+                ~(np.isfinite(a) & (a == np.round(a)) & (a >= 0) & (a < high))
+                if a.dtype.kind == "f"
+                else ~((a >= 0) & (a < high))
+            )
+    bad = bad.reshape(len(a), -1).any(axis=1)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        value = a[k].tolist() if a.ndim > 1 else a[k].item()
+        raise _refuse(space, value, f"{who} {k}".strip() if len(a) > 1 else who)
+    return a
 
 
 class Continuous(ActionMode):
@@ -43,40 +87,40 @@ class Continuous(ActionMode):
     name = "continuous"
     ACCEL_TIME = 0.5  # [s] from standstill to top speed at k_v = 1
 
-    def __init__(self, *args):
-        super().__init__(*args)
+    def __init__(self, *args, **kw):
+        super().__init__(*args, **kw)
         self.space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
-        self.speed = 0.0
+        self.speed = np.zeros(len(self.max_speed))
 
-    def reset(self) -> None:
-        self.speed = 0.0
+    def reset(self, worlds=None):
+        self.speed[slice(None) if worlds is None else worlds] = 0.0
 
-    def command(self, action, dt):
-        k_phi, k_v = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+    def command(self, actions, dt):
+        k = np.clip(np.asarray(actions, dtype=float), -1.0, 1.0)
         accel = self.max_speed / self.ACCEL_TIME
-        self.speed = float(np.clip(self.speed + k_v * accel * dt, -0.5 * self.max_speed, self.max_speed))
-        return self.speed, 0.0, k_phi * self.max_angular_speed
+        self.speed = np.clip(self.speed + k[:, 1] * accel * dt, -0.5 * self.max_speed, self.max_speed)
+        return self.speed.copy(), np.zeros(len(k)), k[:, 0] * self.max_angular_speed
 
-    def normalised(self, action):
-        return np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+    def normalised(self, actions):
+        return np.clip(np.asarray(actions, dtype=float), -1.0, 1.0)
 
 
 class Discrete6(ActionMode):
     """0 forward, 1 backward, 2 left, 3 right, 4 clockwise, 5 anticlockwise (6: no-op, if enabled)."""
 
     name = "discrete6"
-    MOVES = ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, -1), (0, 0, 1), (0, 0, 0))
+    MOVES = np.array(((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, -1), (0, 0, 1), (0, 0, 0)), dtype=float)
 
-    def __init__(self, *args, noop: bool = False):
-        super().__init__(*args)
+    def __init__(self, *args, noop: bool = False, **kw):
+        super().__init__(*args, **kw)
         self.space = spaces.Discrete(7 if noop else 6)
 
-    def command(self, action, dt):
-        f, s, r = self.MOVES[int(action)]
-        return f * self.max_speed, s * self.max_speed, r * self.max_angular_speed
+    def command(self, actions, dt):
+        m = self.MOVES[np.asarray(actions, dtype=np.int64).reshape(-1)]
+        return m[:, 0] * self.max_speed, m[:, 1] * self.max_speed, m[:, 2] * self.max_angular_speed
 
-    def normalised(self, action):
-        return np.asarray(self.MOVES[int(action)], dtype=float)
+    def normalised(self, actions):
+        return self.MOVES[np.asarray(actions, dtype=np.int64).reshape(-1)]
 
 
 class Discrete7(Discrete6):
@@ -84,8 +128,8 @@ class Discrete7(Discrete6):
 
     name = "discrete7"
 
-    def __init__(self, *args):
-        super().__init__(*args, noop=True)
+    def __init__(self, *args, **kw):
+        super().__init__(*args, noop=True, **kw)
 
 
 class MultiDiscreteMode(ActionMode):
@@ -93,16 +137,16 @@ class MultiDiscreteMode(ActionMode):
 
     name = "multidiscrete"
 
-    def __init__(self, *args):
-        super().__init__(*args)
+    def __init__(self, *args, **kw):
+        super().__init__(*args, **kw)
         self.space = spaces.MultiDiscrete([3, 3, 3])
 
-    def command(self, action, dt):
-        f, s, r = (np.asarray(action, dtype=int) - 1).tolist()
-        return f * self.max_speed, s * self.max_speed, r * self.max_angular_speed
+    def command(self, actions, dt):
+        m = np.asarray(actions, dtype=np.int64).reshape(-1, 3) - 1
+        return m[:, 0] * self.max_speed, m[:, 1] * self.max_speed, m[:, 2] * self.max_angular_speed
 
-    def normalised(self, action):
-        return np.asarray(action, dtype=float) - 1.0
+    def normalised(self, actions):
+        return np.asarray(actions, dtype=float).reshape(-1, 3) - 1.0
 
 
 class DiffDrive(ActionMode):
@@ -110,20 +154,20 @@ class DiffDrive(ActionMode):
     [-0.5v, 0.5v], stop [0, 0] (the physics-aware study's mobile base); track = 2·radius."""
 
     name = "diffdrive"
-    WHEELS = ((1.0, 1.0), (0.5, -0.5), (-0.5, 0.5), (0.0, 0.0))
+    WHEELS = np.array(((1.0, 1.0), (0.5, -0.5), (-0.5, 0.5), (0.0, 0.0)))
 
-    def __init__(self, *args):
-        super().__init__(*args)
+    def __init__(self, *args, **kw):
+        super().__init__(*args, **kw)
         self.space = spaces.Discrete(4)
 
-    def command(self, action, dt):
-        right, left = (w * self.max_speed for w in self.WHEELS[int(action)])
-        omega = (right - left) / (2.0 * self.radius)
-        omega = max(-self.max_angular_speed, min(self.max_angular_speed, omega))
-        return 0.5 * (right + left), 0.0, omega
+    def command(self, actions, dt):
+        w = self.WHEELS[np.asarray(actions, dtype=np.int64).reshape(-1)]
+        right, left = w[:, 0] * self.max_speed, w[:, 1] * self.max_speed
+        omega = np.clip((right - left) / (2.0 * self.radius), -self.max_angular_speed, self.max_angular_speed)
+        return 0.5 * (right + left), np.zeros(len(w)), omega
 
-    def normalised(self, action):
-        return np.asarray(self.WHEELS[int(action)], dtype=float)
+    def normalised(self, actions):
+        return self.WHEELS[np.asarray(actions, dtype=np.int64).reshape(-1)]
 
 
 ACTION_MODES: dict[str, Callable[..., ActionMode]] = {
@@ -131,7 +175,7 @@ ACTION_MODES: dict[str, Callable[..., ActionMode]] = {
 }
 
 
-def make_action_mode(name: str, max_speed: float, max_angular_speed: float, radius: float) -> ActionMode:
+def make_action_mode(name: str, max_speed: float, max_angular_speed: float, radius: float, n: int = 1) -> ActionMode:
     if name not in ACTION_MODES:
         raise ConfigError(["action_mode: " + unknown_name_message("action mode", name, list(ACTION_MODES))])
-    return ACTION_MODES[name](max_speed, max_angular_speed, radius)
+    return ACTION_MODES[name](max_speed, max_angular_speed, radius, n=n)

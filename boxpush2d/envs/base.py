@@ -132,7 +132,7 @@ class BoxPushEnv(gym.Env):
     def _new_episode(self, spec: SceneSpec) -> None:
         cfg = self.config
         self.scene = spec
-        self.world = World(spec)
+        self.world = self._make_world(spec)
         if cfg.physics_dt > self.world.max_dt:
             raise ConfigError(
                 [
@@ -156,6 +156,10 @@ class BoxPushEnv(gym.Env):
         self.episode_energy = 0.0
         self.targets = 0
         self._snapshot = self._snap()
+
+    def _make_world(self, spec: SceneSpec) -> World:
+        """The physics of a new scene (the batched core places it in its shared Space)."""
+        return World(spec)
 
     # --- goal measures used by observations -------------------------------------------------
     def goal_point(self) -> tuple[float, float]:
@@ -235,7 +239,8 @@ class BoxPushEnv(gym.Env):
         cfg = self.config
         dt = cfg.physics_dt
         decision_dt = dt * cfg.decision_period
-        fwd, left, omega = self.mode.command(action, decision_dt)
+        action = self.mode.check(action)  # (1, ...): a batch of one
+        fwd, left, omega = (float(v[0]) for v in self.mode.command(action, decision_dt))
         began: list[str] = []
         touching: set[str] = set()
         collided = pushing = touched = False
@@ -294,7 +299,7 @@ class BoxPushEnv(gym.Env):
             episode_energy_cost=self.reward_fn.episode_energy_cost(self.episode_energy, success),
             success=one([success]),
             target_reached=one([touched]),
-            action=self.mode.normalised(action)[None, :],
+            action=self.mode.normalised(action),
             nearest_obstacle=one([self._nearest_obstacle(rays)]),
         )
         reward, parts = self.reward_fn(ctx)

@@ -1,0 +1,992 @@
+"""The batched core: N worlds of one task stepped, sensed, rewarded and observed at once.
+
+Description:
+    `Core` holds N worlds in one shared pymunk Space (each offset in the plane; measured faster than
+    N Spaces, experiments/benchmarks/shared_space_probe.py). Everything above pymunk works on
+    arrays over the N worlds: the drive servo, the friction-zone lookup, contact classification and
+    counts, energy, goal tests, reward terms (array functions, boxpush2d.rewards), termination,
+    truncation and observation (the compiled ray kernel, boxpush2d.physics.raycast). Body states
+    are read and written with `pymunk.batch`, contacts are read from its arbiter batch.
+    Scene drawing, validation and world building at reset stay per world: each world's slot is an
+    instance of the task class (its config, its RNG `np_random`, its curriculum channel), whose
+    world lives in the shared Space.
+Faces:
+    boxpush2d.envs.vector builds the gymnasium VectorEnv and the SB3 VecEnv on it; boxpush2d.envs.single
+    the gymnasium Env (N = 1).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import pymunk
+import pymunk.batch as pb
+from gymnasium.envs.registration import load_env_creator
+from numba import njit
+
+from boxpush2d.envs import goals
+from boxpush2d.envs.actions import make_action_mode
+from boxpush2d.envs.base import OBSTACLE_KINDS, BoxPushEnv
+from boxpush2d.envs.observations import PARTS, VELOCITY_BOUND
+from boxpush2d.errors import PhysicsGuardError
+from boxpush2d.physics.contacts import _KIND_ORDER
+from boxpush2d.physics.raycast import RayBatch, _poly_distance
+from boxpush2d.physics.world import ITERATIONS, G, World
+from boxpush2d.rewards import StepContext
+from boxpush2d.rewards.compose import EnergyNormaliser, weighted_terms
+from boxpush2d.rewards.context import Snapshot, stack_params
+
+SENSOR_KEYS = ("agent", "box")
+KINDS = ("agent", "box", "obstacle", "wall")  # entity kind codes 0..3; 4: sensor shapes (no contacts)
+PAIR_KINDS = tuple(f"{a}-{b}" for a in KINDS for b in KINDS)  # code 4 * a + b
+_OBSTACLE_CODES = np.array([PAIR_KINDS.index(k) for k in OBSTACLE_KINDS], dtype=np.int64)
+AGENT_BOX = PAIR_KINDS.index("agent-box")
+GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_in_region", "box_outside_circle")
+NO_BOX = -(1 << 40)  # an entity index no entity has
+PITCH_FACTOR, PITCH_MIN = 8.0, 400.0  # [m] worlds sit this far apart: no ray or body reaches the next
+_F = pb.BodyFields
+_STATE_FIELDS = _F.ANGLE | _F.POSITION | _F.VELOCITY | _F.ANGULAR_VELOCITY
+_VEL_FIELDS = _F.VELOCITY | _F.ANGULAR_VELOCITY
+_A = pb.ArbiterFields
+_ARB_FIELDS = _A.BODY_A_ID | _A.BODY_B_ID | _A.TOTAL_IMPULSE | _A.CONTACT_COUNT
+
+
+def _columns() -> np.ndarray:
+    """Record columns of (x, y, angle, vx, vy, omega) in pymunk.batch's packing of _STATE_FIELDS."""
+    lay = pb.get_body_layout(_STATE_FIELDS)
+    pos, vel = lay[_F.POSITION][0], lay[_F.VELOCITY][0]
+    return np.array([pos, pos + 1, lay[_F.ANGLE][0], vel, vel + 1, lay[_F.ANGULAR_VELOCITY][0]])
+
+
+_COL = _columns()
+_VEL_COL = _COL[3:]  # VELOCITY | ANGULAR_VELOCITY packs as (vx, vy, omega) too
+assert pb.get_body_layout(_VEL_FIELDS).float_stride == 3
+
+
+def task_class(env_id: str) -> type[BoxPushEnv]:
+    spec = gym.spec(env_id)
+    cls = load_env_creator(spec.entry_point) if isinstance(spec.entry_point, str) else spec.entry_point
+    cls = getattr(cls, "TASK", cls)  # the single-env face names its task
+    if not (isinstance(cls, type) and issubclass(cls, BoxPushEnv)):
+        raise ValueError(f"{env_id}: the batched core needs a BoxPushEnv task, not {cls!r}")
+    return cls
+
+
+# --------------------------------------------------------------------------------------------
+# Kernels: one pass over the N worlds (math.* as the per-env reference computes it)
+# --------------------------------------------------------------------------------------------
+@njit(cache=True)
+def _wrap(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+@njit(cache=True)
+def _inside(x, y, verts, n):
+    """boxpush2d.physics.world.point_in_polygon over the first n vertices."""
+    inside = False
+    for i in range(n):
+        x1 = verts[i, 0]
+        y1 = verts[i, 1]
+        j = i + 1 if i + 1 < n else 0
+        x2 = verts[j, 0]
+        y2 = verts[j, 1]
+        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
+            inside = not inside
+    return inside
+
+
+@njit(cache=True)
+def _zone_of(i, x, y, zone_verts, zone_nv, n_zones):
+    """Index of the topmost floor zone under (x, y) in world i (the last listed wins), -1 if none."""
+    for z in range(n_zones[i] - 1, -1, -1):
+        if _inside(x, y, zone_verts[i, z], zone_nv[i, z]):
+            return z
+    return -1
+
+
+@njit(cache=True)
+def _drive(rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega, vel):
+    """World.drive for every active world's agent: the servo's world-frame velocity into `vel`."""
+    for i in range(active.shape[0]):
+        if not active[i]:
+            continue
+        a = rec[agent_rec[i], 2]
+        c = math.cos(a)
+        s = math.sin(a)
+        vx = fwd[i] * c - left[i] * s
+        vy = fwd[i] * s + left[i] * c
+        speed = math.hypot(vx, vy)
+        if speed > max_speed[i]:
+            vx = vx * max_speed[i] / speed
+            vy = vy * max_speed[i] / speed
+        vel[ctl_rec[i], 0] = vx
+        vel[ctl_rec[i], 1] = vy
+        vel[ctl_rec[i], 2] = min(max(omega[i], -max_omega[i]), max_omega[i])
+
+
+@njit(cache=True)
+def _friction(rec, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
+              changed, before):  # fmt: skip
+    """Floor friction under each box's centre (flagging those whose mu changed) and its pose now."""
+    for j in range(box_world.shape[0]):
+        i = box_world[j]
+        x = rec[box_rec[j], 0]
+        y = rec[box_rec[j], 1]
+        z = _zone_of(i, x - offset[i, 0], y - offset[i, 1], zone_verts, zone_nv, n_zones)
+        mu = floor_mu[i] if z < 0 else zone_mu[i, z]
+        changed[j] = mu != box_mu[j]
+        box_mu[j] = mu
+        before[j, 0] = x
+        before[j, 1] = y
+        before[j, 2] = rec[box_rec[j], 2]
+
+
+@njit(cache=True)
+def _energy(rec, box_world, box_rec, box_mu, box_mass, box_k, before, energy):
+    """Work against floor friction in the step, summed per world in box order."""
+    for j in range(box_world.shape[0]):
+        normal = box_mu[j] * box_mass[j] * G
+        dx = rec[box_rec[j], 0] - before[j, 0]
+        dy = rec[box_rec[j], 1] - before[j, 1]
+        e = normal * (math.hypot(dx, dy) + box_k[j] * abs(rec[box_rec[j], 2] - before[j, 2]))
+        energy[box_world[j]] += e
+
+
+@njit(cache=True)
+def _contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_rank, ent_local, agent_ent, box_ent,
+              agent_mass, stamp, tick, active, touching, collided, pushing, began, agent_began, impact,
+              ev_world, ev_kind, n_ev):  # fmt: skip
+    """Classify the step's contacts as World._collect_contacts and the env's step do, per world."""
+    for k in range(count.shape[0]):
+        if count[k] == 0:
+            continue
+        pa = np.searchsorted(ent_ids, ids[k, 0])
+        pb_ = np.searchsorted(ent_ids, ids[k, 1])
+        if pa >= ent_ids.shape[0] or pb_ >= ent_ids.shape[0]:
+            continue
+        if ent_ids[pa] != ids[k, 0] or ent_ids[pb_] != ids[k, 1]:
+            continue
+        i = ent_world[pa]
+        if not active[i] or ent_kind[pa] > 3 or ent_kind[pb_] > 3:
+            continue
+        if ent_rank[pa] > ent_rank[pb_]:
+            pa, pb_ = pb_, pa
+        ra = ent_rank[pa]
+        rb = ent_rank[pb_]
+        if stamp[i, ra, rb] == tick:
+            continue  # one contact per pair
+        new = stamp[i, ra, rb] != tick - 1
+        stamp[i, ra, rb] = tick
+        code = 4 * ent_kind[pa] + ent_kind[pb_]
+        touching[i] |= 1 << code
+        ea = ent_local[pa]
+        eb = ent_local[pb_]
+        involved = ea == agent_ent[i] or eb == agent_ent[i] or ea == box_ent[i] or eb == box_ent[i]
+        if (code == 2 or code == 3 or code == 6 or code == 7) and involved:
+            collided[i] = True
+            if new:
+                began[i] += 1
+                if ent_kind[pa] == 0:
+                    agent_began[i] += 1
+                    impact[i] += math.hypot(impulse[k, 0], impulse[k, 1]) / agent_mass[i]
+        if code == 1 and (ea == agent_ent[i] or eb == agent_ent[i]):
+            pushing[i] = True
+        if new and n_ev[0] < ev_world.shape[0]:
+            ev_world[n_ev[0]] = i
+            ev_kind[n_ev[0]] = code
+            n_ev[0] += 1
+
+
+@njit(cache=True)
+def _touch_target(rec, active, agent_rec, offset, radius, has_target, t_verts, t_norms, t_nv, touched):
+    for i in range(active.shape[0]):
+        if active[i] and has_target[i]:
+            x = rec[agent_rec[i], 0] - offset[i, 0]
+            y = rec[agent_rec[i], 1] - offset[i, 1]
+            if _poly_distance(t_verts[i], t_norms[i], t_nv[i], x, y) < radius[i]:
+                touched[i] = True
+
+
+@njit(cache=True)
+def _guard(rec, body_world, body_rec, active, offset, arena):
+    """Index of the first world with a body outside its arena or a non-finite pose, -1 if none."""
+    for j in range(body_world.shape[0]):
+        i = body_world[j]
+        if not active[i]:
+            continue
+        x = rec[body_rec[j], 0] - offset[i, 0]
+        y = rec[body_rec[j], 1] - offset[i, 1]
+        a = rec[body_rec[j], 2]
+        if not (0.0 <= x <= arena[i, 0] and 0.0 <= y <= arena[i, 1] and a - a == 0.0):
+            return i
+    return -1
+
+
+@njit(cache=True)
+def _goals(state, agent_row, box_row, kind, point, tol_pos, tol_ang, has_angle, angle, symmetric, center, radius,
+           region, region_nv, eligible, n_boxes, box_rows, touched, dist, phi, success, outside):  # fmt: skip
+    """boxpush2d.envs.goals for every world: d^t, phi, finished, and the first box out of the circle."""
+    for i in range(kind.shape[0]):
+        k = kind[i]
+        ax = state[i, agent_row[i], 0]
+        ay = state[i, agent_row[i], 1]
+        bx = state[i, box_row[i], 0]
+        by = state[i, box_row[i], 1]
+        p = 0.0
+        if k == 0 and has_angle[i]:
+            p = _wrap(angle[i] - state[i, box_row[i], 2])
+            if symmetric[i]:
+                p = _wrap(2.0 * p) / 2.0
+        phi[i] = p
+        outside[i] = -1
+        if k == 1 or k == 2:
+            d = math.hypot(ax - point[i, 0], ay - point[i, 1])
+        elif k == 4:
+            d = np.inf
+            for j in range(n_boxes[i]):
+                if eligible[i, j]:
+                    r = math.hypot(
+                        state[i, box_rows[i, j], 0] - center[i, 0], state[i, box_rows[i, j], 1] - center[i, 1]
+                    )
+                    d = min(d, max(0.0, radius[i] - r))
+                    if r > radius[i] and outside[i] < 0:
+                        outside[i] = j
+        else:
+            d = math.hypot(bx - point[i, 0], by - point[i, 1])
+        dist[i] = d
+        if k == 2:
+            success[i] = touched[i]
+        elif k == 4:
+            success[i] = outside[i] >= 0
+        elif k == 3:
+            success[i] = _inside(bx, by, region[i], region_nv[i])
+        elif d > tol_pos[i]:
+            success[i] = False
+        else:
+            success[i] = k == 1 or not has_angle[i] or abs(p) <= tol_ang[i]
+
+
+@njit(cache=True)
+def assemble(idx, codes, cols, state, agent_row, box_row, orient_row, box_rows, n_boxes, goal, diag, arena,
+             box_size, limits, goal_angle, symmetric, has_orient, bound, out):  # fmt: skip
+    """Write the geometric parts (codes index GEOMETRIC_PARTS; cols: first column) of worlds idx
+    into out[k] for k, e in enumerate(idx); state[e, row] is (x, y, angle, vx, vy, omega). Each
+    part is the formula of its per-env reader in envs/observations.py (the tests hold them to it)."""
+    for k in range(idx.shape[0]):
+        e = idx[k]
+        ax = state[e, agent_row[e], 0]
+        ay = state[e, agent_row[e], 1]
+        aa = state[e, agent_row[e], 2]
+        bx = state[e, box_row[e], 0]
+        by = state[e, box_row[e], 1]
+        ba = state[e, box_row[e], 2]
+        ca = math.cos(aa)
+        sa = math.sin(aa)
+        d = diag[e]
+        for p in range(codes.shape[0]):
+            c = cols[p]
+            code = codes[p]
+            if code == 0:  # goal_in_box: the goal in the box frame / diagonal
+                cb = math.cos(ba)
+                sb = math.sin(ba)
+                dx = goal[e, 0] - bx
+                dy = goal[e, 1] - by
+                out[k, c] = (cb * dx + sb * dy) / d
+                out[k, c + 1] = (-sb * dx + cb * dy) / d
+            elif code == 1:  # orientation: (sin, cos) of phi
+                phi = 0.0
+                if has_orient[e]:
+                    phi = _wrap(goal_angle[e] - state[e, orient_row[e], 2])
+                    if symmetric[e]:
+                        phi = _wrap(2.0 * phi) / 2.0
+                out[k, c] = math.sin(phi)
+                out[k, c + 1] = math.cos(phi)
+            elif code == 2:  # box_in_agent: the box in the agent frame / diagonal, relative heading
+                dx = bx - ax
+                dy = by - ay
+                out[k, c] = (ca * dx + sa * dy) / d
+                out[k, c + 1] = (-sa * dx + ca * dy) / d
+                out[k, c + 2] = math.sin(ba - aa)
+                out[k, c + 3] = math.cos(ba - aa)
+            elif code == 3:  # boxes_in_agent: every box in the agent frame / diagonal
+                for j in range(n_boxes):
+                    dx = state[e, box_rows[e, j], 0] - ax
+                    dy = state[e, box_rows[e, j], 1] - ay
+                    out[k, c + 2 * j] = (ca * dx + sa * dy) / d
+                    out[k, c + 2 * j + 1] = (-sa * dx + ca * dy) / d
+            elif code == 4:  # goal_in_agent
+                dx = goal[e, 0] - ax
+                dy = goal[e, 1] - ay
+                out[k, c] = (ca * dx + sa * dy) / d
+                out[k, c + 1] = (-sa * dx + ca * dy) / d
+            elif code == 5:  # agent_velocity: in the agent frame / its limits, clipped
+                vx = state[e, agent_row[e], 3]
+                vy = state[e, agent_row[e], 4]
+                fwd = ca * vx + sa * vy
+                side = -sa * vx + ca * vy
+                out[k, c] = min(max(fwd / limits[e, 0], -bound), bound)
+                out[k, c + 1] = min(max(side / limits[e, 0], -bound), bound)
+                out[k, c + 2] = min(max(state[e, agent_row[e], 5] / limits[e, 1], -bound), bound)
+            elif code == 6:  # box_position / arena size
+                out[k, c] = bx / arena[e, 0]
+                out[k, c + 1] = by / arena[e, 1]
+            elif code == 7:  # box_size / diagonal
+                out[k, c] = box_size[e, 0] / d
+                out[k, c + 1] = box_size[e, 1] / d
+
+
+GEOMETRIC_PARTS = ("goal_in_box", "orientation", "box_in_agent", "boxes_in_agent", "goal_in_agent",
+                   "agent_velocity", "box_position", "box_size")  # fmt: skip
+RAY_PARTS = {"agent_rays": "agent", "box_rays": "box"}
+assert set(PARTS) == set(GEOMETRIC_PARTS) | set(RAY_PARTS), "every observation part needs its batched formula"
+
+
+# --------------------------------------------------------------------------------------------
+# Slots: the task's own config, RNG, scene drawing and curriculum channel, its world in the Space
+# --------------------------------------------------------------------------------------------
+class _Slot:
+    """Mixin: the task's world lives in the core's shared Space, at this slot's offset."""
+
+    def __init__(self, core: Core, index: int, **kwargs: Any):
+        self._core, self._index = core, index
+        super().__init__(**kwargs)
+
+    def _make_world(self, spec) -> World:
+        old = getattr(self, "world", None)
+        if old is not None and old.shared:
+            old.detach()
+        return self._core._world(self._index, spec)
+
+    def _observe(self):
+        return None
+
+
+_SLOT_CLASSES: dict[type, type] = {}
+
+
+def slot_class(task: type[BoxPushEnv]) -> type[BoxPushEnv]:
+    if task not in _SLOT_CLASSES:
+        _SLOT_CLASSES[task] = type(f"Slot{task.__name__}", (_Slot, task), {"__module__": __name__})
+    return _SLOT_CLASSES[task]
+
+
+class _Grow:
+    """Per-world arrays padded to the largest scene seen; grown (and kept) when a larger one comes."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self.arrays: dict[str, np.ndarray] = {}
+
+    def get(self, name: str, shape: tuple[int, ...], dtype=float, fill=0) -> np.ndarray:
+        a = self.arrays.get(name)
+        if a is None or any(s > t for s, t in zip(shape, a.shape[1:], strict=True)):
+            new = np.full((self.n, *(max(s, t) for s, t in zip(shape, a.shape[1:] if a is not None else shape,
+                                                              strict=True))), fill, dtype=dtype)  # fmt: skip
+            if a is not None:
+                new[(slice(None), *(slice(0, t) for t in a.shape[1:]))] = a
+            self.arrays[name] = a = new
+        return a
+
+
+# --------------------------------------------------------------------------------------------
+# The core
+# --------------------------------------------------------------------------------------------
+class Core:
+    """N worlds of one registered task (see the module docstring)."""
+
+    def __init__(self, env_id: str, num_envs: int, env_kwargs: dict[str, Any] | None = None):
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be at least 1, got {num_envs}")
+        self.env_id, self.n = env_id, num_envs
+        n = num_envs
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.space.iterations = ITERATIONS
+        self.pitch: float | None = None
+        self.offsets = np.zeros((n, 2))
+        self.arena = np.ones((n, 2))
+        self.grid = max(1, math.ceil(math.sqrt(n)))
+        self.pad = _Grow(n)
+        self._loaded = np.zeros(n, dtype=bool)
+        self._dirty = True
+        kwargs = {**gym.spec(env_id).kwargs, **(env_kwargs or {})}
+        cls = slot_class(task_class(env_id))
+        self.slots: list[BoxPushEnv] = [cls(self, i, **kwargs) for i in range(n)]
+        s0 = self.slots[0]
+        cfg = s0.config
+        self.observation_space, self.action_space = s0.observation_space, s0.action_space
+        self.metadata, self.render_mode = s0.metadata, s0.render_mode
+        self.dt = cfg.physics_dt
+        self.substeps = cfg.decision_period
+        self.mode = make_action_mode(cfg.action_mode, 1.0, 1.0, 1.0, n=n)
+        self.energy_norm = EnergyNormaliser(n)
+        # observation layout
+        self.parts = tuple(cfg.observation)
+        sizes = [PARTS[p].size(s0) for p in self.parts]
+        edges = np.cumsum([0, *sizes])
+        slices = [slice(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+        geometric = [(GEOMETRIC_PARTS.index(p), sl.start) for p, sl in zip(self.parts, slices, strict=True)
+                     if p in GEOMETRIC_PARTS]  # fmt: skip
+        self._codes = np.array([c for c, _ in geometric], dtype=np.int64)
+        self._cols = np.array([c for _, c in geometric], dtype=np.int64)
+        self._ray_parts = [(RAY_PARTS[p], sl) for p, sl in zip(self.parts, slices, strict=True) if p in RAY_PARTS]
+        self.low, self.high = s0._low, s0._high
+        self.sensor_keys = [k for k in SENSOR_KEYS if getattr(cfg.sensors, k) is not None]
+        self.rays = RayBatch(n, [getattr(cfg.sensors, k) for k in self.sensor_keys])
+        self.history = {}
+        for k in self.sensor_keys:
+            sc = getattr(cfg.sensors, k)
+            self.history[k] = np.zeros((n, sc.stack, sc.count * sc.ray_width))
+        self._fresh = np.ones(n, dtype=bool)
+        self.obs = np.zeros((n, int(edges[-1])), dtype=np.float32)
+        self.n_boxes_obs = len(s0.scene.boxes)
+        # per-world episode state
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.episode_return = np.zeros(n)
+        self.episode_collisions = np.zeros(n, dtype=np.int64)
+        self.episode_energy = np.zeros(n)
+        self.targets = np.zeros(n, dtype=np.int64)
+        self.time = np.zeros(n)
+        self.max_steps = np.zeros(n, dtype=np.int64)
+        self.floor = np.full(n, np.nan)
+        self.box_radius = np.ones(n)
+        self.agent_mass = np.ones(n)
+        self.has_box = np.zeros(n, dtype=bool)
+        self.prev: Snapshot | None = None
+        self.weights: list[dict[str, float]] = [{} for _ in range(n)]
+        self._groups: list[tuple[dict[str, float], np.ndarray]] = []
+        self._term_names: list[str] = []
+        self._tick = 10
+        self._buf, self._vbuf, self._abuf = pb.Buffer(), pb.Buffer(), pb.Buffer()
+        self._all = np.arange(n)
+        self._ones = np.ones(n, dtype=bool)
+        self._zone_names = np.full((n, 1), None, dtype=object)
+        self._box_names = np.full((n, 1), None, dtype=object)
+        self._obstacle_tag = np.zeros(0, dtype=bool)
+        self.last: dict[str, Any] = {}
+
+    # --- worlds -----------------------------------------------------------------------------
+    def _world(self, i: int, spec) -> World:
+        """World i for a new scene, placed on the grid of the shared Space."""
+        extent = max(spec.arena.width, spec.arena.height) + 2 * spec.arena.wall_thickness
+        if self.pitch is None:
+            self.pitch = max(PITCH_FACTOR * extent, PITCH_MIN)
+        if extent > self.pitch / 2:
+            raise ValueError(f"scene '{spec.name}' ({extent:.0f} m) is too large for the core's grid pitch "
+                             f"{self.pitch:.0f} m, fixed by the first scene")  # fmt: skip
+        self.offsets[i] = ((i % self.grid) * self.pitch, (i // self.grid) * self.pitch)
+        self._loaded[i] = False
+        self._dirty = True
+        return World(spec, space=self.space, offset=tuple(self.offsets[i]))
+
+    def _load(self, i: int) -> None:
+        """World i's scene into the arrays (after its reset)."""
+        slot = self.slots[i]
+        world, spec, cfg = slot.world, slot.scene, slot.config
+        names = world.names
+        d, pad = len(names), self.pad
+        rows = {name: k for k, name in enumerate(names)}
+        self.arena[i] = (spec.arena.width, spec.arena.height)
+        self.agent_row = pad.get("agent_row", (), np.int64)
+        self.box_row = pad.get("box_row", (), np.int64)
+        self.agent_row[i] = rows[slot.agent_name]
+        self.box_row[i] = rows[slot.box_name] if slot.box_name is not None else self.agent_row[i]
+        self.has_box[i] = slot.box_name is not None
+        self.box_radius[i] = slot._box_radius()
+        agent = spec.agent(slot.agent_name)
+        self.agent_mass[i] = agent.mass
+        self.mode.set_limits(i, agent.max_speed, agent.max_angular_speed, agent.radius)
+        self.mode.reset(np.array([i]))
+        self.max_speed = pad.get("max_speed", (), float, 1.0)
+        self.max_omega = pad.get("max_omega", (), float, 1.0)
+        self.max_speed[i], self.max_omega[i] = agent.max_speed, agent.max_angular_speed
+        # bodies and static shapes as contact entities
+        ents = []  # (body id, kind code, name, local index)
+        for shape in world.shapes:
+            name, kind, _ = world.shape_info(shape)
+            code = KINDS.index(kind) if kind in KINDS else 4
+            ents.append((shape.body.id, code, name))
+        solid = sorted((e for e in ents if e[1] < 4), key=lambda e: (_KIND_ORDER[KINDS[e[1]]], e[2]))
+        rank = {e[2]: r for r, e in enumerate(solid)}
+        e_n = len(ents)
+        self.e_ids = pad.get("e_ids", (e_n,), np.uint64)
+        self.e_kind = pad.get("e_kind", (e_n,), np.int64, 5)
+        self.e_rank = pad.get("e_rank", (e_n,), np.int64)
+        self.e_local = pad.get("e_local", (e_n,), np.int64, -1)
+        self.e_count = pad.get("e_count", (), np.int64)
+        self.e_ids[i] = 0
+        self.e_kind[i] = 5
+        for k, (bid, code, name) in enumerate(ents):
+            self.e_ids[i, k], self.e_kind[i, k] = bid, code
+            self.e_rank[i, k] = rank.get(name, 0)
+            self.e_local[i, k] = rows.get(name, -1 - k)
+        self.e_count[i] = e_n
+        self.agent_ent = pad.get("agent_ent", (), np.int64)
+        self.box_ent = pad.get("box_ent", (), np.int64, NO_BOX)
+        self.agent_ent[i] = self.agent_row[i]
+        self.box_ent[i] = self.box_row[i] if slot.box_name is not None else NO_BOX
+        self.stamp = pad.get("stamp", (len(solid), len(solid)), np.int64, -100)
+        self.stamp[i] = -100
+        self.body_ids = pad.get("body_ids", (d,), np.uint64)
+        self.n_bodies = pad.get("n_bodies", (), np.int64)
+        self.body_ids[i] = 0
+        self.body_ids[i, :d] = [world.body(name).id for name in names]
+        self.n_bodies[i] = d
+        self.ctl_ids = pad.get("ctl_ids", (), np.uint64)
+        self.ctl_ids[i] = world.record(slot.agent_name).control.id
+        # boxes: floor friction and energy
+        self._box_recs = getattr(self, "_box_recs", [[] for _ in range(self.n)])
+        self._box_recs[i] = [world.record(b.name) for b in spec.boxes]
+        # floor zones (the last listed on top)
+        zones = spec.floor.zones
+        zv = max([len(z.polygon) for z in zones], default=1)
+        self.zone_verts = pad.get("zone_verts", (max(len(zones), 1), zv, 2))
+        self.zone_nv = pad.get("zone_nv", (max(len(zones), 1),), np.int64)
+        self.zone_mu = pad.get("zone_mu", (max(len(zones), 1),))
+        self.n_zones = pad.get("n_zones", (), np.int64)
+        self.floor_mu = pad.get("floor_mu", ())
+        for z, zone in enumerate(zones):
+            poly = np.asarray(zone.polygon, dtype=float)
+            self.zone_verts[i, z, : len(poly)] = poly
+            self.zone_nv[i, z], self.zone_mu[i, z] = len(poly), zone.friction
+        self.n_zones[i], self.floor_mu[i] = len(zones), spec.floor.friction
+        if self._zone_names.shape[1] < len(zones) + 1:
+            grown = np.full((self.n, len(zones) + 1), None, dtype=object)
+            grown[:, : self._zone_names.shape[1]] = self._zone_names
+            self._zone_names = grown
+        self._zone_names[i, :] = None
+        self._zone_names[i, : len(zones)] = [z.name for z in zones]  # index -1 (no zone) reads the last: None
+        # goal
+        g = spec.goal
+        gk = GOAL_KINDS.index(g.kind)
+        self.goal_kind = pad.get("goal_kind", (), np.int64)
+        self.goal_point = pad.get("goal_point", (2,))
+        self.tol = pad.get("tol", (2,))
+        self.has_angle = pad.get("has_angle", (), bool)
+        self.goal_angle = pad.get("goal_angle", ())
+        self.symmetric = pad.get("symmetric", (), bool)
+        self.center = pad.get("center", (2,))
+        self.radius = pad.get("radius", ())
+        self.goal_kind[i] = gk
+        self.goal_point[i] = slot.goal_point()
+        self.tol[i] = (g.tolerance.position, g.tolerance.angle)
+        self.has_angle[i] = g.kind == "box_pose" and g.angle is not None
+        self.goal_angle[i] = g.angle if self.has_angle[i] else 0.0
+        self.symmetric[i] = bool(g.symmetric) if self.has_angle[i] else False
+        self.center[i] = g.center if g.center is not None else (0.0, 0.0)
+        self.radius[i] = g.radius if g.radius is not None else 0.0
+        region = np.asarray(g.polygon if g.polygon is not None else [(0.0, 0.0)], dtype=float)
+        self.region = pad.get("region", (len(region), 2))
+        self.region_nv = pad.get("region_nv", (), np.int64)
+        self.region[i, : len(region)] = region
+        self.region_nv[i] = len(region) if g.polygon is not None else 0
+        nb = len(spec.boxes)
+        self.box_rows = pad.get("box_rows", (max(nb, 1),), np.int64)
+        self.eligible = pad.get("eligible", (max(nb, 1),), bool)
+        self.n_boxes = pad.get("n_boxes", (), np.int64)
+        self.box_rows[i, :nb] = [rows[b.name] for b in spec.boxes]
+        if g.kind == "box_outside_circle":
+            allowed = set(g.boxes) if g.boxes else {b.name for b in spec.boxes}
+            self.eligible[i] = False
+            self.eligible[i, :nb] = [b.name in allowed for b in spec.boxes]
+        self.n_boxes[i] = nb
+        if self._box_names.shape[1] < nb + 1:
+            grown = np.full((self.n, nb + 1), None, dtype=object)
+            grown[:, : self._box_names.shape[1]] = self._box_names
+            self._box_names = grown
+        self._box_names[i, :] = None
+        self._box_names[i, :nb] = [b.name for b in spec.boxes]
+        self.orient_row = pad.get("orient_row", (), np.int64)
+        self.orient_row[i] = rows[spec.box(g.box).name] if self.has_angle[i] else self.box_row[i]
+        self.box_size = pad.get("box_size", (2,))
+        self.box_size[i] = spec.box(slot.box_name).size if slot.box_name is not None else (0.0, 0.0)
+        self.diag = pad.get("diag", (), float, 1.0)
+        self.diag[i] = slot.diagonal
+        target = g.target if g.kind == "touch_target" else None
+        tv = np.asarray(goals_target_polygon(target), dtype=float)
+        self.t_verts = pad.get("t_verts", (len(tv), 2))
+        self.t_norms = pad.get("t_norms", (len(tv), 2))
+        self.t_nv = pad.get("t_nv", (), np.int64)
+        self.has_target = pad.get("has_target", (), bool)
+        self.agent_radius = pad.get("agent_radius", ())
+        self.has_target[i] = target is not None
+        self.agent_radius[i] = agent.radius
+        if target is not None:
+            from boxpush2d.physics.raycast import _normals
+
+            self.t_verts[i, : len(tv)] = tv
+            self.t_norms[i, : len(tv)] = _normals(tv)
+            self.t_nv[i] = len(tv)
+        if "boxes_in_agent" in self.parts and nb != self.n_boxes_obs:
+            raise ValueError(f"{self.env_id}: a scene with {nb} boxes; the observation holds {self.n_boxes_obs}")
+        # reward, termination
+        self.weights[i] = dict(slot.weights)
+        self.max_steps[i] = cfg.max_steps
+        self.floor[i] = np.nan if cfg.reward_floor is None else cfg.reward_floor
+        self.params_list = getattr(self, "params_list", [None] * self.n)
+        self.params_list[i] = cfg.reward_params
+        # sensors
+        sensors = [slot.sensors.get(k) for k in self.sensor_keys]
+        self.rays.load(i, world, sensors, names)
+        self._fresh[i] = True
+        self._loaded[i] = True
+
+    def _refresh(self) -> None:
+        """After worlds came or went: pymunk.batch's record order, the contact entities, the groups."""
+        for i in np.flatnonzero(~self._loaded):
+            self._load(int(i))
+        self._buf.clear()
+        pb.get_space_bodies(self.space, _F.BODY_ID, self._buf)
+        native = np.frombuffer(self._buf.int_buf(), dtype=np.uintp).astype(np.uint64)
+        order = np.argsort(native)
+        sorted_ids = native[order]
+
+        def rec_of(ids):
+            return order[np.searchsorted(sorted_ids, ids)]
+
+        mask = np.arange(self.body_ids.shape[1])[None, :] < self.n_bodies[:, None]
+        self.body_rec = np.zeros(self.body_ids.shape, dtype=np.int64)
+        self.body_rec[mask] = rec_of(self.body_ids[mask])
+        self.body_world, self.body_flat = np.nonzero(mask)
+        self.body_flat_rec = self.body_rec[mask]
+        self.agent_rec = self.body_rec[self._all, self.agent_row]
+        self.ctl_rec = rec_of(self.ctl_ids)
+        emask = np.arange(self.e_ids.shape[1])[None, :] < self.e_count[:, None]
+        ids = self.e_ids[emask]
+        eo = np.argsort(ids)
+        self.ent_ids = ids[eo]
+        self.ent_world = np.nonzero(emask)[0][eo]
+        self.ent_kind = self.e_kind[emask][eo]
+        self.ent_rank = self.e_rank[emask][eo]
+        self.ent_local = self.e_local[emask][eo]
+        recs = [(i, r) for i in range(self.n) for r in self._box_recs[i]]
+        self.box_world = np.array([i for i, _ in recs], dtype=np.int64)
+        self.box_rec = rec_of(np.array([r.body.id for _, r in recs], dtype=np.uint64)) if recs else np.zeros(0, int)
+        self.box_mass = np.array([r.mass for _, r in recs], dtype=float)
+        self.box_k = np.array([r.gyration for _, r in recs], dtype=float)
+        self.box_mu = np.array([r.mu for _, r in recs], dtype=float)
+        self._box_list = [r for _, r in recs]
+        self.params = stack_params(self.params_list)
+        groups: dict[tuple, list[int]] = {}
+        for i, w in enumerate(self.weights):
+            groups.setdefault(tuple(w.items()), []).append(i)
+        self._groups = [(dict(key), np.array(idx)) for key, idx in groups.items()]
+        self._term_names = list(dict.fromkeys(name for w in self.weights for name in w))
+        self.term_mask = {name: np.array([name in w for w in self.weights]) for name in self._term_names}
+        self._proximity = "proximity" in self._term_names
+        tags = self.rays.tag_names[:-1]
+        self._obstacle_tag = np.array([t in ("obstacle", "wall") for t in tags] + [False], dtype=bool)
+        self._dirty = False
+
+    def _read(self) -> np.ndarray:
+        """Every body's record in the Space, (records, 6): x, y, angle, vx, vy, omega (global frame)."""
+        self._buf.clear()
+        pb.get_space_bodies(self.space, _STATE_FIELDS, self._buf)
+        raw = np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(-1, 6)
+        return raw[:, _COL]
+
+    def _local_state(self, rec: np.ndarray) -> np.ndarray:
+        """(N, bodies, 6) in each world's own frame, rows in world.names order."""
+        state = rec[self.body_rec]
+        state[..., 0] -= self.offsets[:, None, 0]
+        state[..., 1] -= self.offsets[:, None, 1]
+        return state
+
+    def _snapshot(self, state: np.ndarray, dist: np.ndarray, phi: np.ndarray) -> Snapshot:
+        a = state[self._all, self.agent_row]
+        b = state[self._all, self.box_row]
+        return Snapshot(agent=a[:, :3].copy(), agent_velocity=a[:, 3:6].copy(),
+                        box=np.where(self.has_box[:, None], b[:, :3], 0.0), has_box=self.has_box.copy(),
+                        goal_distance=dist, orientation_error=phi)  # fmt: skip
+
+    def _measure(self, state: np.ndarray, touched: np.ndarray):
+        n = self.n
+        dist, phi, success, outside = np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool), np.zeros(n, np.int64)
+        _goals(state, self.agent_row, self.box_row, self.goal_kind, self.goal_point, self.tol[:, 0], self.tol[:, 1],
+               self.has_angle, self.goal_angle, self.symmetric, self.center, self.radius, self.region,
+               self.region_nv, self.eligible, self.n_boxes, self.box_rows, touched, dist, phi, success,
+               outside)  # fmt: skip
+        return dist, phi, success, outside
+
+    # --- reset ------------------------------------------------------------------------------
+    def reset(self, idx, seeds=None, options=None) -> list[dict[str, Any]]:
+        """Reset worlds idx (seeds: one per world or None); returns their reset infos."""
+        idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+        infos = []
+        for k, i in enumerate(idx):
+            seed = None if seeds is None else seeds[k]
+            _, info = self.slots[i].reset(seed=seed, options=options)
+            infos.append(info)
+            self.steps[i] = 0
+            self.episode_return[i] = self.episode_collisions[i] = self.episode_energy[i] = self.targets[i] = 0
+            self.time[i] = 0.0
+        self._refresh()
+        rec = self._read()
+        state = self._local_state(rec)
+        dist, phi, _, _ = self._measure(state, np.zeros(self.n, dtype=bool))
+        snap = self._snapshot(state, dist, phi)
+        if self.prev is None:
+            self.prev = snap
+        else:
+            for f in Snapshot.__dataclass_fields__:
+                getattr(self.prev, f)[idx] = getattr(snap, f)[idx]
+        self._observe(idx, rec, state)
+        return infos
+
+    # --- step -------------------------------------------------------------------------------
+    def step(self, actions, active: np.ndarray | None = None) -> dict[str, Any]:
+        """One decision of every world (those not `active` are stepped by the Space but not
+        scored: they are about to be reset). Returns arrays: reward, terminated, truncated, success
+        and the rest of the step's measures (`infos` makes the per-world infos of them)."""
+        if self._dirty:
+            self._refresh()
+        n = self.n
+        active = self._ones if active is None else np.asarray(active, dtype=bool)
+        actions = self._checked(actions, active)
+        decision_dt = self.dt * self.substeps
+        fwd, left, omega = self.mode.command(actions, decision_dt)
+        nearest = self._nearest() if self._proximity else np.full(n, math.inf)
+        touching = np.zeros(n, dtype=np.int64)
+        collided, pushing, touched = (np.zeros(n, dtype=bool) for _ in range(3))
+        began, agent_began = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
+        impact, energy = np.zeros(n), np.zeros(n)
+        ev_world, ev_kind, n_ev = np.zeros(64 * n, np.int64), np.zeros(64 * n, np.int64), np.zeros(1, np.int64)
+        nb = len(self.box_world)
+        changed, before = np.zeros(nb, dtype=bool), np.zeros((nb, 3))
+        rec = self._read()
+        for _ in range(self.substeps):
+            vel = np.ascontiguousarray(rec[:, 3:6])
+            _drive(rec, active, self.agent_rec, self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, vel)
+            self._vbuf.set_float_buf(vel)
+            pb.set_space_bodies(self.space, _VEL_FIELDS, self._vbuf)
+            _friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv, self.zone_mu,
+                      self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
+            for j in np.flatnonzero(changed):
+                r, mu = self._box_list[j], self.box_mu[j]
+                r.mu = mu
+                r.pivot.max_force = mu * r.mass * G
+                r.gear.max_force = mu * r.mass * G * r.gyration
+            self.space.step(self.dt)
+            rec = self._read()
+            _energy(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
+            self._tick += 1
+            self._abuf.clear()
+            pb.get_space_arbiters(self.space, _ARB_FIELDS, self._abuf)
+            ints = np.frombuffer(self._abuf.int_buf(), dtype=np.uintp).reshape(-1, 3)
+            floats = np.frombuffer(self._abuf.float_buf(), dtype=np.float64).reshape(-1, 2)
+            _contacts(ints[:, :2].astype(np.uint64), ints[:, 2], floats, self.ent_ids, self.ent_world, self.ent_kind,
+                      self.ent_rank, self.ent_local, self.agent_ent, self.box_ent, self.agent_mass, self.stamp,
+                      self._tick, active, touching, collided, pushing, began, agent_began, impact, ev_world, ev_kind,
+                      n_ev)  # fmt: skip
+            _touch_target(rec, active, self.agent_rec, self.offsets, self.agent_radius, self.has_target, self.t_verts,
+                          self.t_norms, self.t_nv, touched)  # fmt: skip
+            bad = _guard(rec, self.body_world, self.body_flat_rec, active, self.offsets, self.arena)
+            if bad >= 0:
+                raise PhysicsGuardError("; ".join(self.slots[bad].world.problems()))
+        for _ in range(self.substeps):  # as World.time adds up, one physics step at a time
+            self.time[active] += self.dt
+        self.steps[active] += 1
+        self.episode_collisions[active] += agent_began[active]
+        self.episode_energy[active] += energy[active]
+        state = self._local_state(rec)
+        dist, phi, success, outside = self._measure(state, touched)
+        self.targets[active] += touched[active]
+        cur = self._snapshot(state, dist, phi)
+        ctx = StepContext(prev=self.prev, cur=cur, dt=decision_dt, step=self.steps.copy(), params=self.params,
+                          box_radius=self.box_radius, collided=collided, collisions_began=began,
+                          agent_collisions_began=agent_began, episode_collisions=self.episode_collisions.copy(),
+                          impact_speed=impact, pushing=pushing, energy=energy,
+                          energy_cost=self.energy_norm.energy_cost(energy, pushing & active),
+                          episode_energy_cost=self.energy_norm.episode_energy_cost(self.episode_energy,
+                                                                                   success & active),
+                          success=success, target_reached=touched, action=self.mode.normalised(actions),
+                          nearest_obstacle=nearest)  # fmt: skip
+        reward, parts = self._reward(ctx)
+        for f in Snapshot.__dataclass_fields__:
+            getattr(self.prev, f)[active] = getattr(cur, f)[active]
+        self.episode_return[active] += reward[active]
+        with np.errstate(invalid="ignore"):
+            terminated = success | (self.episode_return < self.floor)
+        truncated = ~terminated & (self.steps >= self.max_steps)
+        idx = np.flatnonzero(active)
+        self._observe(idx, rec, state)
+        self.last = {"reward": reward, "terminated": terminated & active, "truncated": truncated & active,
+                     "success": success, "parts": parts, "touching": touching, "energy": energy,
+                     "goal_distance": dist, "orientation_error": phi, "outside": outside, "state": state,
+                     "events": (ev_world[: n_ev[0]], ev_kind[: n_ev[0]]), "active": active}  # fmt: skip
+        return self.last
+
+    def _checked(self, actions, active) -> np.ndarray:
+        space = self.mode.space
+        a = np.asarray(actions)
+        if a.shape[:1] != (self.n,):
+            raise ValueError(f"expected {self.n} actions (one per env) of {space}, got an array of shape {a.shape}")
+        if not active.all():  # worlds about to be reset: their actions are ignored
+            a = a.copy()
+            a[~active] = 0
+        return self.mode.check(a, "env")
+
+    def _reward(self, ctx: StepContext):
+        if len(self._groups) == 1:
+            return weighted_terms(self._groups[0][0], ctx)
+        total = np.zeros(self.n)
+        parts: dict[str, np.ndarray] = {}
+        for weights, idx in self._groups:
+            t, p = weighted_terms(weights, ctx)
+            total[idx] = t[idx]
+            for k, v in p.items():
+                parts.setdefault(k, np.full(self.n, np.nan))[idx] = v[idx]
+        return total, parts
+
+    def _nearest(self) -> np.ndarray:
+        """[m] from the agent's edge to the nearest obstacle or wall its rays saw at the last observation."""
+        if "agent" not in self.sensor_keys:
+            return np.full(self.n, math.inf)
+        k = self.sensor_keys.index("agent")
+        frac = self.rays.frac(k)
+        tag = self.rays.tag_id[:, self.rays._ray_start[k] : self.rays._ray_start[k + 1]]
+        hit = self._obstacle_tag[tag]
+        length = self.rays.configs[k].ray_length
+        near = np.where(hit, frac, np.inf).min(axis=1) * length
+        return np.where(self.rays.slot_active[:, k], near, math.inf)
+
+    # --- observation ------------------------------------------------------------------------
+    def _observe(self, idx: np.ndarray, rec: np.ndarray, state: np.ndarray) -> None:
+        if len(idx) == 0:
+            return
+        d = self.body_rec.shape[1]
+        self.rays.pose[idx, :d] = rec[self.body_rec[idx]][..., :3]
+        self.rays.cast(idx)
+        fresh = self._fresh[idx]
+        for k, key in enumerate(self.sensor_keys):
+            hist = self.history[key]
+            enc = self.rays.enc(k)[idx].reshape(len(idx), -1)
+            if hist.shape[1] > 1:
+                hist[idx, :-1] = hist[idx, 1:]
+                hist[idx[fresh]] = enc[fresh, None, :]
+            hist[idx, -1] = enc
+        self._fresh[idx] = False
+        values = np.empty((len(idx), self.obs.shape[1]))
+        assemble(idx, self._codes, self._cols, state, self.agent_row, self.box_row, self.orient_row, self.box_rows,
+                 self.n_boxes_obs if "boxes_in_agent" in self.parts else 0, self.goal_point, self.diag, self.arena,
+                 self.box_size, np.stack([self.max_speed, self.max_omega], axis=1), self.goal_angle, self.symmetric,
+                 self.has_angle, VELOCITY_BOUND, values)  # fmt: skip
+        for key, sl in self._ray_parts:
+            values[:, sl] = self.history[key][idx].reshape(len(idx), -1)
+        self.obs[idx] = np.clip(values, self.low, self.high)
+
+    def sync(self, idx=None) -> None:
+        """Copy the arrays' state into the slots (world time, episode counters, the sensors' last
+        rays) for readers of one env: the renderer, the episode recorder."""
+        idx = self._all if idx is None else np.asarray(idx).reshape(-1)
+        for i in idx:
+            slot = self.slots[i]
+            slot.world.time = float(self.time[i])
+            slot.steps, slot.episode_return = int(self.steps[i]), float(self.episode_return[i])
+            slot.episode_collisions, slot.episode_energy = (
+                int(self.episode_collisions[i]),
+                float(self.episode_energy[i]),
+            )
+            slot.targets = int(self.targets[i])
+            for k, key in enumerate(self.sensor_keys):
+                sensor = slot.sensors.get(key)
+                if sensor is not None:
+                    sensor.last_fractions = self.rays.frac(k)[i].copy()
+                    sensor.last_tags = list(self.rays.tags(k)[i])
+
+    # --- infos ------------------------------------------------------------------------------
+    def capture(self) -> dict[str, Any]:
+        """What the last step's infos are made of, kept as it was then (later steps and resets
+        change the core's own arrays)."""
+        last = self.last
+        cap = {k: last[k] for k in ("parts", "success", "energy", "goal_distance", "orientation_error", "outside",
+                                    "touching", "events")}  # fmt: skip
+        cap.update(episode_energy=self.episode_energy.copy(), collisions=self.episode_collisions.copy(),
+                   targets=self.targets.copy(), time=self.time.copy(), weights=list(self.weights),
+                   outside_goal=self.goal_kind == GOAL_KINDS.index("box_outside_circle"),
+                   zone_names=self._zone_names, box_names=self._box_names)  # fmt: skip
+        zone = np.full(self.n, -1, dtype=np.int64)
+        if self.n_zones.max(initial=0) > 0:
+            b = last["state"][self._all, self.box_row]
+            _zones_of(b, self.zone_verts, self.zone_nv, self.n_zones, zone)
+            zone[~self.has_box] = -1
+        cap["zone"] = zone
+        return cap
+
+    def info_arrays(self, cap: dict[str, Any]) -> dict[str, np.ndarray]:
+        """Infos of every world, one (N,) array per key of BoxPushEnv's info (lists and names as
+        object arrays); `reward/<name>` hold NaN where a world does not weigh that term."""
+        n = self.n
+        out: dict[str, np.ndarray] = {f"reward/{k}": v for k, v in cap["parts"].items()}
+        out["is_success"] = cap["success"]
+        began = np.empty(n, dtype=object)
+        for i in range(n):
+            began[i] = []
+        ev_world, ev_kind = cap["events"]
+        for i, code in zip(ev_world.tolist(), ev_kind.tolist(), strict=True):
+            began[i].append(PAIR_KINDS[code])
+        out["contacts_began"] = began
+        touching = np.empty(n, dtype=object)
+        for i, mask in enumerate(cap["touching"].tolist()):
+            touching[i] = _touching_list(mask)
+        out["touching"] = touching
+        for k in ("energy", "episode_energy", "goal_distance", "orientation_error", "collisions", "targets", "time"):
+            out[k] = cap[k]
+        out["zone"] = cap["zone_names"][self._all, cap["zone"]]
+        out["box_outside"] = cap["box_names"][self._all, cap["outside"]]
+        return out
+
+    def info_of(self, cap: dict[str, Any], i: int) -> dict[str, Any]:
+        """World i's info as the task's own step gives it (Python values)."""
+        info: dict[str, Any] = {f"reward/{k}": float(cap["parts"][k][i]) for k in cap["weights"][i]}
+        ev_world, ev_kind = cap["events"]
+        info.update(
+            is_success=bool(cap["success"][i]),
+            contacts_began=[PAIR_KINDS[c] for w, c in zip(ev_world.tolist(), ev_kind.tolist(), strict=True) if w == i],
+            touching=_touching_list(int(cap["touching"][i])),
+            energy=float(cap["energy"][i]),
+            episode_energy=float(cap["episode_energy"][i]),
+            goal_distance=float(cap["goal_distance"][i]),
+            orientation_error=float(cap["orientation_error"][i]),
+            collisions=int(cap["collisions"][i]),
+            targets=int(cap["targets"][i]),
+            time=float(cap["time"][i]),
+            zone=cap["zone_names"][i, cap["zone"][i]],
+        )
+        if cap["outside_goal"][i]:
+            info["box_outside"] = cap["box_names"][i, cap["outside"][i]]
+        return info
+
+    def close(self) -> None:
+        for slot in self.slots:
+            slot.close()
+
+
+@njit(cache=True)
+def _zones_of(xy, zone_verts, zone_nv, n_zones, out):
+    for i in range(out.shape[0]):
+        out[i] = _zone_of(i, xy[i, 0], xy[i, 1], zone_verts, zone_nv, n_zones)
+
+
+_TOUCHING: dict[int, list[str]] = {}
+
+
+def _touching_list(mask: int) -> list[str]:
+    found = _TOUCHING.get(mask)
+    if found is None:
+        found = _TOUCHING[mask] = sorted(PAIR_KINDS[c] for c in range(16) if mask >> c & 1)
+    return list(found)
+
+
+def goals_target_polygon(target) -> list:
+    if target is None:
+        return [(0.0, 0.0)]
+    from boxpush2d.scenes.geometry import target_polygon
+
+    return [tuple(p) for p in target_polygon(target)]
+
+
+__all__ = ["GOAL_KINDS", "PAIR_KINDS", "Core", "assemble", "goals", "slot_class", "task_class"]
