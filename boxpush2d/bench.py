@@ -1,22 +1,27 @@
-"""`boxpush2d bench`: throughput of the batched vector env against the reference, in one run.
+"""`boxpush2d bench`: throughput of the batched core against the single envs, in one run.
 
-For each ray budget (agent + box rays, `sensors={"agent": {"n_rays": n}, "box": {"n_rays": n}}`),
-on the same scenes, seeds, actions and substeps:
+For each ray budget (agent + box rays, `sensors={"agent": {"n_rays": n}, "box": {"n_rays": n}}`)
+and each batch size N, on the same scenes, seeds, actions and substeps:
 
-- physics-only limit: the time pymunk spends in `Space.step` for those worlds, measured inside a
-  batched rollout with the same seeds and actions (so the bodies move and touch exactly as in the
-  rollouts timed); env steps per second of that time alone: no sensing, no Python env logic;
-- reference: N single envs (`gymnasium.make`) in `gymnasium.vector.SyncVectorEnv`;
-- batched: `BatchedVectorEnv` (boxpush2d.envs.vector);
-- gym-pusht's PushT (state observations) through SyncVectorEnv, when `gym_pusht` imports;
-- PPO training throughput (env steps/s of a short `PPO.learn`, model built beforehand) on SB3's
-  DummyVecEnv of Monitor-wrapped single envs (as `make_vec_env`) and on `BatchedVecEnv`;
+- physics-only, both ways: the time pymunk spends in `Space.step`, as env steps per second of
+  that time alone (no sensing, no Python env logic), for N Spaces in a loop (inside the rollout
+  of the N single envs) and for one shared Space holding the N worlds (inside the core's rollout);
+- core: `BatchedVectorEnv` (boxpush2d.envs.vector on boxpush2d.envs.core);
+- single envs: N single envs (`gymnasium.make`) in `gymnasium.vector.SyncVectorEnv`, and one single
+  env alone;
+- reset share: the part of the core's rollout spent resetting worlds (scene drawing, validation,
+  world building), with the task's own episode length;
+- PPO training throughput (env steps/s of a short `PPO.learn`, model built beforehand) on the core
+  (`vec_env: batched`) and on a free VecEnv with the same spaces that does no work (the learner's
+  own ceiling);
+- evaluation: episodes per second of `boxpush2d.training.evaluate.evaluate` with a random policy;
 - memory per env: Python heap after a reset (tracemalloc) and, in the full run, the resident
   memory that a fresh process gains by holding `memory_envs` envs through a 200-step rollout
   (pymunk's own allocations are invisible to tracemalloc).
 
-Actions are drawn before timing; reference and batched runs alternate over several rounds and
-the median is kept, so that a busy machine slows both alike.
+Actions are drawn before timing; the ways of stepping alternate over several rounds and the median
+is kept, so that a busy machine slows each alike. The `aims` block holds issue 13's aims, each
+with its measured value and whether it is met.
 """
 
 from __future__ import annotations
@@ -40,40 +45,44 @@ import gymnasium as gym
 import numpy as np
 
 AIMS = {
-    "batched_vs_reference_12": 3.0,  # batched >= 3x reference at 12+12 rays
-    "batched_vs_reference_30": 5.0,  # >= 5x at 30+30
-    "batched_vs_physics": 0.4,  # batched >= 40% of the physics-only limit
-    "ppo_batched_vs_reference": 1.5,
+    "core_vs_physics": 0.4,  # the core >= 40% of the physics-only limit (the faster way)
+    "core_vs_single_envs": 8.0,  # the core >= 8x N single envs in SyncVectorEnv
+    "ppo_vs_ceiling": 0.8,  # PPO on the core >= 80% of PPO on a free env with the same spaces
 }
 
 
 @dataclass
 class BenchConfig:
     env_id: str = "boxpush2d/Push-v0"
-    num_envs: int = 8  # the trainer's default n_envs
+    num_envs: tuple[int, ...] = (8, 64, 256)
     rays: tuple[int, ...] = (12, 30, 60)  # per sensor: agent + box
-    steps: int = 500  # vector steps per timed block
+    env_steps: int = 4096  # env steps per timed block (vector steps = env_steps / N, at least min_steps)
+    min_steps: int = 20
     rounds: int = 3  # alternating blocks per method; the median is reported
     seed: int = 0
-    ppo_timesteps: int = 4096  # two updates of the config below
-    ppo_rounds: int = 3
+    ppo_envs: tuple[int, ...] = (8, 64)
+    ppo_timesteps: int = 8192
+    ppo_rounds: int = 1
     # configs/push_sparse.yaml's PPO (the project's training run), one torch thread as the trainer
     ppo: dict[str, Any] = field(
-        default_factory=lambda: {"n_steps": 256, "batch_size": 512, "n_epochs": 5, "learning_rate": 3e-4}
+        default_factory=lambda: {"n_steps": 128, "batch_size": 512, "n_epochs": 5, "learning_rate": 3e-4}
     )
     ppo_net: tuple[int, ...] = (256, 256)
+    eval_episodes: int = 4
     memory_envs: int = 32
     memory_subprocess: bool = True
 
 
 QUICK = BenchConfig(
-    num_envs=4,
-    steps=40,
+    num_envs=(4,),
+    rays=(12,),
+    env_steps=160,
     rounds=1,
+    ppo_envs=(4,),
     ppo_timesteps=256,
-    ppo_rounds=1,
     ppo={"n_steps": 64, "batch_size": 128, "n_epochs": 1, "learning_rate": 3e-4},
     ppo_net=(64, 64),
+    eval_episodes=1,
     memory_envs=8,
     memory_subprocess=False,
 )
@@ -127,15 +136,89 @@ class _SpaceStepTimer:
         self._cls.step = self._orig
 
 
-def physics_only(make_batched, actions: list[np.ndarray], seed: int) -> tuple[float, float]:
-    """(env steps/s of pymunk stepping alone, mean space.step time [us]) for a batched rollout."""
-    venv = make_batched()
+def timed_rollout(make_venv, actions: list[np.ndarray], seed: int) -> dict[str, float]:
+    """One seeded rollout: env steps/s overall, of the time inside Space.step alone, and the share
+    of the wall time spent in the core's resets (0 for venvs without a core)."""
+    venv = make_venv()
     venv.reset(seed=seed)
+    core = getattr(venv, "core", None)
+    spent = {"reset": 0.0}
+    if core is not None:
+        reset = core.reset
+
+        def timed_reset(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return reset(*args, **kwargs)
+            finally:
+                spent["reset"] += time.perf_counter() - t0
+
+        core.reset = timed_reset
     with _SpaceStepTimer() as timer:
+        start = time.perf_counter()
         for a in actions:
             venv.step(a)
+        wall = time.perf_counter() - start
     venv.close()
-    return len(actions) * len(actions[0]) / timer.seconds, 1e6 * timer.seconds / max(timer.calls, 1)
+    steps = len(actions) * len(actions[0])
+    return {
+        "steps_per_s": steps / wall,
+        "physics_steps_per_s": steps / timer.seconds,
+        "reset_share": spent["reset"] / wall,
+    }
+
+
+class FreeVecEnv:
+    """An SB3 VecEnv with given spaces that does no work: the learner's own ceiling."""
+
+    def __new__(cls, observation_space, action_space, n: int, episode: int = 600):
+        from stable_baselines3.common.vec_env import VecEnv
+
+        class Free(VecEnv):
+            def __init__(self):
+                super().__init__(n, observation_space, action_space)
+                rng = np.random.default_rng(0)
+                self._obs = rng.uniform(0, 1, (n, *observation_space.shape)).astype(np.float32)
+                self._rew = np.zeros(n, dtype=np.float32)
+                self._t = 0
+
+            def reset(self):
+                return self._obs.copy()
+
+            def step_async(self, actions):
+                pass
+
+            def step_wait(self):
+                self._t += 1
+                done = np.full(n, self._t % episode == 0)
+                infos = [{"terminal_observation": self._obs[i]} if done[i] else {} for i in range(n)]
+                return self._obs.copy(), self._rew.copy(), done, infos
+
+            def close(self):
+                pass
+
+            def get_attr(self, attr_name, indices=None):
+                return [None] * n
+
+            def set_attr(self, attr_name, value, indices=None):
+                pass
+
+            def env_method(self, method_name, *args, indices=None, **kwargs):
+                return [None] * n
+
+            def env_is_wrapped(self, wrapper_class, indices=None):
+                return [False] * n
+
+        return Free()
+
+
+def eval_episodes_per_s(cfg: BenchConfig, kw: dict[str, Any]) -> float:
+    from boxpush2d.training.evaluate import evaluate, random_policy
+
+    space = gym.make(cfg.env_id, **kw).action_space
+    start = time.perf_counter()
+    evaluate(cfg.env_id, kw, random_policy(space, cfg.seed), cfg.eval_episodes, seed=10_000)
+    return cfg.eval_episodes / (time.perf_counter() - start)
 
 
 def ppo_throughput(make_venv, cfg: BenchConfig) -> float:
@@ -190,7 +273,7 @@ kw = env_kwargs(rays)
 def make(k):
     if kind == "batched":
         from boxpush2d.envs.vector import BatchedVectorEnv
-        return BatchedVectorEnv(env_id, k, **kw)
+        return BatchedVectorEnv(env_id, k, **kw)  # the batched core
     return gym.vector.SyncVectorEnv([lambda: gym.make(env_id, **kw) for _ in range(k)])
 def roll(venv, k, steps):
     venv.reset(seed=0)
@@ -243,94 +326,103 @@ def kernel_ready_seconds() -> float:
 # The run
 # --------------------------------------------------------------------------------------------
 def run_bench(cfg: BenchConfig, progress=None) -> dict[str, Any]:
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv
-
     import boxpush2d  # noqa: F401  (registers the ids)
     from boxpush2d.envs.vector import BatchedVectorEnv, make_batched_vec_env
 
     say = progress or (lambda msg: None)
-    result: dict[str, Any] = {"config": asdict(cfg), "rows": []}
+    result: dict[str, Any] = {"config": asdict(cfg), "rows": [], "ppo": []}
     say("ray kernels")
     result["kernel_ready_s"] = kernel_ready_seconds()
-    n = cfg.num_envs
     for rays in cfg.rays:
         kw = env_kwargs(rays)
+        for n in cfg.num_envs:
 
-        def reference(kw=kw):
-            return gym.vector.SyncVectorEnv([lambda: gym.make(cfg.env_id, **kw) for _ in range(n)])
+            def single_envs(kw=kw, n=n):
+                return gym.vector.SyncVectorEnv([lambda: gym.make(cfg.env_id, **kw) for _ in range(n)])
 
-        def batched(kw=kw):
-            return BatchedVectorEnv(cfg.env_id, n, **kw)
+            def core(kw=kw, n=n):
+                return BatchedVectorEnv(cfg.env_id, n, **kw)
 
-        ref, bat = reference(), batched()
-        actions = draw_actions(ref.single_action_space, cfg.steps, n, cfg.seed)
-        run_block(bat, actions[:5], cfg.seed)  # warm: kernels loaded, first scenes drawn
-        ref_rates, bat_rates, phys = [], [], []
-        for r in range(cfg.rounds):  # alternating, so that a busy machine slows each alike
-            say(f"{rays}+{rays} rays: reference, batched and physics-only, round {r + 1}/{cfg.rounds}")
-            ref_rates.append(run_block(ref, actions, cfg.seed))
-            bat_rates.append(run_block(bat, actions, cfg.seed))
-            phys.append(physics_only(batched, actions, cfg.seed))
-        ref.close()
-        bat.close()
+            def single(kw=kw):
+                return gym.vector.SyncVectorEnv([lambda: gym.make(cfg.env_id, **kw)])
 
-        def reference_sb3(kw=kw):
-            return make_vec_env(cfg.env_id, n_envs=n, seed=cfg.seed, env_kwargs=kw, vec_env_cls=DummyVecEnv)
+            space = gym.make(cfg.env_id, **kw).action_space
+            steps = max(cfg.min_steps, cfg.env_steps // n)
+            actions = draw_actions(space, steps, n, cfg.seed)
+            one = draw_actions(space, cfg.env_steps // 8, 1, cfg.seed)
+            timed_rollout(core, actions[:3], cfg.seed)  # warm: kernels loaded, first scenes drawn
+            ref, bat, alone = [], [], []
+            for r in range(cfg.rounds):  # alternating, so that a busy machine slows each alike
+                say(f"{rays}+{rays} rays, {n} envs: single envs, core, one env; round {r + 1}/{cfg.rounds}")
+                ref.append(timed_rollout(single_envs, actions, cfg.seed))
+                bat.append(timed_rollout(core, actions, cfg.seed))
+                alone.append(timed_rollout(single, one, cfg.seed))
 
-        def batched_sb3(kw=kw):
-            return make_batched_vec_env(cfg.env_id, n, seed=cfg.seed, env_kwargs=kw)
+            def med(runs, key):
+                return statistics.median(x[key] for x in runs)
 
-        ppo_ref_rates, ppo_bat_rates = [], []
+            row = {
+                "rays": f"{rays}+{rays}",
+                "num_envs": n,
+                "vector_steps": steps,
+                "physics_separate_steps_per_s": med(ref, "physics_steps_per_s"),
+                "physics_shared_steps_per_s": med(bat, "physics_steps_per_s"),
+                "core_steps_per_s": med(bat, "steps_per_s"),
+                "single_envs_steps_per_s": med(ref, "steps_per_s"),
+                "single_env_steps_per_s": med(alone, "steps_per_s"),
+                "reset_share": med(bat, "reset_share"),
+                "core_rounds": [x["steps_per_s"] for x in bat],
+                "single_envs_rounds": [x["steps_per_s"] for x in ref],
+            }
+            say(f"{rays}+{rays} rays, {n} envs: memory")
+            row["heap_kib_per_env_single"] = python_heap_per_env(single_envs, n)
+            row["heap_kib_per_env_core"] = python_heap_per_env(core, n)
+            if cfg.memory_subprocess and n == cfg.num_envs[0]:
+                row["rss_kib_per_env_single"] = rss_per_env("reference", cfg, rays)
+                row["rss_kib_per_env_core"] = rss_per_env("batched", cfg, rays)
+            physics = max(row["physics_separate_steps_per_s"], row["physics_shared_steps_per_s"])
+            row["shared_vs_separate_physics"] = row["physics_shared_steps_per_s"] / row["physics_separate_steps_per_s"]
+            row["core_vs_physics"] = row["core_steps_per_s"] / physics
+            row["core_vs_single_envs"] = row["core_steps_per_s"] / row["single_envs_steps_per_s"]
+            result["rows"].append(row)
+        say(f"{rays}+{rays} rays: evaluation")
+        result.setdefault("eval_episodes_per_s", {})[f"{rays}+{rays}"] = eval_episodes_per_s(cfg, kw)
+    kw = env_kwargs(cfg.rays[0])
+    for n in cfg.ppo_envs:
+        probe = BatchedVectorEnv(cfg.env_id, 1, **kw)
+        spaces = (probe.single_observation_space, probe.single_action_space)
+        probe.close()
+        core_rates, free_rates = [], []
         for r in range(cfg.ppo_rounds):
-            say(f"{rays}+{rays} rays: PPO, round {r + 1}/{cfg.ppo_rounds}")
-            ppo_ref_rates.append(ppo_throughput(reference_sb3, cfg))
-            ppo_bat_rates.append(ppo_throughput(batched_sb3, cfg))
-        ppo_ref, ppo_bat = statistics.median(ppo_ref_rates), statistics.median(ppo_bat_rates)
-        say(f"{rays}+{rays} rays: memory")
-        row = {
-            "rays": f"{rays}+{rays}",
-            "physics_only_steps_per_s": statistics.median(p[0] for p in phys),
-            "space_step_us": statistics.median(p[1] for p in phys),
-            "reference_steps_per_s": statistics.median(ref_rates),
-            "batched_steps_per_s": statistics.median(bat_rates),
-            "reference_rounds": ref_rates,
-            "batched_rounds": bat_rates,
-            "physics_only_rounds": [p[0] for p in phys],
-            "ppo_reference_steps_per_s": ppo_ref,
-            "ppo_batched_steps_per_s": ppo_bat,
-            "ppo_reference_rounds": ppo_ref_rates,
-            "ppo_batched_rounds": ppo_bat_rates,
-            "heap_kib_per_env_reference": python_heap_per_env(reference, n),
-            "heap_kib_per_env_batched": python_heap_per_env(batched, n),
-        }
-        if cfg.memory_subprocess:
-            row["rss_kib_per_env_reference"] = rss_per_env("reference", cfg, rays)
-            row["rss_kib_per_env_batched"] = rss_per_env("batched", cfg, rays)
-        row["batched_vs_reference"] = row["batched_steps_per_s"] / row["reference_steps_per_s"]
-        row["batched_vs_physics"] = row["batched_steps_per_s"] / row["physics_only_steps_per_s"]
-        row["reference_vs_physics"] = row["reference_steps_per_s"] / row["physics_only_steps_per_s"]
-        row["ppo_batched_vs_reference"] = ppo_bat / ppo_ref
-        result["rows"].append(row)
-    say("PushT")
-    result["pusht_steps_per_s"], result["pusht_note"] = pusht_throughput(cfg)
-    result["aims"] = _aims(result["rows"])
+            say(f"PPO, {n} envs, round {r + 1}/{cfg.ppo_rounds}")
+            core_rates.append(ppo_throughput(lambda n=n: make_batched_vec_env(cfg.env_id, n, seed=cfg.seed,
+                                                                              env_kwargs=kw), cfg))  # fmt: skip
+            free_rates.append(ppo_throughput(lambda n=n, sp=spaces: FreeVecEnv(*sp, n), cfg))
+        p_core, p_free = statistics.median(core_rates), statistics.median(free_rates)
+        result["ppo"].append({"rays": f"{cfg.rays[0]}+{cfg.rays[0]}", "num_envs": n, "ppo_core_steps_per_s": p_core,
+                              "ppo_ceiling_steps_per_s": p_free, "ppo_vs_ceiling": p_core / p_free})  # fmt: skip
+    result["aims"] = _aims(result)
     return result
 
 
-def _aims(rows: list[dict[str, Any]]) -> dict[str, Any]:
-    by = {r["rays"]: r for r in rows}
-    out: dict[str, Any] = {}
-    if "12+12" in by:
-        v = by["12+12"]["batched_vs_reference"]
-        out["batched >= 3x reference at 12+12"] = {"value": v, "met": v >= AIMS["batched_vs_reference_12"]}
-    if "30+30" in by:
-        v = by["30+30"]["batched_vs_reference"]
-        out["batched >= 5x reference at 30+30"] = {"value": v, "met": v >= AIMS["batched_vs_reference_30"]}
-    v = min(r["batched_vs_physics"] for r in rows)
-    out["batched >= 40% of physics-only (every budget)"] = {"value": v, "met": v >= AIMS["batched_vs_physics"]}
-    v = min(r["ppo_batched_vs_reference"] for r in rows)
-    out["PPO batched >= 1.5x reference (every budget)"] = {"value": v, "met": v >= AIMS["ppo_batched_vs_reference"]}
+def _aims(result: dict[str, Any]) -> dict[str, Any]:
+    rows, out = result["rows"], {}
+    v = min(r["core_vs_physics"] for r in rows)
+    out["core >= 40% of the physics-only limit (every budget and N)"] = {
+        "value": v,
+        "met": v >= AIMS["core_vs_physics"],
+    }
+    v = min(r["core_vs_single_envs"] for r in rows)
+    out["core >= 8x N single envs in SyncVectorEnv (every budget and N)"] = {
+        "value": v, "met": v >= AIMS["core_vs_single_envs"]}  # fmt: skip
+    if result["ppo"]:
+        v = min(p["ppo_vs_ceiling"] for p in result["ppo"])
+        out["PPO on the core >= 0.8 of the learner's ceiling (every N)"] = {
+            "value": v,
+            "met": v >= AIMS["ppo_vs_ceiling"],
+        }
+    out["evaluation time <= 0.2 of training time (ppo_time_to_success.py)"] = {
+        "value": None, "met": None, "note": "measured by experiments/benchmarks/ppo_time_to_success.py, not here"}  # fmt: skip
     return out
 
 
@@ -371,40 +463,34 @@ def print_table(result: dict[str, Any], console=None) -> None:
 
     console = console or Console()
     cfg = result["config"]
-    t = Table(title=f"{cfg['env_id']}, {cfg['num_envs']} envs, env steps/s (median of {cfg['rounds']})")
-    for col in ("rays", "physics-only", "reference", "batched", "batched/ref", "batched/physics",
-                "ref/physics", "PPO ref", "PPO batched", "PPO ratio"):  # fmt: skip
+    t = Table(title=f"{cfg['env_id']}: env steps/s (median of {cfg['rounds']})")
+    for col in ("rays", "N", "physics N Spaces", "physics shared", "core", "N single envs", "one env",
+                "core/physics", "core/single envs", "reset share", "heap KiB/env core", "heap KiB/env single"):  # fmt: skip
         t.add_column(col, justify="right")
     for r in result["rows"]:
         t.add_row(
-            r["rays"],
-            f"{r['physics_only_steps_per_s']:,.0f}",
-            f"{r['reference_steps_per_s']:,.0f}",
-            f"{r['batched_steps_per_s']:,.0f}",
-            f"{r['batched_vs_reference']:.2f}x",
-            f"{100 * r['batched_vs_physics']:.1f}%",
-            f"{100 * r['reference_vs_physics']:.1f}%",
-            f"{r['ppo_reference_steps_per_s']:,.0f}",
-            f"{r['ppo_batched_steps_per_s']:,.0f}",
-            f"{r['ppo_batched_vs_reference']:.2f}x",
-        )
+            r["rays"], str(r["num_envs"]),
+            f"{r['physics_separate_steps_per_s']:,.0f}", f"{r['physics_shared_steps_per_s']:,.0f}",
+            f"{r['core_steps_per_s']:,.0f}", f"{r['single_envs_steps_per_s']:,.0f}",
+            f"{r['single_env_steps_per_s']:,.0f}", f"{100 * r['core_vs_physics']:.1f}%",
+            f"{r['core_vs_single_envs']:.2f}x", f"{100 * r['reset_share']:.1f}%",
+            f"{r['heap_kib_per_env_core']:,.0f}", f"{r['heap_kib_per_env_single']:,.0f}",
+        )  # fmt: skip
     console.print(t)
-    m = Table(title="memory per env [KiB]")
-    for col in ("rays", "heap ref", "heap batched", "RSS ref", "RSS batched"):
-        m.add_column(col, justify="right")
-    for r in result["rows"]:
-
-        def kib(key, r=r):
-            v = r.get(key)
-            return "-" if v is None else f"{v:,.0f}"
-
-        m.add_row(r["rays"], kib("heap_kib_per_env_reference"), kib("heap_kib_per_env_batched"),
-                  kib("rss_kib_per_env_reference"), kib("rss_kib_per_env_batched"))  # fmt: skip
-    console.print(m)
-    pusht = result.get("pusht_steps_per_s")
-    console.print(f"PushT: {pusht:,.0f} env steps/s ({result['pusht_note']})" if pusht else result["pusht_note"])
+    p = Table(title="PPO training env steps/s")
+    for col in ("rays", "N", "on the core", "free env (ceiling)", "ratio"):
+        p.add_column(col, justify="right")
+    for r in result["ppo"]:
+        p.add_row(r["rays"], str(r["num_envs"]), f"{r['ppo_core_steps_per_s']:,.0f}",
+                  f"{r['ppo_ceiling_steps_per_s']:,.0f}", f"{r['ppo_vs_ceiling']:.2f}")  # fmt: skip
+    console.print(p)
+    for rays, v in result.get("eval_episodes_per_s", {}).items():
+        console.print(f"evaluation ({rays} rays, random policy): {v:.2f} episodes/s")
     console.print(f"ray kernels ready in {result['kernel_ready_s']:.2f} s (compiled on a first run, cached after)")
     for name, aim in result["aims"].items():
+        if aim["met"] is None:
+            console.print(f"aim: {name}: {aim['note']}")
+            continue
         mark = "[green]met[/green]" if aim["met"] else "[red]not met[/red]"
         console.print(f"aim: {name}: {aim['value']:.3g} {mark}")
 

@@ -62,8 +62,8 @@ def _columns() -> np.ndarray:
 
 
 _COL = _columns()
-_VEL_COL = _COL[3:]  # VELOCITY | ANGULAR_VELOCITY packs as (vx, vy, omega) too
-assert pb.get_body_layout(_VEL_FIELDS).float_stride == 3
+RX, RY, RA = (int(c) for c in _COL[:3])  # x, y, angle columns of a record as pymunk.batch packs it
+assert list(_COL[3:]) == [3, 4, 5] and pb.get_body_layout(_VEL_FIELDS).float_stride == 3  # (vx, vy, omega)
 
 
 def task_class(env_id: str) -> type[BoxPushEnv]:
@@ -113,7 +113,7 @@ def _drive(rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_ome
     for i in range(active.shape[0]):
         if not active[i]:
             continue
-        a = rec[agent_rec[i], 2]
+        a = rec[agent_rec[i], RA]
         c = math.cos(a)
         s = math.sin(a)
         vx = fwd[i] * c - left[i] * s
@@ -133,15 +133,15 @@ def _friction(rec, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_z
     """Floor friction under each box's centre (flagging those whose mu changed) and its pose now."""
     for j in range(box_world.shape[0]):
         i = box_world[j]
-        x = rec[box_rec[j], 0]
-        y = rec[box_rec[j], 1]
+        x = rec[box_rec[j], RX]
+        y = rec[box_rec[j], RY]
         z = _zone_of(i, x - offset[i, 0], y - offset[i, 1], zone_verts, zone_nv, n_zones)
         mu = floor_mu[i] if z < 0 else zone_mu[i, z]
         changed[j] = mu != box_mu[j]
         box_mu[j] = mu
         before[j, 0] = x
         before[j, 1] = y
-        before[j, 2] = rec[box_rec[j], 2]
+        before[j, 2] = rec[box_rec[j], RA]
 
 
 @njit(cache=True)
@@ -149,9 +149,9 @@ def _energy(rec, box_world, box_rec, box_mu, box_mass, box_k, before, energy):
     """Work against floor friction in the step, summed per world in box order."""
     for j in range(box_world.shape[0]):
         normal = box_mu[j] * box_mass[j] * G
-        dx = rec[box_rec[j], 0] - before[j, 0]
-        dy = rec[box_rec[j], 1] - before[j, 1]
-        e = normal * (math.hypot(dx, dy) + box_k[j] * abs(rec[box_rec[j], 2] - before[j, 2]))
+        dx = rec[box_rec[j], RX] - before[j, 0]
+        dy = rec[box_rec[j], RY] - before[j, 1]
+        e = normal * (math.hypot(dx, dy) + box_k[j] * abs(rec[box_rec[j], RA] - before[j, 2]))
         energy[box_world[j]] += e
 
 
@@ -204,8 +204,8 @@ def _contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_rank, ent_l
 def _touch_target(rec, active, agent_rec, offset, radius, has_target, t_verts, t_norms, t_nv, touched):
     for i in range(active.shape[0]):
         if active[i] and has_target[i]:
-            x = rec[agent_rec[i], 0] - offset[i, 0]
-            y = rec[agent_rec[i], 1] - offset[i, 1]
+            x = rec[agent_rec[i], RX] - offset[i, 0]
+            y = rec[agent_rec[i], RY] - offset[i, 1]
             if _poly_distance(t_verts[i], t_norms[i], t_nv[i], x, y) < radius[i]:
                 touched[i] = True
 
@@ -217,9 +217,9 @@ def _guard(rec, body_world, body_rec, active, offset, arena):
         i = body_world[j]
         if not active[i]:
             continue
-        x = rec[body_rec[j], 0] - offset[i, 0]
-        y = rec[body_rec[j], 1] - offset[i, 1]
-        a = rec[body_rec[j], 2]
+        x = rec[body_rec[j], RX] - offset[i, 0]
+        y = rec[body_rec[j], RY] - offset[i, 1]
+        a = rec[body_rec[j], RA]
         if not (0.0 <= x <= arena[i, 0] and 0.0 <= y <= arena[i, 1] and a - a == 0.0):
             return i
     return -1
@@ -682,15 +682,15 @@ class Core:
         self._dirty = False
 
     def _read(self) -> np.ndarray:
-        """Every body's record in the Space, (records, 6): x, y, angle, vx, vy, omega (global frame)."""
+        """Every body's record in the Space, (records, 6) as pymunk.batch packs them (columns RX, RY,
+        RA, then vx, vy, omega; global frame): a view, valid until the next read."""
         self._buf.clear()
         pb.get_space_bodies(self.space, _STATE_FIELDS, self._buf)
-        raw = np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(-1, 6)
-        return raw[:, _COL]
+        return np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(-1, 6)
 
     def _local_state(self, rec: np.ndarray) -> np.ndarray:
-        """(N, bodies, 6) in each world's own frame, rows in world.names order."""
-        state = rec[self.body_rec]
+        """(N, bodies, 6) of (x, y, angle, vx, vy, omega) in each world's own frame, rows in world.names order."""
+        state = rec[self.body_rec][..., _COL]
         state[..., 0] -= self.offsets[:, None, 0]
         state[..., 1] -= self.offsets[:, None, 1]
         return state
@@ -858,7 +858,7 @@ class Core:
         if len(idx) == 0:
             return
         d = self.body_rec.shape[1]
-        self.rays.pose[idx, :d] = rec[self.body_rec[idx]][..., :3]
+        self.rays.pose[idx, :d] = rec[self.body_rec[idx]][..., _COL[:3]]
         self.rays.cast(idx)
         fresh = self._fresh[idx]
         for k, key in enumerate(self.sensor_keys):

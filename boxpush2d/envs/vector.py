@@ -243,22 +243,24 @@ class BatchedVectorEnv(VectorEnv):
 class StepInfo(dict):
     """One env's info: the keys SB3 reads now, the rest of the task's info when first asked for."""
 
-    __slots__ = ("_fill",)
+    __slots__ = ("_fill", "_lazy")
 
     def __init__(self, eager: dict[str, Any], fill: Callable[[], dict[str, Any]] | None):
         super().__init__(eager)
         self._fill = fill
+        self._lazy: frozenset[str] = frozenset()
 
     def _full(self) -> StepInfo:
         fill, self._fill = self._fill, None
         if fill is not None:
-            for k, v in fill().items():
-                dict.setdefault(self, k, v)
+            filled = {k: v for k, v in fill().items() if not dict.__contains__(self, k)}
+            dict.update(self, filled)
+            self._lazy = frozenset(filled)
         return self
 
-    def own_items(self):
+    def own_items(self) -> list[tuple[str, Any]]:
         """The keys set eagerly or by a wrapper (not the lazily filled task info)."""
-        return dict.items(self) if self._fill is not None else ()
+        return [(k, v) for k, v in dict.items(self) if k not in self._lazy]
 
     def __getitem__(self, key):
         if not dict.__contains__(self, key):

@@ -42,8 +42,14 @@ class TermStats(BaseCallback):
         self.success_rate = math.nan
 
     def _on_step(self) -> bool:
-        for info, done in zip(self.locals["infos"], self.locals["dones"], strict=True):
-            for k, v in info.items():
+        infos = self.locals["infos"]
+        batched = getattr(infos, "reward_terms", None)  # the batched core's terms as arrays over envs
+        if batched is not None:
+            for k, (values, mask) in batched.items():
+                self._sums[k] = self._sums.get(k, 0.0) + float(values[mask].sum())
+        for info, done in zip(infos, self.locals["dones"], strict=True):
+            # with the batched core, only what wrappers added (e.g. reward/curiosity) is read per env
+            for k, v in info.own_items() if batched is not None else info.items():
                 if k.startswith("reward/"):
                     self._sums[k] = self._sums.get(k, 0.0) + float(v)
             self._count += 1

@@ -66,7 +66,50 @@ def main() -> None:
             "|---|---|---|",
         ]
         lines += [f"| {n} | {s} | {w['1'] / s:.2f} |" for n, s in sorted(w.items())]
+    lines += bench_lines(HERE / "bench.json")
     (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
+
+
+def bench_lines(path: Path) -> list[str]:
+    """The tables of `boxpush2d bench --json` (the batched core against the single envs)."""
+    if not path.exists():
+        return []
+    r = json.loads(path.read_text())
+    cfg, m = r["config"], r["machine"]
+    out = [
+        "",
+        f"Batched core, {cfg['env_id']} (`{r['command']}`; {m['cpus']} CPUs, load average at start "
+        f"{m['load_average_at_start'][0]:.1f}; env steps/s, median of {cfg['rounds']} alternating rounds; "
+        "ratios within one run):",
+        "",
+        "| rays | N | physics N Spaces | physics shared Space | core | N single envs | one env | core / physics "
+        "| core / single envs | reset share | heap KiB/env core | heap KiB/env single |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for x in r["rows"]:
+        out.append(
+            f"| {x['rays']} | {x['num_envs']} | {x['physics_separate_steps_per_s']:,.0f} "
+            f"| {x['physics_shared_steps_per_s']:,.0f} | {x['core_steps_per_s']:,.0f} "
+            f"| {x['single_envs_steps_per_s']:,.0f} | {x['single_env_steps_per_s']:,.0f} "
+            f"| {100 * x['core_vs_physics']:.1f}% | {x['core_vs_single_envs']:.2f}x | {100 * x['reset_share']:.1f}% "
+            f"| {x['heap_kib_per_env_core']:,.0f} | {x['heap_kib_per_env_single']:,.0f} |"
+        )
+    if r["ppo"]:
+        out += ["", "| PPO rays | N | on the core | free env, same spaces (ceiling) | ratio |", "|---|---|---|---|---|"]
+        out += [
+            f"| {p['rays']} | {p['num_envs']} | {p['ppo_core_steps_per_s']:,.0f} | {p['ppo_ceiling_steps_per_s']:,.0f} "
+            f"| {p['ppo_vs_ceiling']:.2f} |"
+            for p in r["ppo"]
+        ]
+    evals = r.get("eval_episodes_per_s", {})
+    if evals:
+        out += ["", "Evaluation, random policy: " + ", ".join(f"{k} rays {v:.2f} episodes/s" for k, v in evals.items())]
+    out += ["", "| aim | value | met |", "|---|---|---|"]
+    for name, aim in r["aims"].items():
+        value = "-" if aim["value"] is None else f"{aim['value']:.3g}"
+        met = aim.get("note", "-") if aim["met"] is None else ("met" if aim["met"] else "not met")
+        out.append(f"| {name} | {value} | {met} |")
+    return out
 
 
 if __name__ == "__main__":

@@ -266,13 +266,18 @@ def test_ppo_learns_on_the_adapter():
 def test_bench_runs_end_to_end_on_a_tiny_config():
     from boxpush2d.bench import BenchConfig, run_bench
 
-    cfg = BenchConfig(num_envs=2, rays=(4,), steps=6, rounds=1, ppo_timesteps=64, ppo_rounds=1, ppo_net=(16,),
-                      ppo={"n_steps": 32, "batch_size": 64, "n_epochs": 1}, memory_envs=2,
-                      memory_subprocess=False)  # fmt: skip
+    cfg = BenchConfig(num_envs=(2,), rays=(4,), env_steps=12, min_steps=6, rounds=1, ppo_envs=(2,),
+                      ppo_timesteps=64, ppo_rounds=1, ppo_net=(16,), ppo={"n_steps": 32, "batch_size": 64,
+                      "n_epochs": 1}, eval_episodes=1, memory_envs=2, memory_subprocess=False)  # fmt: skip
     result = run_bench(cfg)
     (row,) = result["rows"]
-    for key in ("physics_only_steps_per_s", "reference_steps_per_s", "batched_steps_per_s",
-                "ppo_reference_steps_per_s", "ppo_batched_steps_per_s", "heap_kib_per_env_batched"):  # fmt: skip
+    for key in ("physics_separate_steps_per_s", "physics_shared_steps_per_s", "core_steps_per_s",
+                "single_envs_steps_per_s", "single_env_steps_per_s", "heap_kib_per_env_core"):  # fmt: skip
         assert row[key] > 0, key
-    assert row["batched_vs_reference"] == pytest.approx(row["batched_steps_per_s"] / row["reference_steps_per_s"])
-    assert set(result["aims"]) and "pusht_note" in result
+    assert 0.0 <= row["reset_share"] < 1.0
+    assert row["core_vs_single_envs"] == pytest.approx(row["core_steps_per_s"] / row["single_envs_steps_per_s"])
+    (ppo,) = result["ppo"]
+    assert ppo["ppo_vs_ceiling"] == pytest.approx(ppo["ppo_core_steps_per_s"] / ppo["ppo_ceiling_steps_per_s"])
+    assert result["eval_episodes_per_s"]["4+4"] > 0
+    met = [a["met"] for a in result["aims"].values() if a["met"] is not None]
+    assert len(met) == 3 and all(isinstance(m, bool) for m in met)
