@@ -58,7 +58,7 @@ class BenchConfig:
     rays: tuple[int, ...] = (12, 30, 60)  # per sensor: agent + box
     env_steps: int = 4096  # env steps per timed block (vector steps = env_steps / N, at least min_steps)
     min_steps: int = 20
-    rounds: int = 3  # alternating blocks per method; the median is reported
+    rounds: int = 2  # alternating blocks per method; the median is reported
     seed: int = 0
     ppo_envs: tuple[int, ...] = (8, 64)
     ppo_timesteps: int = 8192

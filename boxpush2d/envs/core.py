@@ -27,7 +27,6 @@ import pymunk.batch as pb
 from gymnasium.envs.registration import load_env_creator
 from numba import njit
 
-from boxpush2d.envs import goals
 from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.base import OBSTACLE_KINDS, BoxPushEnv
 from boxpush2d.envs.observations import PARTS, VELOCITY_BOUND
@@ -42,8 +41,8 @@ from boxpush2d.rewards.context import Snapshot, stack_params
 SENSOR_KEYS = ("agent", "box")
 KINDS = ("agent", "box", "obstacle", "wall")  # entity kind codes 0..3; 4: sensor shapes (no contacts)
 PAIR_KINDS = tuple(f"{a}-{b}" for a in KINDS for b in KINDS)  # code 4 * a + b
-_OBSTACLE_CODES = np.array([PAIR_KINDS.index(k) for k in OBSTACLE_KINDS], dtype=np.int64)
-AGENT_BOX = PAIR_KINDS.index("agent-box")
+# _contacts spells these codes out: agent-obstacle, agent-wall, box-obstacle, box-wall; agent-box
+assert [PAIR_KINDS.index(k) for k in OBSTACLE_KINDS] == [2, 3, 6, 7] and PAIR_KINDS.index("agent-box") == 1
 GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_in_region", "box_outside_circle")
 NO_BOX = -(1 << 40)  # an entity index no entity has
 PITCH_FACTOR, PITCH_MIN = 8.0, 400.0  # [m] worlds sit this far apart: no ray or body reaches the next
@@ -677,6 +676,7 @@ class Core:
         self._term_names = list(dict.fromkeys(name for w in self.weights for name in w))
         self.term_mask = {name: np.array([name in w for w in self.weights]) for name in self._term_names}
         self._proximity = "proximity" in self._term_names
+        self._targets = bool(self.has_target.any())
         tags = self.rays.tag_names[:-1]
         self._obstacle_tag = np.array([t in ("obstacle", "wall") for t in tags] + [False], dtype=bool)
         self._dirty = False
@@ -781,8 +781,9 @@ class Core:
                       self.ent_rank, self.ent_local, self.agent_ent, self.box_ent, self.agent_mass, self.stamp,
                       self._tick, active, touching, collided, pushing, began, agent_began, impact, ev_world, ev_kind,
                       n_ev)  # fmt: skip
-            _touch_target(rec, active, self.agent_rec, self.offsets, self.agent_radius, self.has_target, self.t_verts,
-                          self.t_norms, self.t_nv, touched)  # fmt: skip
+            if self._targets:
+                _touch_target(rec, active, self.agent_rec, self.offsets, self.agent_radius, self.has_target,
+                              self.t_verts, self.t_norms, self.t_nv, touched)  # fmt: skip
             bad = _guard(rec, self.body_world, self.body_flat_rec, active, self.offsets, self.arena)
             if bad >= 0:
                 raise PhysicsGuardError("; ".join(self.slots[bad].world.problems()))
@@ -989,4 +990,4 @@ def goals_target_polygon(target) -> list:
     return [tuple(p) for p in target_polygon(target)]
 
 
-__all__ = ["GOAL_KINDS", "PAIR_KINDS", "Core", "assemble", "goals", "slot_class", "task_class"]
+__all__ = ["GOAL_KINDS", "PAIR_KINDS", "Core", "assemble", "slot_class", "task_class"]
