@@ -19,6 +19,7 @@ from boxpush2d.envs.observations import PARTS, require_parts
 from boxpush2d.errors import ConfigError
 from boxpush2d.physics import RaySensor, RaySensorConfig, World
 from boxpush2d.rewards import RewardFn, RewardParams, Snapshot, StepContext, resolve_weights
+from boxpush2d.rewards.context import stack_params
 from boxpush2d.scenes import FAMILIES, resolve
 from boxpush2d.scenes.generators import family_params
 from boxpush2d.scenes.geometry import wrap_angle
@@ -133,7 +134,7 @@ class BoxPushEnv(gym.Env):
     def _new_episode(self, spec: SceneSpec) -> None:
         cfg = self.config
         self.scene = spec
-        self.world = World(spec)
+        self.world = self._make_world(spec)
         if cfg.physics_dt > self.world.max_dt:
             raise ConfigError(
                 [
@@ -158,6 +159,10 @@ class BoxPushEnv(gym.Env):
         self.targets = 0
         self._snapshot = self._snap()
 
+    def _make_world(self, spec: SceneSpec) -> World:
+        """The physics of a new scene (the batched core places it in its shared Space)."""
+        return World(spec)
+
     # --- goal measures used by observations -------------------------------------------------
     def goal_point(self) -> tuple[float, float]:
         return goals.goal_point(self.scene)
@@ -168,11 +173,12 @@ class BoxPushEnv(gym.Env):
     def _snap(self) -> Snapshot:
         w = self.world
         return Snapshot(
-            agent=w.pose(self.agent_name),
-            agent_velocity=w.velocity(self.agent_name),
-            box=w.pose(self.box_name) if self.box_name else None,
-            goal_distance=goals.goal_distance(self.scene, w, self.agent_name),
-            orientation_error=self.orientation_error(),
+            agent=np.array([w.pose(self.agent_name)]),
+            agent_velocity=np.array([w.velocity(self.agent_name)]),
+            box=np.array([w.pose(self.box_name) if self.box_name else (0.0, 0.0, 0.0)]),
+            has_box=np.array([self.box_name is not None]),
+            goal_distance=np.array([goals.goal_distance(self.scene, w, self.agent_name)]),
+            orientation_error=np.array([self.orientation_error()]),
         )
 
     def _observe(self) -> np.ndarray:
@@ -231,7 +237,8 @@ class BoxPushEnv(gym.Env):
         cfg = self.config
         dt = cfg.physics_dt
         decision_dt = dt * cfg.decision_period
-        fwd, left, omega = self.mode.command(action, decision_dt)
+        action = self.mode.check(action)  # (1, ...): a batch of one
+        fwd, left, omega = (float(v[0]) for v in self.mode.command(action, decision_dt))
         began: list[str] = []
         touching: set[str] = set()
         collided = pushing = touched = False
@@ -271,26 +278,27 @@ class BoxPushEnv(gym.Env):
         prev, cur = self._snapshot, self._snap()
         self._snapshot = cur
         rays = self.sensors.get("agent")
+        one = np.array  # the reward terms are array functions: this env is a batch of one
         ctx = StepContext(
             prev=prev,
             cur=cur,
             dt=decision_dt,
-            step=self.steps,
-            params=cfg.reward_params,
-            box_radius=self._box_radius(),
-            collided=collided,
-            collisions_began=collisions_began,
-            agent_collisions_began=agent_began,
-            episode_collisions=self.episode_collisions,
-            impact_speed=impact,
-            pushing=pushing,
-            energy=energy,
+            step=one([self.steps]),
+            params=stack_params([cfg.reward_params]),
+            box_radius=one([self._box_radius()]),
+            collided=one([collided]),
+            collisions_began=one([collisions_began]),
+            agent_collisions_began=one([agent_began]),
+            episode_collisions=one([self.episode_collisions]),
+            impact_speed=one([impact]),
+            pushing=one([pushing]),
+            energy=one([energy]),
             energy_cost=self.reward_fn.energy_cost(energy, pushing),
             episode_energy_cost=self.reward_fn.episode_energy_cost(self.episode_energy, success),
-            success=success,
-            target_reached=touched,
+            success=one([success]),
+            target_reached=one([touched]),
             action=self.mode.normalised(action),
-            nearest_obstacle=self._nearest_obstacle(rays),
+            nearest_obstacle=one([self._nearest_obstacle(rays)]),
         )
         reward, parts = self.reward_fn(ctx)
         self.episode_return += reward
@@ -320,8 +328,8 @@ class BoxPushEnv(gym.Env):
             touching=list(touching),
             energy=float(energy),
             episode_energy=float(self.episode_energy),
-            goal_distance=float(self._snapshot.goal_distance),
-            orientation_error=float(self._snapshot.orientation_error),
+            goal_distance=float(self._snapshot.goal_distance[0]),
+            orientation_error=float(self._snapshot.orientation_error[0]),
             collisions=int(self.episode_collisions),
             targets=int(self.targets),
             time=float(self.world.time),
