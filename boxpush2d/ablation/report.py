@@ -400,10 +400,18 @@ def write_report(study_dir: str | Path) -> Path:
     first_runs: dict[str, RunRow] = {}
     for variant in study.variants:
         found, missing = load_runs_episodes(study, variant)
-        notes += [f"{variant}: {n}" for n in missing]
         if not found:
+            # A report regenerated from the store alone (run directories are not committed) keeps the
+            # overlay and video that an earlier report drew from these same runs.
+            kept_fig, kept_video = figures / f"paths_{slug(variant)}.png", videos / f"{slug(variant)}.mp4"
+            if kept_fig.is_file() and kept_video.is_file():
+                path_figs[variant], video_files[variant] = kept_fig, kept_video
+                notes.append(f"{variant}: no run directory here; path overlay and video kept from an earlier report")
+                continue
+            notes += [f"{variant}: {n}" for n in missing]
             notes.append(f"{variant}: no final-evaluation trajectories; no path overlay or video")
             continue
+        notes += [f"{variant}: {n}" for n in missing]
         episodes = [(run.seed, ep) for run, eps in found for ep in eps]
         path_figs[variant] = plot_paths(variant, episodes, figures / f"paths_{slug(variant)}.png")
         run, eps = found[0]

@@ -13,6 +13,7 @@ Conventions, the same in every function:
 - n = 1: the estimate is the value and both bounds are NaN (one seed has no spread to bootstrap).
 - Constant samples (every value equal, n ≥ 2): the interval collapses to the value, [v, v].
 - A bootstrap is deterministic under `seed`; the same seed is used for every cell of a summary.
+- A ratio metric (RATIOS) is the ratio of the means of its parts, not the mean of per-run ratios.
 """
 
 from __future__ import annotations
@@ -44,7 +45,14 @@ HIGHER_IS_BETTER: dict[str, bool] = {
     "final_position_error": False,
     "final_orientation_error": False,
     "smoothness": False,
+    "heavy_pushed_rate": False,  # physics-aware mass task: pushing the light box is the energy-aware aim
 }
+
+#: Metrics that are a ratio of two others measured on the same runs. Their cell is the ratio of the
+#: numerator's and denominator's means over seeds (the exploration study's CPT = CPM / TPM, as its
+#: Table 1 is: 4.984 / 3.96 = 1.26), never the mean of per-run ratios, which would drop every run
+#: without a target and let one run with a single target dominate.
+RATIOS: dict[str, tuple[str, str]] = {"collisions_per_target": ("collisions_per_minute", "targets_per_minute")}
 
 
 def better_is_higher(metric: str, overrides: Mapping[str, bool] | None = None) -> bool:
@@ -108,10 +116,49 @@ def iqm_ci(x, confidence: float = CONFIDENCE, n_resamples: int = N_RESAMPLES, se
     return _bootstrap(a, _iqm_axis, iqm(a), confidence, n_resamples, seed)
 
 
+def ratio_ci(
+    num, den, confidence: float = CONFIDENCE, n_resamples: int = N_RESAMPLES, seed: int = 0
+) -> tuple[Estimate, Estimate]:
+    """mean(num) / mean(den) and IQM(num) / IQM(den) over paired runs (num[i], den[i] from run i; pairs
+    with a non-finite value dropped), each with a percentile bootstrap CI that resamples whole runs.
+    A ratio with a zero denominator is undefined (NaN) for the estimate; inside the bootstrap a resample
+    with num > 0 and den = 0 counts as +inf (as bad or as good as it gets) and 0 / 0 is dropped. The
+    n ≤ 1 and constant-sample conventions of the module docstring hold."""
+    a, b = np.asarray(num, dtype=float).ravel(), np.asarray(den, dtype=float).ravel()
+    if a.shape != b.shape:
+        raise ValueError(f"ratio_ci needs paired values: {a.size} numerators against {b.size} denominators")
+    keep = np.isfinite(a) & np.isfinite(b)
+    a, b = a[keep], b[keep]
+    out = []
+    for stat in (lambda v, axis=-1: np.mean(v, axis=axis), _iqm_axis):
+        if a.size == 0:
+            out.append(Estimate(math.nan, math.nan, math.nan, 0))
+            continue
+        top, bottom = float(stat(a)), float(stat(b))
+        value = top / bottom if bottom > 0 else math.nan
+        if a.size == 1 or not math.isfinite(value):
+            out.append(Estimate(value, math.nan, math.nan, int(a.size)))
+            continue
+        idx = np.random.default_rng(seed).integers(0, a.size, size=(n_resamples, a.size))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = stat(a[idx], axis=1) / stat(b[idx], axis=1)
+        r = np.sort(r[~np.isnan(r)])
+        alpha = (1.0 - confidence) / 2.0
+        with np.errstate(invalid="ignore"):
+            low, high = np.percentile(r, [100 * alpha, 100 * (1 - alpha)])
+        low, high = (math.inf if math.isnan(v) else float(v) for v in (low, high))  # between two +infs
+        out.append(Estimate(value, low, high, int(a.size)))
+    return out[0], out[1]
+
+
 def probability_of_improvement(x, y, higher_is_better: bool = True) -> float:
     """P(X > Y) + 0.5·P(X = Y) over all pairs (x_i, y_j), i.e. U / (n·m) of the Mann-Whitney test;
     with `higher_is_better=False`, P(X < Y) + 0.5·P(X = Y). NaN when either sample has no finite value."""
-    a, b = finite(x), np.sort(finite(y))
+    return _improvement(finite(x), finite(y), higher_is_better)
+
+
+def _improvement(a: np.ndarray, b: np.ndarray, higher_is_better: bool) -> float:
+    b = np.sort(b)
     if a.size == 0 or b.size == 0:
         return math.nan
     below = np.searchsorted(b, a, side="left")  # y values strictly below each x
@@ -135,18 +182,20 @@ def summarise(
     """variant -> scene -> metric -> {mean, ci_low, ci_high, iqm, iqm_ci_low, iqm_ci_high, n, p_improvement}
     from results rows (variant, seed, scene, metric, value), one row per run, as `Store.metrics()` gives them.
 
-    CIs are over seeds (runs). `p_improvement` is the probability of improvement of the variant over the
+    CIs are over seeds (runs). A RATIOS metric whose two parts are in the rows is the ratio of their
+    means (`ratio_ci`), its P(improvement) from each run's own ratio. `p_improvement` is the probability of improvement of the variant over the
     baseline on the same scene and metric, in the metric's better direction (`higher_is_better` overrides
     HIGHER_IS_BETTER); it is absent for the baseline itself and NaN where the baseline has no value.
     `variants` and `metrics` select and order (default: the order of first appearance); a selected
     variant or metric without rows is left out.
     """
-    samples: dict[str, dict[str, dict[str, list[float]]]] = {}
-    for variant, _seed, scene, metric, value in rows:
-        if (variants is not None and variant not in variants) or (metrics is not None and metric not in metrics):
+    wanted = None if metrics is None else set(metrics) | {m for r in metrics if r in RATIOS for m in RATIOS[r]}
+    samples: dict[str, dict[str, dict[str, dict[Any, float]]]] = {}
+    for variant, run_seed, scene, metric, value in rows:
+        if (variants is not None and variant not in variants) or (wanted is not None and metric not in wanted):
             continue
-        cell = samples.setdefault(variant, {}).setdefault(scene, {}).setdefault(metric, [])
-        cell.append(math.nan if value is None else float(value))
+        by_seed = samples.setdefault(variant, {}).setdefault(scene, {}).setdefault(metric, {})
+        by_seed[run_seed] = math.nan if value is None else float(value)
     order = [v for v in variants if v in samples] if variants is not None else list(samples)
     base = samples.get(baseline, {}) if baseline is not None else {}
     out: dict[str, dict[str, dict[str, dict[str, float | int]]]] = {}
@@ -156,20 +205,45 @@ def summarise(
             names = [m for m in metrics if m in by_metric] if metrics is not None else list(by_metric)
             out[variant][scene] = {}
             for metric in names:
-                x = finite(by_metric[metric])
-                m = mean_ci(x, confidence, n_resamples, seed)
-                q = iqm_ci(x, confidence, n_resamples, seed)
+                hib = better_is_higher(metric, higher_is_better)
+                pair = _ratio_pair(by_metric, metric)
+                if pair is not None:
+                    m, q = ratio_ci(*pair, confidence, n_resamples, seed)
+                    x = _per_run_ratio(*pair)
+                else:
+                    x = finite(list(by_metric[metric].values()))
+                    m, q = mean_ci(x, confidence, n_resamples, seed), iqm_ci(x, confidence, n_resamples, seed)
                 cell: dict[str, float | int] = {
                     "mean": m.value, "ci_low": m.low, "ci_high": m.high,
                     "iqm": q.value, "iqm_ci_low": q.low, "iqm_ci_high": q.high, "n": m.n,
                 }  # fmt: skip
                 if variant != baseline:
-                    ref = base.get(scene, {}).get(metric, [])
-                    cell["p_improvement"] = probability_of_improvement(
-                        x, ref, better_is_higher(metric, higher_is_better)
-                    )
+                    ref_pair = _ratio_pair(base.get(scene, {}), metric) if pair is not None else None
+                    if ref_pair is not None:
+                        cell["p_improvement"] = _improvement(x, _per_run_ratio(*ref_pair), hib)
+                    else:
+                        ref = base.get(scene, {}).get(metric, {})
+                        cell["p_improvement"] = probability_of_improvement(x, list(ref.values()), hib)
                 out[variant][scene][metric] = cell
     return out
+
+
+def _ratio_pair(by_metric: Mapping[str, Mapping[Any, float]], metric: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """The (numerator, denominator) values of a RATIOS metric, paired by seed; None when the metric is
+    not a ratio or the results lack its parts (then the per-run values stand)."""
+    if metric not in RATIOS or any(part not in by_metric for part in RATIOS[metric]):
+        return None
+    top, bottom = (by_metric[part] for part in RATIOS[metric])
+    seeds = [k for k in top if k in bottom]
+    return np.array([top[k] for k in seeds], dtype=float), np.array([bottom[k] for k in seeds], dtype=float)
+
+
+def _per_run_ratio(num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    """Each run's own ratio for P(improvement): +inf for num > 0 over den = 0 (collisions and no target,
+    the worst a run can do), 0 / 0 and non-finite parts dropped."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = num / den
+    return r[~np.isnan(r) & np.isfinite(num) & np.isfinite(den)]
 
 
 def aggregate_curves(

@@ -128,11 +128,16 @@ def collisions(c: StepContext) -> float:
 
 @term("collision_hard")
 def collision_hard(c: StepContext) -> float:
-    """Escalating cost: each new collision costs offset + growth x (the episode's count so far)."""
+    """The exploration study's harder penalty (section 6.3, Figure 4): p = offset + growth x c_o once
+    the episode has had a collision (c_o its count so far, growth 1 in the study), 0 before; the term
+    is p's increase in this decision, so the first collision costs offset + growth, each later one growth."""
     n, k = c.agent_collisions_began, c.episode_collisions
     p = c.params
-    # the collisions of this decision are numbers k-n+1 ... k of the episode
-    return sum(p.penalty_offset + p.penalty_growth * i for i in range(k - n + 1, k + 1))
+
+    def penalty(count: int) -> float:
+        return p.penalty_offset + p.penalty_growth * count if count > 0 else 0.0
+
+    return penalty(k) - penalty(k - n)
 
 
 @term("soft_collision")

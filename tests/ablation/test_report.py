@@ -165,6 +165,21 @@ def test_multi_scene_study_nests_scenes_and_notes_what_is_missing(tmp_path):
     assert not (root / "videos").exists()
 
 
+def test_a_report_from_the_store_alone_keeps_the_earlier_overlay_and_video(tmp_path):
+    """Run directories are not committed: regenerating from results.sqlite keeps the path overlay and
+    video that an earlier report drew from the same runs, says so, and drops what was never drawn."""
+    root = make_study(tmp_path / "bare", trajectories=False)
+    (root / "figures").mkdir()
+    (root / "videos").mkdir()
+    (root / "figures" / "paths_full.png").write_bytes(b"png")
+    (root / "videos" / "full.mp4").write_bytes(b"mp4")
+    md = write_report(root).read_text()
+    assert "![full](figures/paths_full.png)" in md and "- [full](videos/full.mp4)" in md
+    assert "full: no run directory here; path overlay and video kept from an earlier report" in md
+    assert "no_orientation: no final-evaluation trajectories; no path overlay or video" in md
+    assert "videos/no_orientation.mp4" not in md
+
+
 def test_defaults_without_study_info(tmp_path):
     root = make_study(tmp_path / "bare", trajectories=False, info=False)
     md = write_report(root).read_text()

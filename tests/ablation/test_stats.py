@@ -13,6 +13,7 @@ from boxpush2d.ablation.stats import (
     iqm_ci,
     mean_ci,
     probability_of_improvement,
+    ratio_ci,
     summarise,
 )
 
@@ -80,6 +81,7 @@ def test_directions():
     assert better_is_higher("success_rate") and not better_is_higher("collisions_per_minute")
     assert not better_is_higher("final_position_error") and not better_is_higher("energy")
     assert better_is_higher("energy", {"energy": True})
+    assert not better_is_higher("heavy_pushed_rate")  # the energy-aware mass agent should push the light box
 
 
 def test_summarise_cells():
@@ -100,6 +102,45 @@ def test_summarise_cells():
     picked = summarise(rows, "base", {"energy": True}, variants=["new", "base"], metrics=["energy"])
     assert list(picked) == ["new", "base"] and list(picked["new"][""]) == ["energy"]
     assert picked["new"][""]["energy"]["p_improvement"] == 0.0
+
+
+def test_collisions_per_target_is_the_ratio_of_the_means_over_seeds():
+    """CPT = CPM / TPM of the means over seeds (the exploration study's Table 1: 4.984 / 3.96 = 1.26),
+    the seed that reached no target kept in both means. Hand-computed: CPM 2, 9, 1, 4 and TPM 1, 0.5,
+    0, 2 give 4 / 0.875; the mean of the per-seed ratios over the seeds with a target would be 22 / 3."""
+    cpm, tpm = {0: 2.0, 1: 9.0, 2: 1.0, 3: 4.0}, {0: 1.0, 1: 0.5, 2: 0.0, 3: 2.0}  # seed 2: no target
+    rows = []
+    for variant, scale in (("a", 1.0), ("b", 0.5)):  # b: half the collisions at the same targets
+        rows += [(variant, k, "", "collisions_per_minute", scale * v) for k, v in cpm.items()]
+        rows += [(variant, k, "", "targets_per_minute", v) for k, v in tpm.items()]
+        rows += [(variant, k, "", "collisions_per_target", scale * cpm[k] / tpm[k] if tpm[k] else None) for k in cpm]
+    out = summarise(rows, "a", metrics=["collisions_per_target"])
+    cell = out["a"][""]["collisions_per_target"]
+    assert list(out["a"][""]) == ["collisions_per_target"]  # the parts are read, not reported
+    assert cell["mean"] == pytest.approx(4.0 / 0.875) and cell["n"] == 4
+    assert cell["ci_low"] <= cell["mean"] <= cell["ci_high"]
+    assert cell["iqm"] == pytest.approx(3.0 / 0.75)  # middle halves: CPM (2, 4), TPM (0.5, 1)
+    other = out["b"][""]["collisions_per_target"]
+    assert other["mean"] == pytest.approx(2.0 / 0.875)
+    # per-run ratios a: 2, 18, inf, 2 against b: 1, 9, inf, 1 (lower is better): 10.5 wins and ties of 16
+    assert other["p_improvement"] == pytest.approx(10.5 / 16)
+    # without a target at all the ratio is undefined, not infinite or dropped
+    none = summarise([("c", 0, "", "collisions_per_minute", 1.0), ("c", 0, "", "targets_per_minute", 0.0),
+                      ("c", 1, "", "collisions_per_minute", 2.0), ("c", 1, "", "targets_per_minute", 0.0),
+                      ("c", 0, "", "collisions_per_target", None), ("c", 1, "", "collisions_per_target", None)],
+                     None)["c"][""]["collisions_per_target"]  # fmt: skip
+    assert math.isnan(none["mean"]) and none["n"] == 2
+
+
+def test_ratio_ci_conventions():
+    one, _ = ratio_ci([3.0], [2.0])
+    assert one.value == 1.5 and one.n == 1 and math.isnan(one.low) and math.isnan(one.high)
+    const, _ = ratio_ci([2.0, 2.0, 2.0], [1.0, 1.0, 1.0])
+    assert (const.value, const.low, const.high) == (2.0, 2.0, 2.0)
+    m, q = ratio_ci([1.0, 2.0, None, 3.0], [1.0, 1.0, 1.0, math.nan])  # pairs with a gap dropped
+    assert m.n == 2 and m.value == 1.5 and q.value == 1.5
+    with pytest.raises(ValueError, match="paired"):
+        ratio_ci([1.0, 2.0], [1.0])
 
 
 def test_aggregate_curves_on_a_shared_and_a_ragged_grid():

@@ -104,11 +104,28 @@ def test_exploration_terms():
     assert value("target", ctx(target_reached=True)) == 1.0
     assert value("collisions", ctx(agent_collisions_began=2)) == 2.0
     assert value("step", ctx()) == 1.0
-    # escalating: the 3rd and 4th collisions of an episode cost (0.5 + 3) + (0.5 + 4)
-    p = RewardParams(penalty_offset=0.5, penalty_growth=1.0)
-    assert value("collision_hard", ctx(agent_collisions_began=2, episode_collisions=4, params=p)) == 8.0
-    assert value("collision_hard", ctx(agent_collisions_began=0, episode_collisions=4, params=p)) == 0.0
     assert value("soft_collision", ctx(impact_speed=1.5)) == 1.5
+
+
+def test_harder_penalty_is_offset_plus_collision_count():
+    """Exploration study, section 6.3: p = p_offset + c_o. The term is p's increase in a decision:
+    offset + 1 for the episode's first collision, 1 for each later one, 0 without a collision."""
+    p = RewardParams(penalty_offset=0.5, penalty_growth=1.0)
+    hard = [(n, k, value("collision_hard", ctx(agent_collisions_began=n, episode_collisions=k, params=p)))
+            for n, k in ((1, 1), (1, 2), (2, 4), (0, 4), (0, 0), (3, 3))]  # fmt: skip
+    assert hard == [(1, 1, 1.5), (1, 2, 1.0), (2, 4, 2.0), (0, 4, 0.0), (0, 0, 0.0), (3, 3, 3.5)]
+
+
+@pytest.mark.parametrize(("offset", "allowed"), [(0.5, 5), (2.5, 3)])
+def test_harder_penalty_allows_figure_4s_collisions(offset, allowed):
+    """Figure 4: with the return floor at -5 (time cost left out, as in the figure) an episode ends at
+    the 5th collision with offset 0.5 (Offset1) and at the 3rd with offset 2.5 (Offset2)."""
+    p = RewardParams(penalty_offset=offset, penalty_growth=1.0)
+    ret, k = 0.0, 0
+    while ret >= -5.0:  # the env ends an episode once its return is below reward_floor
+        k += 1
+        ret -= value("collision_hard", ctx(agent_collisions_began=1, episode_collisions=k, params=p))
+    assert k == allowed
 
 
 def test_shaping_terms():
