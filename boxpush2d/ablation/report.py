@@ -165,7 +165,10 @@ def _json_num(v: float | int) -> float | int | None:
 
 
 def fmt(v: float | int | None) -> str:
-    """How the report prints a number: 4 significant digits, '—' for an undefined one."""
+    """How the report prints a number: 4 significant digits, '—' for an undefined one, ∞ for an
+    unbounded one (a ratio's CI when resampled runs reached no target)."""
+    if isinstance(v, float) and math.isinf(v):
+        return "∞" if v > 0 else "-∞"
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "—"
     if isinstance(v, int | np.integer):

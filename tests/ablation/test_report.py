@@ -210,3 +210,8 @@ def test_not_a_study_or_nothing_finished_is_a_named_error(tmp_path):
     with pytest.raises(BoxPushError, match=r"no finished runs.*2 runs: pending 1, failed 1"):
         report_main(tmp_path)
     assert not (tmp_path / "report.md").exists()
+
+
+def test_fmt_tells_unbounded_from_undefined():
+    assert fmt(math.inf) == "∞" and fmt(-math.inf) == "-∞" and fmt(math.nan) == "—" and fmt(None) == "—"
+    assert fmt(1.23456) == "1.235" and fmt(3) == "3"
