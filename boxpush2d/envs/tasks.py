@@ -32,12 +32,15 @@ class PushEnv(BoxPushEnv):
         Box of float32: s_p (goal relative to the box, box frame, / arena diagonal), s_h (sin, cos of
         the orientation error), s_i (box relative to the agent in the agent frame, and its relative
         heading), the agent's velocity in its frame / its limits, 12 agent rays and 12 box rays in the
-        ML-Agents encoding; `box_size` can be added (conditions DB, DC).
+        ML-Agents encoding; `box_size` can be added (conditions DB, DC). The paper's inputs are the
+        same kinds (section 4.1); the ray counts and normalisations are boxpush2d's choice.
     Action:
         `discrete6` by default; also `discrete7`, `continuous`, `multidiscrete`, `diffdrive`.
     Reward:
         Preset `box_manipulation`: forward progress, orientation progress, collision and finish time
-        (the study's appendix) plus a success bonus; every weighted term in info["reward/<name>"].
+        (the paper's appendix) plus a success bonus; every weighted term in info["reward/<name>"].
+        The weights and the success bonus are boxpush2d's choice: the paper gives no weights and
+        names no success reward.
     Termination:
         Terminated when the goal pose is reached; truncated after `max_steps` decisions.
     Registered ids:
@@ -63,8 +66,8 @@ class NavigateEnv(BoxPushEnv):
     """Move the agent to a position: by default the pushing side of the box.
 
     Description:
-        The navigation policy of the box study's animation process: reach the point behind the box,
-        opposite its goal, so that a push policy can take over.
+        The navigation policy of the box study's animation process (section 3): here, reach the point
+        behind the box, opposite its goal, so that a push policy can take over (boxpush2d's choice).
     Observation:
         The goal relative to the agent (agent frame, / arena diagonal), the box relative to the agent
         and its relative heading, the agent's velocity / its limits, 12 agent rays.
@@ -93,16 +96,20 @@ class ExploreEnv(BoxPushEnv):
     """Find and touch the target in an arena of random obstacles.
 
     Description:
-        The exploration study: a 50 x 50 m arena, random 3 x 3 m obstacles, the target at a set
-        distance. Also the structured transfer scenes rooms, corridor, corridor_tight, turn, crossroad.
+        The exploration study (section 3.4): a 50 x 50 arena, random 3 x 3 obstacles, the target at a
+        set distance (the paper's units read as metres). Also the structured transfer scenes rooms,
+        corridor, corridor_tight, turn, crossroad (section 6.5; their sizes are boxpush2d's choice).
     Observation:
         14 agent rays over +-120 degrees, length 20 m, tags obstacle/wall/target (ML-Agents
-        encoding), and the agent's velocity in its frame / its limits.
+        encoding; the paper's section 3.2), and the agent's velocity in its frame / its limits (not in
+        the paper's observation: boxpush2d's choice).
     Action:
         `multidiscrete` by default: forward/back, side, rotation, each in {-1, 0, 1}.
     Reward:
-        Preset `exploration`: 5 x target - (0.1 x collisions + 0.001 x steps); `exploration_hard`
-        escalates the collision cost, with reward_floor -5 as in the study.
+        Preset `exploration`: 5 x target - (0.1 x collisions + 0.001 x steps) (section 5.2);
+        `exploration_hard` is the harder penalty p = p_offset + c_o (section 6.3). With reward_floor -5
+        (boxpush2d's choice; the paper gives no value) an episode ends at the 5th collision with offset
+        0.5 and at the 3rd with offset 2.5, as Figure 4 says.
     Termination:
         Terminated when the agent touches the target (or the return drops below `reward_floor`);
         truncated after `max_steps`.
@@ -137,9 +144,11 @@ class FrictionBandsEnv(BoxPushEnv):
         low-friction path differ. info["zone"] names the band under the box at every step.
     Observation:
         The region's centre relative to the box (box frame), the box relative to the agent, the box
-        position in the arena (which band it is on), the agent's velocity, 12 agent rays.
+        position in the arena (which band it is on), the agent's velocity, 12 agent rays (boxpush2d's
+        choice: the study observes the robot's and the box's poses).
     Action:
-        `diffdrive` by default (the study's mobile base).
+        `diffdrive` by default (the study's wheeled Fetch base; its four discrete wheel commands are
+        not reproduced exactly).
     Reward:
         Preset `friction_basic`: 10 success, -10 per wall collision, -0.5 per pushing step, -1 per
         other step; `friction_energy` replaces the pushing cost by -0.5 c(t), the adaptive energy cost.

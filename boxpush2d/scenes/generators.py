@@ -29,11 +29,12 @@ def box_level_scale(level: int) -> float:
 
 
 # --------------------------------------------------------------------------------------------
-# Box-manipulation study: sparse and dense
+# Box-manipulation study: sparse and dense. Seed 001 gives no floor size, distances, tolerances or
+# obstacle sizes: every default below is boxpush2d's choice unless its comment cites the paper.
 # --------------------------------------------------------------------------------------------
 class BoxSceneParams(Closed):
-    arena: Size2 = (24.0, 16.0)  # [m]
-    box_position: Vec2 = (6.0, 8.0)  # fixed across episodes, as in the study
+    arena: Size2 = (24.0, 16.0)  # [m] boxpush2d's choice
+    box_position: Vec2 = (6.0, 8.0)  # fixed across episodes, as in the paper (section 5); the place is ours
     goal_position: Vec2 = (18.0, 8.0)
     box_angle: float | None = None  # [rad]; None: drawn uniformly
     goal_angle: float | None = None  # [rad]; None: drawn uniformly
@@ -41,7 +42,10 @@ class BoxSceneParams(Closed):
     tolerance_position: PosFloat = 0.75  # [m] epsilon_p
     tolerance_angle: PosFloat = 0.35  # [rad] epsilon_phi
     symmetric_goal: bool = False  # the goal pose also matches the box turned by pi
-    box_size: Size2 = (1.5, 1.0)  # [m] at LV1
+    box_size: Size2 = (
+        1.5,
+        1.0,
+    )  # [m] at LV1; boxpush2d's choice (the paper's box is 6 x 3 x 2 to a 1^3 agent, section 5)
     box_level: Annotated[int, Field(ge=1, le=11)] = 1
     box_mass: PosFloat = 10.0  # [kg]
     agent_radius: PosFloat = 0.5  # [m]
@@ -53,7 +57,7 @@ class BoxSceneParams(Closed):
     n_random_obstacles: Annotated[int, Field(ge=0, le=40)] = 6
     obstacle_size: Size2 = (1.0, 1.0)  # [m] at scale 1 (dense: rotated to stand across the path)
     obstacle_scale: Literal["none", "CA", "CB"] = "none"  # CA: one factor for all; CB: each its own
-    scale_factors: tuple[PosFloat, ...] = (1.0, 2.0, 3.0, 4.0)
+    scale_factors: tuple[PosFloat, ...] = (1.0, 2.0, 3.0, 4.0)  # the paper: four sizes, Fig. 12 shows 1 and 4
     friction: Annotated[float, Field(ge=0, le=2)] = 0.5
 
 
@@ -132,14 +136,14 @@ def dense(rng: np.random.Generator, p: BoxSceneParams) -> SceneSpec:
 # Exploration study: random arena and structured transfer scenes
 # --------------------------------------------------------------------------------------------
 class ExploreParams(Closed):
-    arena: Size2 = (50.0, 50.0)  # [m]
+    arena: Size2 = (50.0, 50.0)  # [m] the paper's 50 x 50 units (section 3.4), read as metres
     n_obstacles: Annotated[int, Field(ge=0, le=60)] = 10
     obstacle_size: PosFloat = 3.0  # [m] square side
     min_spawn_distance: Annotated[float, Field(ge=0)] = 2.0  # [m] free gap around every object
     target_distance: PosFloat = 45.0  # [m] agent-to-target centre distance
     target_size: PosFloat = 3.0  # [m]
     agent_radius: PosFloat = 0.5
-    agent_max_speed: PosFloat = 5.0  # [m/s]
+    agent_max_speed: PosFloat = 5.0  # [m/s] boxpush2d's choice: the paper gives no speed
 
 
 def explore(rng: np.random.Generator, p: ExploreParams) -> SceneSpec:
@@ -180,7 +184,7 @@ class _WalkerParams(Closed):
 
     target_size: PosFloat = 3.0  # [m]
     agent_radius: PosFloat = 0.5  # [m]
-    agent_max_speed: PosFloat = 5.0  # [m/s]
+    agent_max_speed: PosFloat = 5.0  # [m/s] boxpush2d's choice: the paper gives no speed
 
 
 class CorridorParams(_WalkerParams):
@@ -295,7 +299,7 @@ def crossroad(rng: np.random.Generator, p: CrossroadParams) -> SceneSpec:
 # Physics-aware study: friction bands and variable mass
 # --------------------------------------------------------------------------------------------
 class FrictionBandsParams(Closed):
-    arena: Size2 = (16.0, 8.0)  # [m]
+    arena: Size2 = (16.0, 8.0)  # [m] boxpush2d's choice: seed 000 gives no floor size
     low_friction: Annotated[float, Field(ge=0, le=2)] = 0.2
     high_friction: Annotated[float, Field(ge=0, le=2)] = 0.8
     start_band: Literal["low", "high"] = "low"
@@ -363,7 +367,8 @@ class VariableMassParams(Closed):
     light_mass: PosFloat = 10.0  # [kg]
     heavy_mass: PosFloat = 50.0  # [kg]
     configuration: Annotated[int, Field(ge=0, lt=VARIABLE_MASS_CONFIGURATIONS)] = 0
-    # drawn at every reset from these instead (the study trains on 10 of the 16 and tests on all)
+    # drawn at every reset from these instead (boxpush2d's option: seed 000 trains one policy per
+    # configuration, on 10 of the 16 picked at random, and reports no held-out test)
     configurations: (
         Annotated[list[Annotated[int, Field(ge=0, lt=VARIABLE_MASS_CONFIGURATIONS)]], Field(min_length=1)] | None
     ) = None
