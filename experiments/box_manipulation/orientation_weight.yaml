@@ -1,5 +1,5 @@
 # Why is the orientation left unmatched with and without the orientation term? A check: the term's
-# weight swept from the study's 0.1 to 30x, on the same scaled sparse task and budget.
+# weight swept from boxpush2d's 0.1 (the paper gives no weights) to 30x, on the same scaled sparse task and budget.
 #   boxpush2d ablate experiments/box_manipulation/orientation_weight.yaml --out experiments/box_manipulation/orientation_weight
 #   boxpush2d report experiments/box_manipulation/orientation_weight
 name: box_orientation_weight

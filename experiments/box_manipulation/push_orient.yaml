@@ -1,5 +1,5 @@
 # The box study's sparse task, scaled to this machine's budget (see README.md): box and goal
-# positions fixed 2.5 m apart (the study: 12 m), both orientations drawn at every reset, four random
+# positions fixed 2.5 m apart (boxpush2d's choice: the paper gives no distance), both orientations drawn at every reset, four random
 # obstacles, the agent spawned behind the box. Success is the goal position within 1 m; the goal's
 # angle is scored by the orientation reward term and the final orientation error (tolerance_angle
 # above pi/2 with a symmetric goal: any orientation completes the episode).

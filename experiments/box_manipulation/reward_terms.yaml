@@ -1,5 +1,6 @@
 # The box study's reward-term ablation on the (scaled) sparse scene: all four terms, each dropped, each
-# weight x2 and x1/2; the success bonus stays. Run and report:
+# weight x2 and x1/2; the success bonus stays (boxpush2d's addition: the paper names none). The base
+# weights are boxpush2d's (the paper does not give its standard set). Run and report:
 #   boxpush2d ablate experiments/box_manipulation/reward_terms.yaml --out experiments/box_manipulation/reward_terms
 #   boxpush2d report experiments/box_manipulation/reward_terms
 name: box_reward_terms

@@ -1,7 +1,7 @@
-# The exploration study's seven-lesson curriculum with the escalating collision penalty: the same
+# The exploration study's seven-lesson curriculum with the harder collision penalty: the same
 # table as curriculum.yaml (reward threshold, n_obstacles, min_spawn_distance, target_distance per
 # lesson) plus its penalty offset column, for the reward preset `exploration_hard`
-# (env kwargs: rewards=exploration_hard, reward_floor=-5).
+# (env kwargs: rewards=exploration_hard, reward_floor=-5; the floor is boxpush2d's choice).
 #
 #   lesson               1    2    3    4    5    6    7
 #   reward threshold     1    2    2.5  2.8  3    3.5  4

@@ -1,6 +1,8 @@
 # The physics-aware study's variable mass: the agent at the centre of a 4 m circle, a 10 kg and a
-# 50 kg box 2 m either side; trained on 10 of the 16 configurations (drawn per episode), evaluated on
-# all 16 (python experiments/eval_grid.py, see mass_study.yaml).
+# 50 kg box 2 m either side. boxpush2d's design, not the paper's: one policy trained on 10 of the 16
+# configurations (drawn per episode), evaluated on all 16 (python experiments/eval_grid.py, see
+# mass_study.yaml). The paper trains one policy per configuration, on 10 picked at random, and has no
+# held-out test.
 env:
   id: boxpush2d/VariableMass-v0
   kwargs:
