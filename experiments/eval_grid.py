@@ -18,7 +18,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from boxpush2d.ablation.stats import mean_ci
+from boxpush2d.ablation.stats import summarise
 from boxpush2d.ablation.store import Store
 
 
@@ -75,17 +75,17 @@ def main() -> None:
         {"variant": r.variant, "seed": r.seed, "run": r.id, "cells": res} for r, res in zip(runs, results, strict=True)
     ]
     variants = sorted({r.variant for r in runs})
-    summary: dict[str, dict[str, dict[str, dict[str, float]]]] = {}
-    for v in variants:
-        rows = [p for p in per_run if p["variant"] == v]
-        summary[v] = {}
-        for cell in cells:
-            metrics = sorted({k for p in rows for k in p["cells"][cell]["aggregate"]})
-            summary[v][cell] = {}
-            for m in metrics:
-                values = [p["cells"][cell]["aggregate"].get(m) for p in rows]
-                e = mean_ci([x for x in values if isinstance(x, int | float)])
-                summary[v][cell][m] = {"mean": e.value, "ci_low": e.low, "ci_high": e.high, "n": e.n}
+    # the study report's statistics (ratio metrics such as CPT as the ratio of the means over seeds)
+    rows = [(p["variant"], p["seed"], cell, m, x if isinstance(x, int | float) else None)
+            for p in per_run for cell in cells for m, x in p["cells"][cell]["aggregate"].items()]  # fmt: skip
+    cells_of = summarise(rows, None)
+    summary: dict[str, dict[str, dict[str, dict[str, float]]]] = {
+        v: {
+            cell: {m: {k: c[k] for k in ("mean", "ci_low", "ci_high", "n")} for m, c in sorted(by_m.items())}
+            for cell, by_m in cells_of[v].items()
+        }
+        for v in variants
+    }
     command = "python experiments/eval_grid.py " + " ".join(
         [str(args.study_dir)]
         + [f"--cell '{c}'" for c in args.cell]
