@@ -1,0 +1,385 @@
+"""The result tables of the three reproductions' READMEs, from the committed stores and summaries.
+
+python experiments/readme_tables.py            # rewrite the blocks
+python experiments/readme_tables.py --check    # exit 1 if a README's block differs from what this writes
+
+Each table sits in its README between `<!-- NAME:begin -->` and `<!-- NAME:end -->`; only those blocks
+are rewritten, and each names this command and the files it read. Study statistics come from the
+study's `results.sqlite` through `boxpush2d.ablation.report.summarise_study` (the numbers of its
+`report.md`); the per-size, per-configuration and per-episode tables from the eval_grid and
+convergence files named in each block. The study's own numbers (its tables and text) are quoted with
+their section. Whether a finding agrees is the README's judgement, written here beside the numbers it
+rests on; a comparison marked "CIs disjoint" or "CIs overlap" is computed, not typed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+from collections import defaultdict
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from boxpush2d.ablation.report import read_study, summarise_study
+from boxpush2d.ablation.stats import mean_ci, summarise
+from boxpush2d.ablation.store import Store
+
+HERE = Path(__file__).parent
+COMMAND = "python experiments/readme_tables.py"
+BOX, PHYS, EXPL = HERE / "box_manipulation", HERE / "physics_aware", HERE / "exploration"
+
+
+# --- formatting ---------------------------------------------------------------------------------
+def num(v) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "–"
+    if isinstance(v, float) and math.isinf(v):
+        return "∞" if v > 0 else "-∞"
+    return f"{v:.3g}"
+
+
+def ci(c: dict | None) -> str:
+    """mean [low, high] of a summary cell (or an Estimate as a dict); (n=k) when k < 5 seeds."""
+    if not c:
+        return "–"
+    m, lo, hi = (c.get(k, c.get(alt)) for k, alt in (("mean", "value"), ("ci_low", "low"), ("ci_high", "high")))
+    if m is None or (isinstance(m, float) and math.isnan(m)):
+        return "–"
+    short = f" (n={c['n']})" if c.get("n", 5) < 5 else ""
+    return f"{num(m)} [{num(lo)}, {num(hi)}]{short}"
+
+
+def overlap(a: dict, b: dict) -> str:
+    """Whether two cells' CIs overlap, and which mean is higher."""
+    keys = ("ci_low", "ci_high") if "ci_low" in a else ("low", "high")
+    lo_a, hi_a, lo_b, hi_b = (x.get(k) for x in (a, b) for k in keys)
+    if any(v is None or (isinstance(v, float) and math.isnan(v)) for v in (lo_a, hi_a, lo_b, hi_b)):
+        return "CI undefined"
+    return "CIs overlap" if lo_a <= hi_b and lo_b <= hi_a else "CIs disjoint"
+
+
+def table(header: list[str], rows: list[list[str]]) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + ["| " + " | ".join(r) + " |" for r in rows]
+
+
+def source(*files: Path) -> str:
+    names = ", ".join(f"`{f.relative_to(HERE.parent)}`" for f in files)
+    return f"Written by `{COMMAND}` from {names}; mean [95% bootstrap CI] over seeds."
+
+
+# --- data ---------------------------------------------------------------------------------------
+_SUMMARIES: dict[Path, dict] = {}
+
+
+def study_cells(study_dir: Path) -> dict:
+    """variant -> scene -> metric -> cell, as the study's report.md has them (from its store)."""
+    if study_dir not in _SUMMARIES:
+        _SUMMARIES[study_dir] = summarise_study(read_study(study_dir))
+    return _SUMMARIES[study_dir]
+
+
+def cell(study_dir: Path, variant: str, metric: str, scene: str = "") -> dict | None:
+    return study_cells(study_dir).get(variant, {}).get(scene, {}).get(metric)
+
+
+def extra_cells(study_dir: Path, metric: str, baseline: str) -> dict:
+    """A metric the store holds that the study's report does not list: variant -> cell (own scene)."""
+    with Store(study_dir / "results.sqlite") as store:
+        rows = store.metrics()
+    return {v: by[""][metric] for v, by in summarise(rows, baseline, metrics=[metric]).items() if "" in by}
+
+
+def last_curve_point(study_dir: Path, metric: str) -> dict[str, dict]:
+    """variant -> mean_ci over seeds of each seed's last learning-curve value of `metric`."""
+    with Store(study_dir / "results.sqlite") as store:
+        rows = store.curves()
+    last: dict[str, dict[int, tuple[int, float]]] = defaultdict(dict)
+    for variant, seed, t, m, v in rows:
+        if m == metric and v is not None and (seed not in last[variant] or t > last[variant][seed][0]):
+            last[variant][seed] = (t, v)
+    return {v: mean_ci([x for _, x in by.values()])._asdict() for v, by in last.items()}
+
+
+def per_seed(study_dir: Path, variant: str, metric: str) -> list[float]:
+    with Store(study_dir / "results.sqlite") as store:
+        rows = store.metrics("")
+    return [v for var, _s, _sc, m, v in sorted(rows, key=lambda r: r[1]) if var == variant and m == metric]
+
+
+def load(path: Path) -> dict:
+    return json.loads(path.read_text())
+
+
+# --- box manipulation ---------------------------------------------------------------------------
+def box_reward_terms() -> list[str]:
+    d = BOX / "reward_terms"
+    train_return = last_curve_point(d, "return")
+    eval_return = extra_cells(d, "return", "full")
+
+    def row(finding, metric_label, base, other, verdict):
+        return [finding, metric_label, ci(base), ci(other), verdict + (f" ({overlap(base, other)})" if other else "")]
+
+    full = lambda m: cell(d, "full", m)  # noqa: E731
+    rows = [
+        row("with all four terms the agent delivers the box (6.1)", "success rate", full("success_rate"), None,
+            "yes, in part of the episodes"),
+        row("without forward progress the box is not pushed to the goal; the agent wanders near it (6.1, 1)",
+            "success rate", full("success_rate"), cell(d, "no_forward", "success_rate"),
+            "**no** on this task (the 6 m check below: yes)"),
+        row("", "final box-goal distance [m]", full("final_position_error"),
+            cell(d, "no_forward", "final_position_error"), "**no** on this task"),
+        row("without orientation progress the goal orientation is not met (6.1, 2)", "final orientation error [rad]",
+            full("final_orientation_error"), cell(d, "no_orientation", "final_orientation_error"),
+            "**untestable here**: orientation is not part of success; both are near a random orientation's π/4"),
+        row("without the collision term the agent pushes the box into obstacles (6.1, 3)", "collisions per episode",
+            full("collisions"), cell(d, "no_collision", "collisions"),
+            "**no**: collisions are rare in both (the clutter check below: direction only)"),
+        row("without the finish-time term the cumulative reward in the learning session is higher (6.1, 4)",
+            "return at the last learning-curve point", train_return["full"], train_return["no_time"],
+            "direction " + ("yes" if train_return["no_time"]["value"] > train_return["full"]["value"] else "no")),
+        row("", "return in the final evaluation", eval_return["full"], eval_return["no_time"],
+            "direction " + ("yes" if eval_return["no_time"]["mean"] > eval_return["full"]["mean"] else "no")),
+        row("... and the orientation is sometimes not adjusted near the goal (6.1, 4)", "final orientation error [rad]",
+            full("final_orientation_error"), cell(d, "no_time", "final_orientation_error"),
+            "**untestable here** (as for 6.1, 2)"),
+    ]  # fmt: skip
+    return [source(d / "results.sqlite"), ""] + table(
+        ["finding of the study (section, item)", "measured", "all terms", "term dropped", "agrees?"], rows
+    )
+
+
+WEIGHT_NOTES = {
+    "forward_x0.5": "6.2, 1: may push the box away from the goal at first",
+    "forward_x2": "6.2, 2: like dropping orientation; unwilling to turn the box once in position",
+    "orientation_x0.5": "6.2, 3: like the standard weights, slower and with less reward",
+    "orientation_x2": "6.2, 4: adjusts the orientation earlier",
+    "collision_x0.5": "6.2, 5: hits obstacles two or more times",
+    "collision_x2": "6.2, 6: keeps the box off obstacles before delivering it",
+    "time_x0.5": "6.2, 7: slower to adjust the orientation, not the fastest rotation",
+    "time_x2": "6.2, 8: shorter transport, does not avoid obstacles",
+}
+
+
+def box_weights() -> list[str]:
+    d = BOX / "reward_terms"
+    metrics = ("success_rate", "collisions", "final_orientation_error", "time_to_goal")
+    rows = [["full (boxpush2d's weights)", "–"] + [ci(cell(d, "full", m)) for m in metrics]]
+    for v, note in WEIGHT_NOTES.items():
+        rows.append([v, note] + [f"{ci(cell(d, v, m))}, {overlap(cell(d, 'full', m), cell(d, v, m))}" for m in metrics])
+    return [source(d / "results.sqlite"), "CI comparisons are against `full`.", ""] + table(
+        ["variant", "what the study saw (section, item)", "success rate", "collisions per episode",
+         "final orientation error [rad]", "time to goal [s]"], rows)  # fmt: skip
+
+
+def box_checks() -> list[str]:
+    fd, cc, ow = BOX / "forward_distance", BOX / "collision_clutter", BOX / "orientation_weight"
+    rows = []
+    for metric, label in (("success_rate", "success rate"), ("final_position_error", "final box-goal distance [m]")):
+        a, b = cell(fd, "full", metric), cell(fd, "no_forward", metric)
+        rows.append(["6 m push, agent spawned anywhere: no forward progress", label, ci(a), ci(b), overlap(a, b)])
+    for metric, label in (("collisions", "collisions per episode"), ("success_rate", "success rate")):
+        a, b = cell(cc, "full", metric), cell(cc, "no_collision", metric)
+        rows.append(["cluttered floor (six obstacles, CB 1-2.5x): no collision term", label, ci(a), ci(b),
+                     overlap(a, b)])  # fmt: skip
+    for w in ("w1", "w3"):
+        for metric, label in (("final_orientation_error", "final orientation error [rad]"),
+                              ("success_rate", "success rate")):  # fmt: skip
+            a, b = cell(ow, "w0.1", metric), cell(ow, w, metric)
+            rows.append([f"orientation weight {w[1:]} against boxpush2d's 0.1", label, ci(a), ci(b), overlap(a, b)])
+    return [source(fd / "results.sqlite", cc / "results.sqlite", ow / "results.sqlite"), ""] + table(
+        ["check", "measured", "full reward / weight 0.1", "variant", "comparison"], rows
+    )
+
+
+def box_rays() -> list[str]:
+    d = BOX / "rays"
+    conv = load(d / "convergence.json")
+    with Store(d / "results.sqlite") as store:
+        seconds = defaultdict(list)
+        for r in store.runs("done"):
+            seconds[r.variant].append(r.seconds)
+    rows = []
+    for v, c in conv["variants"].items():
+        rows.append([v.removeprefix("n_rays_"), c["reached"], ci(c["auc"]), ci(cell(d, v, "success_rate")),
+                     num(float(np.mean(seconds[v])))])  # fmt: skip
+    rows.sort(key=lambda r: int(r[0]))
+    return [
+        source(d / "convergence.json", d / "results.sqlite"),
+        f"Convergence: `{conv['command']}`.",
+        "",
+    ] + table(
+        ["agent rays", f"runs reaching {conv['threshold']} success", "area under the success curve",
+         "final success (50 episodes)", "wall s per run (mean)"], rows)  # fmt: skip
+
+
+def box_obstacle_scale() -> list[str]:
+    d = BOX / "obstacle_scale"
+    conv = load(d / "convergence.json")
+    rows = [[v, c["reached"], ci(c["auc"]), ci(cell(d, v, "success_rate"))] for v, c in conv["variants"].items()]
+    p = cell(d, "CB", "success_rate")["p_improvement"]
+    return [source(d / "convergence.json", d / "results.sqlite"), f"Convergence: `{conv['command']}`.", ""] + (
+        table(
+            [
+                "condition",
+                f"runs reaching {conv['threshold']} success",
+                "area under the success curve",
+                "final success (50 episodes)",
+            ],
+            rows,
+        )  # fmt: skip
+        + [
+            "",
+            f"P(CB's final success above CA's) = {num(p)}; AUC {overlap(*(conv['variants'][v]['auc'] for v in ('CA', 'CB')))}.",
+        ]
+    )
+
+
+def box_sizes() -> list[str]:
+    d = BOX / "box_size"
+    doc = load(d / "sizes.json")
+    cells = list(doc["cells"])
+    order = sorted(
+        doc["summary"], key=lambda v: (v[:2], int(v.split("LV")[1]) if "LV" in v else 0)
+    )  # DA_LV1, _LV6, _LV11
+    rows = [[v] + [ci(doc["summary"][v][c]["success_rate"]) for c in cells] for v in order]
+    return [source(d / "sizes.json"), f"Evaluation: `{doc['command']}`.", ""] + table(["condition", *cells], rows)
+
+
+def box_waypoints() -> list[str]:
+    files = [HERE / "animation" / "results" / f"waypoints_{p}.json" for p in ("scripted", "default")]
+    rows = []
+    for f in files:
+        doc = load(f)
+        for a in doc["aggregate"].values():
+            lo, hi = a["ci95"]
+            rows.append([doc["policies"], a["scene"], "on" if a["waypoints"] else "off",
+                         f"{a['successes']}/{a['runs']}", f"{num(a['success_rate'])} [{num(lo)}, {num(hi)}]"])  # fmt: skip
+    return [f"Written by `{COMMAND}` from " + ", ".join(f"`{f.relative_to(HERE.parent)}`" for f in files)
+            + " (Wilson 95% intervals over scenes, as `measure_waypoints.py` computes them).", ""] + table(
+        ["pusher", "scene", "waypoints", "delivered", "rate [95% CI]"], rows)  # fmt: skip
+
+
+# --- physics-aware ------------------------------------------------------------------------------
+def phys_friction() -> list[str]:
+    f = load(PHYS / "findings.json")["friction"]
+    d = PHYS / "friction"
+    rows = [[v, ci(c["success_rate"]), ci(c["energy_per_success"]), ci(c["alpha_success"]),
+             ci(cell(d, v, "energy")), ", ".join(num(x) for x in per_seed(d, v, "energy"))]
+            for v, c in f.items()]  # fmt: skip
+    e = {v: c["energy_per_success"] for v, c in f.items()}
+    s = {v: cell(d, v, "energy") for v in f}
+    a = {v: c["alpha_success"] for v, c in f.items()}
+    return (
+        [
+            source(PHYS / "findings.json", d / "results.sqlite"),
+            "Re-evaluation: 100 episodes per run (`findings.json`); the study's own evaluation: `friction/report.md`.",
+            "",
+        ]
+        + table(
+            [
+                "variant",
+                "success rate",
+                "energy per successful episode [J]",
+                "alpha(tau) of successful episodes",
+                "energy per episode, study evaluation [J]",
+                "... per seed 0-4",
+            ],
+            rows,
+        )
+        + [  # fmt: skip
+            "",
+            f"Energy per success, basic against energy-aware: {overlap(e['basic'], e['energy_aware'])}; "
+            f"in the study's own evaluation: {overlap(s['basic'], s['energy_aware'])}. "
+            f"alpha(tau): {overlap(a['basic'], a['energy_aware'])}.",
+        ]
+    )
+
+
+def phys_mass() -> list[str]:
+    m = load(PHYS / "findings.json")["mass"]
+    rows = [[v, ci(c["heavy_trained"]), ci(c["heavy_held_out"]), ci(c["success_all"])] for v, c in m.items()]
+    return [source(PHYS / "findings.json"), ""] + table(
+        ["variant", "heavy-box rate, 10 training configurations", "heavy-box rate, 6 others", "success, all 16"],
+        rows,
+    )
+
+
+# --- exploration --------------------------------------------------------------------------------
+# The study's Table 1 and Table 2 (CPM, TPM, CPT; the paper's decimal commas as points).
+TABLE_1 = {"baseline": (4.984, 3.96, 1.25), "curriculum": (10.568, 9.616, 1.09),
+           "curriculum_hard_penalty": (4.592, 3.896, 1.18)}  # fmt: skip
+TABLE_2 = {"rooms": (7.2, 1.8, 4), "corridor": (4.8, 14.2, 0.34), "corridor_tight": (29.6, 2.2, 13.45),
+           "turn": (10.4, 10.4, 1), "crossroad": (23.4, 9.6, 2.44)}  # fmt: skip
+EXPL_METRICS = ("targets_per_minute", "collisions_per_minute", "collisions_per_target", "success_rate")
+
+
+def expl_shared() -> list[str]:
+    d = EXPL / "study"
+    rows = []
+    for v, (cpm, tpm, cpt) in TABLE_1.items():
+        rows.append([v] + [ci(cell(d, v, m)) for m in EXPL_METRICS] + [f"{tpm} / {cpm} / {cpt}"])
+    return [source(d / "results.sqlite"), "CPT is CPM / TPM of the means over seeds, as the study's tables are.",
+            ""] + table(["training", "TPM", "CPM", "CPT", "success rate",
+                         "TPM / CPM / CPT in the study (Table 1)"], rows)  # fmt: skip
+
+
+def expl_transfer() -> list[str]:
+    d = EXPL / "study"
+    rows = []
+    for scene, (cpm, tpm, cpt) in TABLE_2.items():
+        rows.append([scene] + [ci(cell(d, "curriculum", m, scene)) for m in EXPL_METRICS[:3]]
+                    + [f"{tpm} / {cpm} / {cpt}"])  # fmt: skip
+    return [source(d / "results.sqlite"), "The curriculum policies; the study's Table 2 is its curriculum model.",
+            ""] + table(["scene", "TPM", "CPM", "CPT", "TPM / CPM / CPT in the study (Table 2)"], rows)  # fmt: skip
+
+
+BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
+    BOX / "README.md": {
+        "reward-terms": box_reward_terms,
+        "reward-weights": box_weights,
+        "reward-checks": box_checks,
+        "rays": box_rays,
+        "obstacle-scale": box_obstacle_scale,
+        "box-size": box_sizes,
+        "dense-waypoints": box_waypoints,
+    },
+    PHYS / "README.md": {"friction": phys_friction, "mass": phys_mass},
+    EXPL / "README.md": {"shared": expl_shared, "transfer": expl_transfer},
+}
+
+
+def rewrite(text: str, name: str, lines: list[str]) -> str:
+    pattern = re.compile(rf"(<!-- {re.escape(name)}:begin -->\n).*?(<!-- {re.escape(name)}:end -->)", re.S)
+    if not pattern.search(text):
+        raise SystemExit(f"no <!-- {name}:begin --> ... <!-- {name}:end --> block")
+    return pattern.sub(lambda m: m.group(1) + "\n".join(lines) + "\n" + m.group(2), text, count=1)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="exit 1 when a README is not what this would write")
+    args = ap.parse_args()
+    stale = []
+    for readme, blocks in BLOCKS.items():
+        text = old = readme.read_text()
+        for name, make in blocks.items():
+            try:
+                text = rewrite(text, name, make())
+            except SystemExit as err:
+                raise SystemExit(f"{readme}: {err}") from None
+        if text != old:
+            stale.append(readme)
+            if not args.check:
+                readme.write_text(text)
+                print(f"wrote {readme}")
+    if args.check and stale:
+        sys.exit("out of date: " + ", ".join(map(str, stale)) + f" (run {COMMAND})")
+
+
+if __name__ == "__main__":
+    main()
