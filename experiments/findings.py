@@ -28,7 +28,8 @@ FINDINGS = [
             ("without collision the agent hits obstacles more", "collisions", "", "full", "no_collision"),
             ("without orientation the orientation is left unmatched", "final_orientation_error", "", "full",
              "no_orientation"),
-            ("without finish time the agent is slower", "time_to_goal", "", "full", "no_time"),
+            ("without finish time the orientation is sometimes not adjusted (the return: readme_tables.py)",
+             "final_orientation_error", "", "full", "no_time"),
         ],
     ),
     (
