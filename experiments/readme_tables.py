@@ -250,20 +250,6 @@ def box_sizes() -> list[str]:
     return [source(d / "sizes.json"), f"Evaluation: `{doc['command']}`.", ""] + table(["condition", *cells], rows)
 
 
-def box_waypoints() -> list[str]:
-    files = [HERE / "animation" / "results" / f"waypoints_{p}.json" for p in ("scripted", "default")]
-    rows = []
-    for f in files:
-        doc = load(f)
-        for a in doc["aggregate"].values():
-            lo, hi = a["ci95"]
-            rows.append([doc["policies"], a["scene"], "on" if a["waypoints"] else "off",
-                         f"{a['successes']}/{a['runs']}", f"{num(a['success_rate'])} [{num(lo)}, {num(hi)}]"])  # fmt: skip
-    return [f"Written by `{COMMAND}` from " + ", ".join(f"`{f.relative_to(HERE.parent)}`" for f in files)
-            + " (Wilson 95% intervals over scenes, as `measure_waypoints.py` computes them).", ""] + table(
-        ["pusher", "scene", "waypoints", "delivered", "rate [95% CI]"], rows)  # fmt: skip
-
-
 # --- physics-aware ------------------------------------------------------------------------------
 def phys_friction() -> list[str]:
     f = load(PHYS / "findings.json")["friction"]
@@ -346,7 +332,6 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "rays": box_rays,
         "obstacle-scale": box_obstacle_scale,
         "box-size": box_sizes,
-        "dense-waypoints": box_waypoints,
     },
     PHYS / "README.md": {"friction": phys_friction, "mass": phys_mass},
     EXPL / "README.md": {"shared": expl_shared, "transfer": expl_transfer},
