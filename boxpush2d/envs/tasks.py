@@ -147,8 +147,8 @@ class FrictionBandsEnv(BoxPushEnv):
         position in the arena (which band it is on), the agent's velocity, 12 agent rays (boxpush2d's
         choice: the study observes the robot's and the box's poses).
     Action:
-        `diffdrive` by default (the study's wheeled Fetch base; its four discrete wheel commands are
-        not reproduced exactly).
+        `diffdrive` by default: the slides' four wheel commands of the Fetch base (forward, turn
+        left, turn right, stop).
     Reward:
         Preset `friction_basic`: 10 success, -10 per wall collision, -0.5 per pushing step, -1 per
         other step; `friction_energy` replaces the pushing cost by -0.5 c(t), the adaptive energy cost.
