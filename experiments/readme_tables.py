@@ -140,7 +140,7 @@ def box_reward_terms() -> list[str]:
             full("collisions"), cell(d, "no_collision", "collisions"),
             "**no**: collisions are rare in both (the clutter check below: direction only)"),
         row("without the finish-time term the cumulative reward in the learning session is higher (6.1, 4)",
-            "return at the last learning-curve point", train_return["full"], train_return["no_time"],
+            "return at the last in-training evaluation (the learning curve)", train_return["full"], train_return["no_time"],
             "direction " + ("yes" if train_return["no_time"]["value"] > train_return["full"]["value"] else "no")),
         row("", "return in the final evaluation", eval_return["full"], eval_return["no_time"],
             "direction " + ("yes" if eval_return["no_time"]["mean"] > eval_return["full"]["mean"] else "no")),
