@@ -24,6 +24,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from boxpush2d.ablation.report import read_study, summarise_study
 from boxpush2d.ablation.stats import mean_ci, summarise
@@ -324,8 +325,46 @@ def expl_transfer() -> list[str]:
             ""] + table(["scene", "TPM", "CPM", "CPT", "TPM / CPM / CPT in the study (Table 2)"], rows)  # fmt: skip
 
 
+# --- settings -------------------------------------------------------------------------------------
+def compact(value) -> str:
+    return json.dumps(value, separators=(", ", ": ")).replace("|", "\\|")
+
+
+def settings(folder: Path) -> Callable[[], list[str]]:
+    """The base run configs and the study files of a reproduction, as their YAML files set them."""
+
+    def make() -> list[str]:
+        studies = sorted(f for f in folder.glob("*.yaml") if "base" in (yaml.safe_load(f.read_text()) or {}))
+        bases = sorted({(folder / yaml.safe_load(f.read_text())["base"]).resolve() for f in studies})
+        base_rows = []
+        for b in bases:
+            c = yaml.safe_load(b.read_text())
+            kw = c["env"].get("kwargs", {})
+            base_rows.append([f"`{b.name}`", c["env"]["id"], compact(kw), compact(c.get("rewards")),
+                              compact(c.get("network")), str(c.get("n_envs")), str(c.get("total_timesteps"))])  # fmt: skip
+        study_rows = []
+        for f in studies:
+            c = yaml.safe_load(f.read_text())
+            variants = c.get("variants", {})
+            study_rows.append([f"`{f.name}`", f"`{c['base']}`", compact(c.get("seeds")),
+                               ", ".join([f"`{v}`" for v in variants]
+                                         + ([f"generated: {compact(c['generate'])}"] if "generate" in c else [])),
+                               compact(c.get("overrides", {})),
+                               compact(c.get("eval"))])  # fmt: skip
+        files = ", ".join(f"`{f.relative_to(HERE.parent)}`" for f in [*bases, *studies])
+        return (
+            [f"Written by `{COMMAND}` from {files}; the variants' own overrides are in the study files.", ""]
+            + table(["base config", "env", "env kwargs", "rewards", "network", "envs", "steps"], base_rows)
+            + [""]
+            + table(["study file", "base", "seeds", "variants", "overrides", "evaluation"], study_rows)
+        )
+
+    return make
+
+
 BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
     BOX / "README.md": {
+        "settings": settings(BOX),
         "reward-terms": box_reward_terms,
         "reward-weights": box_weights,
         "reward-checks": box_checks,
@@ -333,8 +372,8 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "obstacle-scale": box_obstacle_scale,
         "box-size": box_sizes,
     },
-    PHYS / "README.md": {"friction": phys_friction, "mass": phys_mass},
-    EXPL / "README.md": {"shared": expl_shared, "transfer": expl_transfer},
+    PHYS / "README.md": {"settings": settings(PHYS), "friction": phys_friction, "mass": phys_mass},
+    EXPL / "README.md": {"settings": settings(EXPL), "shared": expl_shared, "transfer": expl_transfer},
 }
 
 
