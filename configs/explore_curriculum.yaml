@@ -1,5 +1,6 @@
 # The exploration study's curriculum run: 7 lessons on obstacle count, spawn distance and target
-# distance (experiments/exploration/curriculum.yaml), PPO with curiosity, LIDAR rays.
+# distance (experiments/exploration/curriculum.yaml), PPO with curiosity, LIDAR rays. The network and
+# the 2M-step budget are boxpush2d's choice (the paper trains its LIDAR models for 700k steps, 6.4).
 env:
   id: boxpush2d/Explore-v0
   kwargs: {scene: explore}

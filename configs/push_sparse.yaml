@@ -1,5 +1,6 @@
-# The box study's sparse scene at its defaults: box and goal positions fixed, orientations random,
-# the full reward (forward, orientation, collision, finish time, success) and its network.
+# The box study's sparse scene at boxpush2d's defaults: box and goal positions fixed, orientations
+# random (the paper's section 5); the paper's four terms with boxpush2d's weights and success bonus
+# (the paper gives neither); the paper's network (two hidden layers of 256, swish = silu, 6.1).
 env:
   id: boxpush2d/Push-v0
   kwargs: {scene: sparse, action_mode: discrete6}
