@@ -260,6 +260,8 @@ def plot_bars(study: Study, summary: Mapping[str, Any], out_dir: Path) -> dict[s
                 lo, hi = cell["ci_low"], cell["ci_high"]
                 errs[0].append(cell["mean"] - lo if math.isfinite(lo) else 0.0)
                 errs[1].append(hi - cell["mean"] if math.isfinite(hi) else 0.0)
+                if math.isinf(hi):  # an unbounded CI (a ratio whose resamples reached no target): say so
+                    ax.text(xs[-1], cell["mean"], "CI to ∞", ha="center", va="bottom", fontsize=7)
             if xs:
                 ax.bar(xs, heights, width * 0.9, yerr=errs, capsize=3, color=colors[variant], label=variant)
         if ns > 1:
