@@ -173,7 +173,10 @@ def _json_num(v: float | int) -> float | int | None:
 
 
 def fmt(v: float | int | None) -> str:
-    """How the report prints a number: 4 significant digits, '—' for an undefined one."""
+    """How the report prints a number: 4 significant digits, '—' for an undefined one, ∞ for an
+    unbounded one (a ratio's CI when resampled runs reached no target)."""
+    if isinstance(v, float) and math.isinf(v):
+        return "∞" if v > 0 else "-∞"
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "—"
     if isinstance(v, int | np.integer):
@@ -265,6 +268,8 @@ def plot_bars(study: Study, summary: Mapping[str, Any], out_dir: Path) -> dict[s
                 lo, hi = cell["ci_low"], cell["ci_high"]
                 errs[0].append(cell["mean"] - lo if math.isfinite(lo) else 0.0)
                 errs[1].append(hi - cell["mean"] if math.isfinite(hi) else 0.0)
+                if math.isinf(hi):  # an unbounded CI (a ratio whose resamples reached no target): say so
+                    ax.text(xs[-1], cell["mean"], "CI to ∞", ha="center", va="bottom", fontsize=7)
             if xs:
                 ax.bar(xs, heights, width * 0.9, yerr=errs, capsize=3, color=colors[variant], label=variant)
         if ns > 1:
@@ -408,10 +413,18 @@ def write_report(study_dir: str | Path) -> Path:
     first_runs: dict[str, RunRow] = {}
     for variant in study.variants:
         found, missing = load_runs_episodes(study, variant)
-        notes += [f"{variant}: {n}" for n in missing]
         if not found:
+            # A report regenerated from the store alone (run directories are not committed) keeps the
+            # overlay and video that an earlier report drew from these same runs.
+            kept_fig, kept_video = figures / f"paths_{slug(variant)}.png", videos / f"{slug(variant)}.mp4"
+            if kept_fig.is_file() and kept_video.is_file():
+                path_figs[variant], video_files[variant] = kept_fig, kept_video
+                notes.append(f"{variant}: no run directory here; path overlay and video kept from an earlier report")
+                continue
+            notes += [f"{variant}: {n}" for n in missing]
             notes.append(f"{variant}: no final-evaluation trajectories; no path overlay or video")
             continue
+        notes += [f"{variant}: {n}" for n in missing]
         episodes = [(run.seed, ep) for run, eps in found for ep in eps]
         path_figs[variant] = plot_paths(variant, episodes, figures / f"paths_{slug(variant)}.png")
         run, eps = found[0]

@@ -129,12 +129,17 @@ def collisions(c: StepContext) -> np.ndarray:
 
 @term("collision_hard")
 def collision_hard(c: StepContext) -> np.ndarray:
-    """Escalating cost: each new collision costs offset + growth x (the episode's count so far)."""
+    """The exploration study's harder penalty (section 6.3, Figure 4): p = offset + growth x c_o once
+    the episode has had a collision (c_o its count so far, growth 1 in the study), 0 before; the term
+    is p's increase in this decision, so the first collision costs offset + growth, each later one growth."""
     n = np.asarray(c.agent_collisions_began, dtype=float)
     k = np.asarray(c.episode_collisions, dtype=float)
     p = c.params
-    # the collisions of this decision are numbers k-n+1 ... k of the episode; their sum in closed form
-    return n * p.penalty_offset + p.penalty_growth * (n * (2.0 * k - n + 1.0) / 2.0)
+
+    def penalty(count: np.ndarray) -> np.ndarray:
+        return np.where(count > 0, p.penalty_offset + p.penalty_growth * count, 0.0)
+
+    return penalty(k) - penalty(k - n)
 
 
 @term("soft_collision")
