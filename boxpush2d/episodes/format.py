@@ -316,6 +316,13 @@ def _episode(path: Path, i: int, h: dict[str, Any], files: dict[str, np.ndarray]
         fail("'rays' and 'ray_tags' come together")
     if "rays" in a and len(h.get("ray_offsets", [])) != len(h.get("ray_angles", [])):
         fail(f"{len(h.get('ray_angles', []))} ray angles but {len(h.get('ray_offsets', []))} ray offsets")
+    size = max(scene.arena.width, scene.arena.height)
+    if any(not 0.0 <= float(o) <= size for o in h.get("ray_offsets", [])):
+        fail(f"ray offsets must lie in [0, {size}] m (the arena's size)")
+    if not 0.0 <= float(h.get("ray_length", 0.0)) <= 10 * size:
+        fail(f"ray_length must lie in [0, {10 * size}] m")
+    if any(not abs(float(x)) <= 100.0 for x in h.get("ray_angles", [])):
+        fail("ray angles must be finite angles [rad]")
     nonfinite = [n for n, v in a.items() if v.dtype.kind == "f" and not np.isfinite(v).all()]
     if nonfinite:
         fail(f"non-finite values in {', '.join(nonfinite)}")
