@@ -73,16 +73,31 @@ class SceneBuilder:
             polys.append(target_polygon(self._target))
         return polys
 
+    def _near(self, lo, hi, gap: float) -> list[np.ndarray]:
+        """The footprints whose bounding boxes come within `gap` of the box [lo, hi]: only these can
+        overlap, so the exact tests (slow in numpy) skip the rest. Cached until an object is added."""
+        key = (len(self.obstacles), len(self.boxes), self._target)
+        if getattr(self, "_cache_key", None) != key:
+            polys = self._footprints()
+            self._cache = (polys, np.array([p.min(axis=0) for p in polys]).reshape(-1, 2),
+                           np.array([p.max(axis=0) for p in polys]).reshape(-1, 2))  # fmt: skip
+            self._cache_key = key
+        polys, plo, phi = self._cache
+        near = np.all((plo <= np.asarray(hi) + gap) & (phi >= np.asarray(lo) - gap), axis=1)
+        return [polys[i] for i in np.flatnonzero(near)]
+
     def circle_free(self, center, radius: float, gap: float = 0.0) -> bool:
         if any(math.dist(center, a.position) < radius + a.radius + gap for a in self.agents):
             return False
-        return not any(circle_polygon_overlap(center, radius, p, gap) for p in self._footprints())
+        c = np.asarray(center, dtype=float)
+        near = self._near(c - radius, c + radius, gap)
+        return not any(circle_polygon_overlap(center, radius, p, gap) for p in near)
 
     def rect_free(self, center, size, angle: float = 0.0, gap: float = 0.0) -> bool:
         poly = rect_polygon(center, size, angle)
         if any(circle_polygon_overlap(a.position, a.radius, poly, gap) for a in self.agents):
             return False
-        return not any(polygons_overlap(poly, p, gap) for p in self._footprints())
+        return not any(polygons_overlap(poly, p, gap) for p in self._near(poly.min(axis=0), poly.max(axis=0), gap))
 
     def sample_point(
         self,

@@ -12,11 +12,12 @@ from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import AfterValidator, Field
 
 from boxpush2d.config import Closed, parse_model, unknown_name_message
 from boxpush2d.errors import ConfigError, SceneGenerationError
 from boxpush2d.scenes.builder import SceneBuilder
+from boxpush2d.scenes.geometry import rect_polygon
 from boxpush2d.scenes.spec import PosFloat, SceneSpec, Size2, Vec2
 from boxpush2d.scenes.validation import check_scene
 
@@ -402,6 +403,211 @@ def variable_mass(rng: np.random.Generator, p: VariableMassParams) -> SceneSpec:
 
 
 # --------------------------------------------------------------------------------------------
+# Animation: a randomised family of furnished rooms for generalist push and navigate policies
+# --------------------------------------------------------------------------------------------
+def _ordered(r: tuple[float, float]) -> tuple[float, float]:
+    if r[0] > r[1]:
+        raise ValueError(f"a range [low, high] needs low <= high, got {list(r)}")
+    return r
+
+
+Range = Annotated[tuple[Annotated[float, Field(ge=0)], Annotated[float, Field(ge=0)]], AfterValidator(_ordered)]
+Count = Annotated[
+    tuple[Annotated[int, Field(ge=0, le=20)], Annotated[int, Field(ge=0, le=20)]], AfterValidator(_ordered)
+]
+Chance = Annotated[float, Field(ge=0, le=1)]
+FrictionRange = Annotated[
+    tuple[Annotated[float, Field(ge=0, le=2)], Annotated[float, Field(ge=0, le=2)]], AfterValidator(_ordered)
+]
+
+
+class FurnishedRoomParams(Closed):
+    """Every range is [low, high], drawn uniformly per scene. The defaults span the catalog's rooms
+    (living room, library, storeroom) and more: smaller and larger agents and boxes, light and heavy."""
+
+    width: Range = (12.0, 26.0)  # [m] of the room
+    height: Range = (9.0, 18.0)  # [m]
+    wall_pieces: Count = (3, 7)  # sofas, bookshelves, desks, tv stands, cupboards along the walls
+    free_pieces: Count = (2, 6)  # tables, armchairs, shelves, columns, pallets standing in the room
+    clutter: Count = (1, 6)  # plants, bins, side tables, stools
+    zones: Count = (0, 2)  # rugs and carpets with a friction of their own
+    floor_friction: FrictionRange = (0.3, 0.6)
+    zone_friction: FrictionRange = (0.2, 0.9)
+    agent_radius: Range = (0.32, 0.6)  # [m]
+    agent_mass: Range = (40.0, 90.0)  # [kg]
+    agent_max_force: Range = (400.0, 900.0)  # [N]; raised where the box would be too heavy to push
+    agent_max_speed: Range = (1.0, 2.5)  # [m/s]
+    box_short_side: Range = (0.6, 1.1)  # [m]
+    box_long_side: Range = (0.6, 1.8)  # [m] at least the short side
+    box_mass: Range = (5.0, 40.0)  # [kg]
+    goal_distance: Range = (1.0, 5.5)  # [m] box to goal: a waypoint leg (up to ~4 m) or a final leg
+    oriented: Chance = 0.5  # chance that the goal has an orientation
+    symmetric: Chance = 0.3  # chance that an oriented goal also matches the box turned by pi
+    tolerance_position: Range = (0.5, 0.75)  # [m] epsilon_p
+    tolerance_angle: Range = (0.26, 0.35)  # [rad] epsilon_phi
+    agent_spawn_radius: Range = (1.2, 5.0)  # [m] from the box
+    # [rad] half-angle of the spawn arc, centred on the side of the box away from the goal
+    agent_spawn_arc: Annotated[float, Field(gt=0, le=math.pi)] = math.pi
+    push_force_margin: Annotated[float, Field(ge=1)] = 1.5  # max_force >= this x mu x m_box x g
+
+
+G = 9.81  # [m/s^2]
+# (kind, long side [m], short side [m]): the catalog's pieces, their sizes drawn from these ranges.
+_WALL_PIECES = (
+    ("sofa", (1.8, 3.2), (0.8, 1.0)),
+    ("bookshelf", (1.2, 4.0), (0.4, 0.8)),
+    ("tv_stand", (1.5, 3.0), (0.5, 0.8)),
+    ("desk", (1.4, 2.6), (0.7, 1.2)),
+    ("cupboard", (1.0, 2.0), (0.5, 0.9)),
+)
+_FREE_PIECES = (  # the last flag: turned at any angle (else along the room's axes)
+    ("coffee_table", (1.2, 2.4), (0.6, 1.0), False),
+    ("armchair", (0.9, 1.4), (0.9, 1.4), True),
+    ("reading_table", (1.6, 3.0), (0.9, 1.6), False),
+    ("shelf", (2.0, 6.0), (0.6, 0.8), False),
+    ("column", (0.4, 0.8), (0.4, 0.8), False),
+    ("pallet", (1.0, 1.6), (0.8, 1.2), False),
+)
+_CLUTTER = (("plant", (0.4, 1.0)), ("bin", (0.3, 0.8)), ("side_table", (0.5, 0.8)), ("stool", (0.3, 0.5)))
+_FURNITURE_COLOR = (120, 100, 80)
+
+
+def _draw(rng: np.random.Generator, r: tuple[float, float]) -> float:
+    """A value drawn uniformly from the range, to the millimetre (scene files stay readable)."""
+    return round(float(rng.uniform(r[0], r[1])), 3) if r[1] > r[0] else float(r[0])
+
+
+def _angle(rng: np.random.Generator) -> float:
+    return round(float(rng.uniform(-math.pi, math.pi)), 4)
+
+
+def _count(rng: np.random.Generator, r: tuple[int, int]) -> int:
+    return int(rng.integers(r[0], r[1] + 1))
+
+
+def _place(b: SceneBuilder, rng, name: str, centre, size, angle: float, gap: float) -> bool:
+    """Adds obstacle `name` when it lies in the arena and `gap` away from everything placed."""
+    centre = (round(centre[0], 3), round(centre[1], 3))
+    poly = rect_polygon(centre, size, angle)
+    w, h = b.arena.width, b.arena.height
+    if poly[:, 0].min() < 0 or poly[:, 1].min() < 0 or poly[:, 0].max() > w or poly[:, 1].max() > h:
+        return False
+    if not b.rect_free(centre, size, angle, gap=gap):
+        return False
+    b.obstacle(name, centre, size, angle)
+    return True
+
+
+def _wall_piece(b: SceneBuilder, rng, i: int, passage: float) -> None:
+    """A piece standing against one of the four walls, its long side along it."""
+    kind, long_r, short_r = _WALL_PIECES[int(rng.integers(len(_WALL_PIECES)))]
+    w, h = b.arena.width, b.arena.height
+    for _ in range(20):
+        side = int(rng.integers(4))  # south, east, north, west
+        along = w if side in (0, 2) else h
+        long_, short = min(_draw(rng, long_r), 0.6 * along), _draw(rng, short_r)
+        t = _draw(rng, (long_ / 2, along - long_ / 2))
+        off = short / 2 + _draw(rng, (0.0, 0.1))  # flush or nearly
+        centre, size = {0: ((t, off), (long_, short)), 1: ((w - off, t), (short, long_)),
+                        2: ((t, h - off), (long_, short)), 3: ((off, t), (short, long_))}[side]  # fmt: skip
+        if _place(b, rng, f"{kind}_{i}", centre, size, 0.0, passage):
+            return
+
+
+def _free_piece(b: SceneBuilder, rng, i: int, passage: float) -> None:
+    """A piece standing in the room, at least `passage` from everything else."""
+    kind, long_r, short_r, any_angle = _FREE_PIECES[int(rng.integers(len(_FREE_PIECES)))]
+    w, h = b.arena.width, b.arena.height
+    for _ in range(20):
+        size = (min(_draw(rng, long_r), 0.5 * max(w, h)), _draw(rng, short_r))
+        if kind == "column":
+            size = (size[0], size[0])
+        angle = _angle(rng) if any_angle else float(rng.integers(2)) * math.pi / 2
+        centre = (_draw(rng, (0, w)), _draw(rng, (0, h)))
+        if _place(b, rng, f"{kind}_{i}", centre, size, angle, passage):
+            return
+
+
+def _clutter(b: SceneBuilder, rng, i: int, gap: float) -> None:
+    """A small object anywhere: a plant, a bin, a side table, a stool."""
+    kind, side_r = _CLUTTER[int(rng.integers(len(_CLUTTER)))]
+    w, h = b.arena.width, b.arena.height
+    for _ in range(20):
+        s = _draw(rng, side_r)
+        centre = (_draw(rng, (0, w)), _draw(rng, (0, h)))
+        if _place(b, rng, f"{kind}_{i}", centre, (s, s), _angle(rng), gap):
+            return
+
+
+def _rug(b: SceneBuilder, rng, i: int, friction: tuple[float, float]) -> None:
+    """A rectangular floor zone (rug, carpet) of 20-60% of the room's sides, with its own friction."""
+    w, h = b.arena.width, b.arena.height
+    zw, zh = round(w * float(rng.uniform(0.2, 0.6)), 3), round(h * float(rng.uniform(0.2, 0.6)), 3)
+    x0, y0 = _draw(rng, (0, w - zw)), _draw(rng, (0, h - zh))
+    b.zone(f"rug_{i}", [(x0, y0), (x0 + zw, y0), (x0 + zw, y0 + zh), (x0, y0 + zh)], _draw(rng, friction))
+
+
+def furnished_room(rng: np.random.Generator, p: FurnishedRoomParams) -> SceneSpec:
+    """A furnished room of random size and layout: one box, its goal pose 1-5.5 m away, an agent."""
+    w, h = _draw(rng, p.width), _draw(rng, p.height)
+    b = SceneBuilder("furnished_room", w, h, friction=_draw(rng, p.floor_friction))
+    for i in range(_count(rng, p.zones)):
+        _rug(b, rng, i, p.zone_friction)
+    radius = _draw(rng, p.agent_radius)
+    short = _draw(rng, p.box_short_side)
+    size = (max(short, _draw(rng, p.box_long_side)), short)
+    passage = 2.0 * radius + 0.3  # [m] furniture leaves room to walk between
+    for i in range(_count(rng, p.wall_pieces)):
+        _wall_piece(b, rng, i, passage)
+    for i in range(_count(rng, p.free_pieces)):
+        _free_piece(b, rng, i, max(passage, min(size) + 0.2))
+    for i in range(_count(rng, p.clutter)):
+        _clutter(b, rng, i, passage)
+    half_diag = 0.5 * math.hypot(*size)
+    box_angle = _angle(rng)
+    box_at = goal_at = None
+    for _ in range(100):
+        at = b.sample_point(rng, (0, 0, w, h), margin=half_diag + 0.2)
+        at = at and (round(at[0], 3), round(at[1], 3))
+        if at is None or not b.circle_free(at, half_diag, gap=radius):
+            continue
+        d, a = _draw(rng, p.goal_distance), _angle(rng)
+        g = (round(at[0] + d * math.cos(a), 3), round(at[1] + d * math.sin(a), 3))
+        m = half_diag + 0.05
+        if m <= g[0] <= w - m and m <= g[1] <= h - m and b.circle_free(g, half_diag, gap=0.05):
+            box_at, goal_at = at, g
+            break
+    if box_at is None:  # no room for the box: the generator's retry draws another room
+        box_at, goal_at = (w / 2, h / 2), (w / 2, h / 2)
+    floor_mu = max([b.friction] + [z.friction for z in b.zones])
+    mass = _draw(rng, p.box_mass)
+    force = max(_draw(rng, p.agent_max_force), round(p.push_force_margin * floor_mu * mass * G, 1))
+    b.box(box_at, size, box_angle, mass=mass, name="box")
+    lo, hi = p.agent_spawn_radius
+    back = math.atan2(box_at[1] - goal_at[1], box_at[0] - goal_at[0])
+    agent = {"radius": radius, "mass": _draw(rng, p.agent_mass), "max_force": force,
+             "max_speed": _draw(rng, p.agent_max_speed)}  # fmt: skip
+    placed = None
+    for _ in range(200):
+        r, a = float(rng.uniform(lo, hi)), back + float(rng.uniform(-p.agent_spawn_arc, p.agent_spawn_arc))
+        pos = (round(box_at[0] + r * math.cos(a), 3), round(box_at[1] + r * math.sin(a), 3))
+        if radius <= pos[0] <= w - radius and radius <= pos[1] <= h - radius and b.circle_free(pos, radius, 0.1):
+            placed = pos
+            break
+    b.agent(placed or (radius, radius), _angle(rng), **agent)
+    oriented = bool(rng.random() < p.oriented)
+    b.set_goal(
+        kind="box_pose",
+        box="box",
+        position=goal_at,
+        angle=_angle(rng) if oriented else None,
+        tolerance={"position": _draw(rng, p.tolerance_position), "angle": _draw(rng, p.tolerance_angle)},
+        symmetric=oriented and bool(rng.random() < p.symmetric),
+    )
+    return b.build()
+
+
+# --------------------------------------------------------------------------------------------
 # Registry
 # --------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
@@ -428,6 +634,7 @@ FAMILIES: dict[str, Family] = {
         Family("crossroad", CrossroadParams, crossroad),
         Family("friction_bands", FrictionBandsParams, friction_bands),
         Family("variable_mass", VariableMassParams, variable_mass),
+        Family("furnished_room", FurnishedRoomParams, furnished_room),
     )
 }
 

@@ -8,7 +8,7 @@ import boxpush2d
 from boxpush2d.scenes import FAMILIES
 
 EXPLORE_FAMILIES = ["explore", "rooms", "corridor", "corridor_tight", "turn", "crossroad"]
-PUSH_FAMILIES = ["sparse", "dense", "friction_bands", "variable_mass"]
+PUSH_FAMILIES = ["sparse", "dense", "friction_bands", "variable_mass", "furnished_room"]
 
 
 def fuzz(env, steps: int, seed: int) -> None:

@@ -25,13 +25,18 @@ from boxpush2d.errors import SceneGenerationError
 from boxpush2d.physics import World
 from boxpush2d.scenes import FAMILIES, SceneSpec, check_scene, generate, load, save
 from boxpush2d.scenes.generators import (
+    _CLUTTER,
+    _FREE_PIECES,
+    _WALL_PIECES,
     VARIABLE_MASS_CONFIGURATIONS,
     BoxSceneParams,
     FrictionBandsParams,
+    FurnishedRoomParams,
     VariableMassParams,
     box_level_scale,
 )
 
+FURNITURE_KINDS = {k[0] for k in _WALL_PIECES + _FREE_PIECES + _CLUTTER}
 EXAMPLES = int(os.environ.get("BOXPUSH2D_PROPERTY_EXAMPLES", "150"))
 PARAM_EXAMPLES = max(10, EXAMPLES // 5)
 FAMILY_SETTINGS = settings(max_examples=EXAMPLES, deadline=None)
@@ -293,3 +298,53 @@ def test_variable_mass_draws_its_configuration_from_the_given_set():
 def test_friction_bands_too_small_an_arena_is_a_named_generation_error():
     with pytest.raises(SceneGenerationError, match=r"friction_bands: arena 8 x 6 m is too small.*region 3 x 2.5 m"):
         generate("friction_bands", 0, {"arena": [8.0, 6.0]})
+
+
+# --- animation: furnished rooms ---------------------------------------------------------------
+def _within(value: float, r, slack: float = 1e-3) -> bool:
+    return r[0] - slack <= value <= r[1] + slack
+
+
+@PARAM_SETTINGS
+@given(seed=seeds, oriented=st.sampled_from([0.0, 1.0]), heavy=st.booleans())
+def test_furnished_room_draws_within_its_ranges(seed, oriented, heavy, scene_file):
+    params = {"oriented": oriented, **({"box_mass": [60.0, 80.0], "agent_max_force": [100.0, 200.0]} if heavy else {})}
+    spec = generate("furnished_room", seed, params)
+    assert_valid(spec, scene_file)
+    p = FurnishedRoomParams(**params)
+    a, box, g = spec.agent(), spec.box(), spec.goal
+    assert _within(spec.arena.width, p.width) and _within(spec.arena.height, p.height)
+    assert _within(a.radius, p.agent_radius) and _within(a.mass, p.agent_mass)
+    assert _within(a.max_speed, p.agent_max_speed) and _within(box.mass, p.box_mass)
+    assert _within(min(box.size), p.box_short_side) and max(box.size) <= p.box_long_side[1] + 1e-3
+    # the agent can always push the box over the roughest floor of the room, with the margin
+    mu = max([spec.floor.friction] + [z.friction for z in spec.floor.zones])
+    assert a.max_force >= p.push_force_margin * mu * box.mass * 9.81 - 0.1
+    if not heavy:
+        assert _within(a.max_force, p.agent_max_force)
+    assert _within(math.dist(box.position, g.position), p.goal_distance, 0.01)
+    assert (g.angle is not None) == bool(oriented)
+    assert _within(g.tolerance.position, p.tolerance_position) and _within(g.tolerance.angle, p.tolerance_angle)
+    assert len(spec.floor.zones) <= p.zones[1] and all(_within(z.friction, p.zone_friction) for z in spec.floor.zones)
+    kinds = {o.name.rsplit("_", 1)[0] for o in spec.obstacles}
+    assert kinds and kinds <= FURNITURE_KINDS
+
+
+def test_furnished_rooms_vary_and_cover_the_animator_legs():
+    specs = [generate("furnished_room", seed) for seed in range(40)]
+    sizes = {(s.arena.width, s.arena.height) for s in specs}
+    radii = {s.agent().radius for s in specs}
+    oriented = [s.goal.angle is not None for s in specs]
+    legs = [math.dist(s.box().position, s.goal.position) for s in specs]
+    assert len(sizes) == 40 and len(radii) > 30  # (drawn to the millimetre)
+    assert 0.25 < np.mean(oriented) < 0.75  # both kinds of goal
+    assert min(legs) < 2.0 and max(legs) > 4.0  # short legs, waypoint legs of ~4 m
+    assert sum(bool(s.floor.zones) for s in specs) >= 10  # rugs with their own friction
+    assert max(len(s.obstacles) for s in specs) >= 12
+
+
+def test_furnished_room_ranges_must_be_ordered():
+    from boxpush2d.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"agent_radius.*low <= high"):
+        generate("furnished_room", 0, {"agent_radius": [0.6, 0.4]})
