@@ -189,13 +189,14 @@ def episode_metrics(record: EpisodeRecord) -> dict[str, float | str | bool | Non
 def aggregate(rows: list[dict], records: list[EpisodeRecord], wall: float | None = None) -> dict[str, float]:
     """Means over episodes (time to goal and eta over successes), plus CPM/TPM/CPT."""
     out: dict[str, float] = {"episodes": float(len(rows))}
-    numeric = [
+    numeric = dict.fromkeys(  # over every row: a generated family may give some episodes a metric, not all
         k
-        for k, v in rows[0].items()
+        for r in rows
+        for k, v in r.items()
         if isinstance(v, int | float) and not isinstance(v, bool) and k not in ("episode", "seed")
-    ]
+    )
     for key in numeric:
-        vals = np.array([r[key] for r in rows], dtype=float)
+        vals = np.array([r.get(key, math.nan) for r in rows], dtype=float)
         vals = vals[np.isfinite(vals)]
         out[key] = float(vals.mean()) if vals.size else math.nan
     out["success_rate"] = float(np.mean([r["success"] for r in rows]))

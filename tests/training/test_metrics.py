@@ -118,3 +118,17 @@ def test_min_clearance_is_the_smallest_gap_to_a_wall():
     scene = open_floor()
     agent = np.array([[2.0, 5.0, 0.0], [2.0, 1.5, 0.0], [5.0, 5.0, 0.0]])
     assert min_clearance(record(scene, agent)) == pytest.approx(1.0, abs=0.1)
+
+
+def test_aggregate_averages_a_metric_over_the_episodes_that_have_it():
+    from boxpush2d.training.metrics import aggregate
+
+    # a generated family gives low_band_fraction only to the rooms with a rug: no KeyError, the mean of those
+    rows = [
+        {"episode": 0, "success": True, "time_to_goal": 4.0},
+        {"episode": 1, "success": False, "time_to_goal": 6.0, "low_band_fraction": 0.25},
+        {"episode": 2, "success": True, "time_to_goal": 8.0, "low_band_fraction": 0.75},
+    ]
+    out = aggregate(rows, [])
+    assert out["low_band_fraction"] == pytest.approx(0.5) and out["time_to_goal"] == pytest.approx(6.0)
+    assert out["success_rate"] == pytest.approx(2 / 3) and "episode" not in out
