@@ -26,7 +26,16 @@ import gymnasium as gym
 import numpy as np
 from pydantic import Field
 
-from boxpush2d.animate.planner import BoxPlan, PlannerConfig, box_goals, direct_plan, plan_box
+from boxpush2d.animate.planner import (
+    BoxPlan,
+    NoPathError,
+    PlannerConfig,
+    box_goals,
+    direct_plan,
+    fmt_point,
+    plan_box,
+    recovery_point,
+)
 from boxpush2d.animate.scripted import box_gap
 from boxpush2d.config import Closed
 from boxpush2d.envs import goals as goal_measures
@@ -61,6 +70,11 @@ class ControllerConfig(Closed):
     stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
     pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
     navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway
+    strikes: Annotated[int, Field(ge=1)] = 2  # stalls, losses or failed approaches on one leg: jammed
+    jam_radius: Annotated[float, Field(gt=0)] = 1.0  # [m] jams this close count as the same place
+    max_jams: Annotated[int, Field(ge=1)] = 3  # jams at one place: the box is given up as jammed there
+    max_recoveries: Annotated[int, Field(ge=0)] = 8  # in all, per box
+    recovery_tolerance: Annotated[float, Field(gt=0)] = 0.35  # [m] of the point a jammed box is pushed to
     planner: PlannerConfig = PlannerConfig()
 
 
@@ -76,6 +90,7 @@ class AnimationResult:
     phases: list[dict[str, Any]]
     policies: dict[str, str]
     waypoints: bool
+    failures: dict[str, str] = field(default_factory=dict)  # box -> why it was not delivered
 
     @property
     def success(self) -> bool:
@@ -83,9 +98,10 @@ class AnimationResult:
 
     def summary(self) -> str:
         outcome = "success" if self.success else "FAILED"
+        why = "".join(f", {box}: {reason}" for box, reason in self.failures.items())
         return (
             f"{self.scene.name}: {outcome}, {len(self.delivered)}/{len(self.boxes)} boxes delivered"
-            f" ({', '.join(self.delivered) or 'none'}), time {self.time:.1f} s, {self.collisions} collisions,"
+            f" ({', '.join(self.delivered) or 'none'}){why}, time {self.time:.1f} s, {self.collisions} collisions,"
             f" waypoints {'on' if self.waypoints else 'off'}, push: {self.policies['push']},"
             f" navigate: {self.policies['navigate']}"
         )
@@ -96,6 +112,7 @@ class AnimationResult:
             "success": self.success,
             "boxes": self.boxes,
             "delivered": self.delivered,
+            "failures": self.failures,
             "time": self.time,
             "collisions": self.collisions,
             "waypoints": self.waypoints,
@@ -331,29 +348,13 @@ class Animator:
 
     def run(self) -> AnimationResult:
         self._start()
-        delivered, plans = [], []
+        delivered, plans, reasons = [], [], {}
         for goal in self.goals:
-            box = goal.box
-            plan = self.plan(box, goal)
-            plans.append(plan)
-            legs = plan.legs()
-            deadline = self.t0 + self.config.box_time
-            leg, role = 0, "navigate"
-            points = [tuple(plan.path[0]), *plan.waypoints]
-            while leg < len(legs) and self.t0 < deadline:
-                line = (points[leg], points[leg + 1]) if leg + 1 < len(legs) else None  # waypoints only
-                if self._leg_done(box, legs[leg], line):
-                    leg += 1
-                    continue
-                outcome = self._phase(role, box, legs[leg], deadline, leg, line)
-                if outcome == "reached":
-                    leg += 1
-                elif outcome in ("lost", "stalled"):
-                    role = "navigate"
-                elif role == "navigate":
-                    role = "push"
-            if leg == len(legs):
-                delivered.append(box)
+            reason = self._deliver(goal, plans)
+            if reason is None:
+                delivered.append(goal.box)
+            else:
+                reasons[goal.box] = reason
         if not self.recorder.time:  # nothing to do: every box already at its pose
             env, _ = self._env(self.navigate, self.goals[0].box, self.goals[0], "navigate")
             self.recorder.state(env, self.t0)
@@ -373,6 +374,7 @@ class Animator:
                 "policies": policies,
                 "plans": [p.to_dict() for p in plans],
                 "phases": self.phases,
+                "failures": reasons,
             },
         }
         episode = rec.episode(self.scene, self.seed, meta)
@@ -387,7 +389,70 @@ class Animator:
             phases=self.phases,
             policies=policies,
             waypoints=self.config.waypoints,
+            failures=reasons,
         )
+
+    def _deliver(self, goal: Goal, plans: list[BoxPlan]) -> str | None:
+        """Moves one box to its pose, following a plan; a box that jams is pushed free by another face
+        (:func:`recovery_point`) and re-planned from where it is. None when delivered, else the
+        reason it was not: "no path from (x, y)", "jammed at (x, y)" or "timed out at (x, y)"."""
+        cfg = self.config
+        box = goal.box
+        deadline = self.t0 + cfg.box_time
+        jams: list[tuple[float, float]] = []  # where the box stuck
+        tried: list[tuple[tuple[float, float], float]] = []  # (where, direction [rad]) of each recovery
+        while True:
+            try:
+                plan = self.plan(box, goal)
+            except NoPathError:
+                return f"no path from {fmt_point(self.poses[box])}"
+            plans.append(plan)
+            outcome = self._follow(plan, deadline)
+            where = (float(self.poses[box][0]), float(self.poses[box][1]))
+            if outcome == "delivered":
+                return None
+            if outcome == "budget":
+                return f"timed out at {fmt_point(where)}"
+            here = [p for p in jams if math.dist(p, where) < cfg.jam_radius]
+            jams.append(where)
+            if len(here) + 1 >= cfg.max_jams or len(jams) > cfg.max_recoveries:
+                return f"jammed at {fmt_point(where)}"
+            away = [a for p, a in tried if math.dist(p, where) < cfg.jam_radius]
+            free = recovery_point(self._now(box, goal), box, goal, away, cfg.planner)
+            if free is None:
+                return f"jammed at {fmt_point(where)}"
+            tried.append((where, math.atan2(free[1] - where[1], free[0] - where[0])))
+            unjam = Goal(kind="box_pose", box=box, position=free, tolerance={"position": cfg.recovery_tolerance})
+            if self._follow(direct_plan(self._now(box, unjam), box, unjam), deadline, leg=-1) == "budget":
+                return f"timed out at {fmt_point(self.poses[box])}"
+
+    def _follow(self, plan: BoxPlan, deadline: float, leg: int = 0) -> str:
+        """Runs the legs of `plan`: "delivered", "jammed" (a leg stalled, lost the box or could not be
+        approached `strikes` times) or "budget" (the box's time ran out). `leg` -1 marks a recovery."""
+        box = plan.box
+        legs = plan.legs()
+        points = [tuple(plan.path[0]), *plan.waypoints]
+        k, role, strikes = 0, "navigate", 0
+        while k < len(legs):
+            if self.t0 >= deadline:
+                return "budget"
+            line = (points[k], points[k + 1]) if k + 1 < len(legs) and not plan.oriented(k) else None
+            if self._leg_done(box, legs[k], line):
+                k, strikes = k + 1, 0
+                continue
+            outcome = self._phase(role, box, legs[k], deadline, k if leg >= 0 else leg, line)
+            if outcome == "reached":
+                k, strikes = k + 1, 0
+            elif outcome == "budget":
+                return "budget"
+            elif outcome in ("lost", "stalled", "timeout"):
+                strikes += 1
+                if strikes >= self.config.strikes:
+                    return "jammed"
+                role = "navigate" if outcome != "timeout" else "push"
+            else:  # arrived
+                role = "push"
+        return "delivered"
 
 
 class _Watch:

@@ -55,12 +55,25 @@ class BoxPlan:
     length: float  # [m] of the path
     tolerance: float = 0.6  # [m] of the waypoints
     clearance: np.ndarray | None = field(default=None, repr=False)  # [m] along `path`
+    # [rad] per waypoint: the box's orientation there when the leg after it is too narrow to turn the
+    # box in (a corridor), else None; symmetric (either end may lead)
+    angles: tuple[float | None, ...] = ()
+    turn_tolerance: float = 0.35  # [rad] of the oriented waypoints
 
     def legs(self) -> list[Goal]:
-        """The goal of each leg: the waypoints (position only), then the final pose."""
-        tol = {"position": self.tolerance, "angle": self.goal.tolerance.angle}
-        mids = [Goal(kind="box_pose", box=self.box, position=p, tolerance=tol) for p in self.waypoints]
+        """The goal of each leg: the waypoints (position, and an orientation before a corridor), then
+        the final pose."""
+        mids = []
+        for i, p in enumerate(self.waypoints):
+            angle = self.angles[i] if i < len(self.angles) else None
+            tol = {"position": self.tolerance, "angle": self.turn_tolerance if angle is not None else 0.26}
+            extra = {"angle": angle, "symmetric": True} if angle is not None else {}
+            mids.append(Goal(kind="box_pose", box=self.box, position=p, tolerance=tol, **extra))
         return [*mids, self.goal]
+
+    def oriented(self, i: int) -> bool:
+        """Whether waypoint i carries an orientation (it must be reached, not only passed)."""
+        return i < len(self.angles) and self.angles[i] is not None
 
     def to_dict(self) -> dict:
         return {
@@ -68,6 +81,7 @@ class BoxPlan:
             "goal": self.goal.model_dump(mode="json", exclude_none=True),
             "path": np.round(self.path, 3).tolist(),
             "waypoints": [list(p) for p in self.waypoints],
+            "angles": list(self.angles),
             "length": self.length,
         }
 
@@ -103,7 +117,7 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
         length, path = shortest_path(grid, need, b.position, grid.near(target, radius), cost, cmap)
     if not math.isfinite(length):
         raise NoPathError(
-            f"no path for box '{b.name}' from {_fmt(b.position)} to its goal at {_fmt(goal.position)}: no "
+            f"no path for box '{b.name}' from {fmt_point(b.position)} to its goal at {fmt_point(goal.position)}: no "
             f"gap at least {2 * need / _GRID_SLACK:.2f} m wide joins them (box {b.size[0]} x {b.size[1]} m, "
             f"agent radius {agent.radius} m{', other boxes count as obstacles' if others else ''})"
         )
@@ -117,12 +131,18 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
     behind = (0.5 * math.hypot(*b.size) + agent.radius + 0.1, agent.radius + 0.05)
     points = _waypoints(grid, cmap, path[: stop + 1], clear[: stop + 1], open_enough, behind, cfg)
     points = _spaced(points, b.position, target, cfg.min_leg)
+    points = _turn_points(path[: stop + 1], clear[: stop + 1], points, 0.5 * math.hypot(*b.size) * _GRID_SLACK)
+    points = _with_room_behind(grid, cmap, [tuple(b.position), *points, tuple(target)], need, behind)[1:-1]
     if pre is not None:
-        points.append(tuple(pre))
-    return BoxPlan(b.name, goal, path, tuple(points), length, cfg.tolerance, clear)
+        points.append(tuple(pre))  # chosen with room behind it already
+    angles = list(_corridor_angles(grid, cmap, path, [tuple(b.position), *points, (gx, gy)], b.size))
+    if pre is not None and angles[-1] is not None:
+        angles[-1] = goal.angle  # into a narrow final approach the box goes as it will stand
+    return BoxPlan(b.name, goal, path, tuple(points), length, cfg.tolerance, clear, tuple(angles))
 
 
-def _fmt(p) -> str:
+def fmt_point(p) -> str:
+    """(x, y) to the centimetre, as messages and failure reasons give places."""
     return f"({p[0]:.2f}, {p[1]:.2f})"
 
 
@@ -184,6 +204,131 @@ def _room_behind(grid, cmap, path, steps, k: int, behind: tuple[float, float]) -
     rows, cols = grid.shape
     i, j = int(p[1] / grid.cell), int(p[0] / grid.cell)
     return 0 <= i < rows and 0 <= j < cols and bool(cmap[i, j] >= behind[1])
+
+
+def _stand_room(grid, cmap, p, toward, behind: tuple[float, float]) -> float:
+    """The clearance [m] where the agent stands to push a box at p towards `toward` (0 outside)."""
+    u = np.asarray(toward, dtype=float) - np.asarray(p, dtype=float)
+    if np.linalg.norm(u) < 1e-9:
+        return math.inf
+    q = np.asarray(p, dtype=float) - u / np.linalg.norm(u) * behind[0]
+    rows, cols = grid.shape
+    i, j = int(q[1] // grid.cell), int(q[0] // grid.cell)
+    return float(cmap[i, j]) if 0 <= i < rows and 0 <= j < cols else 0.0
+
+
+def _with_room_behind(grid, cmap, points, need: float, behind: tuple[float, float]) -> list[tuple[float, float]]:
+    """Moves each inner point whose next leg leaves no room for the agent behind the box (a box
+    against a wall, to be pushed along or away from it) to the nearest place within 1 m where the
+    agent fits behind it and both legs stay free; a point with no such place stays."""
+    out = list(points)
+    angles = np.linspace(-math.pi, math.pi, 16, endpoint=False)
+    for k in [*range(1, len(out) - 1), *range(len(out) - 2, 0, -1)]:  # a moved point turns the leg before it
+        p, prev, nxt = np.asarray(out[k], dtype=float), out[k - 1], out[k + 1]
+        if _stand_room(grid, cmap, p, nxt, behind) >= behind[1]:
+            continue
+        for d in np.arange(0.2, 1.01, 0.2):
+            fits = []
+            for a in angles:
+                q = p + d * np.array([math.cos(a), math.sin(a)])
+                if not (0 < q[0] < grid.shape[1] * grid.cell and 0 < q[1] < grid.shape[0] * grid.cell):
+                    continue
+                if _stand_room(grid, cmap, q, nxt, behind) < behind[1]:
+                    continue
+                free = min(_segment_clearance(grid, cmap, prev, q), _segment_clearance(grid, cmap, q, nxt))
+                if free >= need * _GRID_SLACK:
+                    fits.append((free, (round(float(q[0]), 3), round(float(q[1]), 3))))
+            if fits:
+                out[k] = max(fits)[1]
+                break
+    return out
+
+
+def _turn_points(path, clear, points, turn: float, before: float = 0.8) -> list[tuple[float, float]]:
+    """Adds a waypoint `before` m ahead of each place where the path enters a passage too narrow to
+    turn the box in (clearance below `turn`, half its diagonal), at the last point where it can still
+    turn, unless a waypoint is already near there: the box is turned there to go through lengthwise."""
+    steps = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))]
+    at = [int(np.argmin(np.linalg.norm(path - np.asarray(p), axis=1))) for p in points]
+    for k in range(1, len(path)):
+        if not (clear[k - 1] >= turn > clear[k]):
+            continue
+        room = [j for j in range(k) if clear[j] >= turn and steps[k] - steps[j] >= before]
+        if not room or steps[room[-1]] < before:  # the box starts at the passage: turned where it is
+            continue
+        j = room[-1]
+        if all(abs(steps[j] - steps[i]) > 0.5 for i in at):
+            at.append(j)
+    return _merge(path, points, sorted(set(at)))
+
+
+def _merge(path, points, at) -> list[tuple[float, float]]:
+    """The waypoints in path order: the given ones where they are, the added ones on the path."""
+    near = {int(np.argmin(np.linalg.norm(path - np.asarray(p), axis=1))): tuple(p) for p in points}
+    return [near.get(i, (float(path[i][0]), float(path[i][1]))) for i in at]
+
+
+def _corridor_angles(grid, cmap, path, points, size) -> tuple[float | None, ...]:
+    """For each inner point: the box's orientation there when the way after it is too narrow to turn
+    the box in (clearance below half the box's diagonal), with the box's long side along the way (the
+    path's direction over the next 1.5 m), and the point itself open enough to turn the box; else None."""
+    turn = 0.5 * math.hypot(*size) * _GRID_SLACK
+    steps = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))]
+    out: list[float | None] = []
+    for k in range(1, len(points) - 1):
+        p, nxt = points[k], points[k + 1]
+        narrow = _segment_clearance(grid, cmap, p, nxt) < turn
+        room = cmap[grid.index(p)] >= turn
+        i = int(np.argmin(np.linalg.norm(path - np.asarray(p), axis=1)))
+        ahead = path[min(int(np.searchsorted(steps, steps[i] + 1.5)), len(path) - 1)]
+        way = ahead if np.linalg.norm(ahead - np.asarray(p)) > 0.3 else np.asarray(nxt)
+        heading = math.atan2(way[1] - p[1], way[0] - p[0])
+        along = heading if size[0] >= size[1] else heading + math.pi / 2  # the long axis along the leg
+        out.append(round(math.atan2(math.sin(along), math.cos(along)), 4) if narrow and room else None)
+    return tuple(out)
+
+
+def recovery_point(
+    spec: SceneSpec, box: str, goal: Goal, tried=(), config: PlannerConfig | None = None
+) -> tuple[float, float] | None:
+    """Where to push a jammed box first: a point 0.6-1.5 m from it, open (the box clears everything
+    on the straight way there and at least as much there as here) and with room for the agent behind
+    the box to push it there: that is another face than the one that jammed. Points near the
+    directions in `tried` (earlier recoveries from here, [rad]) score less, and points towards the
+    goal more. None when there is none: the box is jammed."""
+    cfg = config or PlannerConfig()
+    b = spec.box(box)
+    agent = spec.agent()
+    others = tuple(o for o in spec.boxes if o.name != b.name)
+    grid = OccupancyGrid.of(spec.replace(boxes=others, goal=None, goals=()), cfg.cell or grid_cell(spec), boxes=True)
+    cmap = grid.clearance()
+    need = box_clearance(spec, b.name, agent.name) * _GRID_SLACK
+    here = np.asarray(b.position, dtype=float)
+    h = cmap[grid.index(here)]
+    to_goal = np.asarray(goal.position, dtype=float) - here
+    to_goal /= max(float(np.linalg.norm(to_goal)), 1e-9)
+    comfort = 0.5 * math.hypot(*b.size) + agent.radius
+    best, score = None, -math.inf
+    w, hgt = spec.arena.width, spec.arena.height
+    for a in np.linspace(-math.pi, math.pi, 24, endpoint=False):
+        u = np.array([math.cos(a), math.sin(a)])
+        for d in (0.6, 1.0, 1.5):
+            q = here + d * u
+            if not (0 < q[0] < w and 0 < q[1] < hgt):
+                continue
+            room = cmap[grid.index(q)]
+            low = min(need, h) - 0.5 * grid.cell  # a jammed box may stand closer to an obstacle than a path goes
+            if room < low or _segment_clearance(grid, cmap, here, q) < low:
+                continue
+            ext = abs(0.5 * b.size[0] * math.cos(a - b.angle)) + abs(0.5 * b.size[1] * math.sin(a - b.angle))
+            stand = (ext + agent.radius + 0.05, agent.radius)  # the box's extent along u, then the agent
+            if _stand_room(grid, cmap, here, q, stand) < agent.radius * _GRID_SLACK - 0.5 * grid.cell:
+                continue  # (flush against a wall is room enough; the grid rounds it down)
+            near_tried = max((math.cos(a - t) for t in tried), default=-1.0)
+            s = min(room, comfort) - min(h, comfort) + 0.3 * float(u @ to_goal) - max(near_tried, 0.0) ** 4 + 0.05 * d
+            if s > score:
+                best, score = (round(float(q[0]), 3), round(float(q[1]), 3)), s
+    return best
 
 
 def _spaced(points, start, end, min_leg: float) -> list[tuple[float, float]]:

@@ -17,7 +17,7 @@ import numpy as np
 
 from boxpush2d.animate.controller import AnimationResult, Animator, ControllerConfig, RolePolicy
 from boxpush2d.animate.scripted import ScriptedNavigator, ScriptedPusher
-from boxpush2d.animate.styles import DEFAULT_STYLE, SCRIPTED, get_style
+from boxpush2d.animate.styles import SCRIPTED, default_style, get_style
 from boxpush2d.errors import BoxPushError
 from boxpush2d.scenes.spec import SceneSpec
 
@@ -45,9 +45,16 @@ def trained_role(kind: str, path: Path) -> RolePolicy:
     return RolePolicy(policy, env_id, kwargs, str(path))
 
 
-def resolve_roles(push: Path | None, navigate: Path | None, style_name: str | None) -> tuple[RolePolicy, RolePolicy]:
-    """--push / --navigate win over --style; without any, DEFAULT_STYLE."""
-    chosen = get_style(style_name or DEFAULT_STYLE)
+def resolve_roles(
+    push: Path | None, navigate: Path | None, style_name: str | None, echo: Callable[[str], Any] = print
+) -> tuple[RolePolicy, RolePolicy]:
+    """--push / --navigate win over --style; without any, the default style (the generalist
+    policies, or the scripted stand-ins with a printed note while those are not trained)."""
+    if style_name is None:
+        style_name, note = default_style()
+        if note is not None and (push is None or navigate is None):
+            echo(note)
+    chosen = get_style(style_name)
     roles = []
     for kind, given, from_style in (("push", push, chosen.push), ("navigate", navigate, chosen.navigate)):
         path = given if given is not None else from_style
@@ -142,7 +149,7 @@ def animate_main(
     make (unknown scene or style, a box with no path, a policy of the wrong task) raise BoxPushError.
     """
     spec = load_scene(scene, seed)
-    push_role, nav_role = resolve_roles(push, navigate, style)
+    push_role, nav_role = resolve_roles(push, navigate, style, echo)
     if SCRIPTED in (push_role.label, nav_role.label):
         echo(
             f"policies: push {push_role.label}, navigate {nav_role.label}"

@@ -1,7 +1,8 @@
 """Animation styles: named pairs of trained policies (push, navigate) from reward-weight variants.
 
 The box study found that an animator chooses a style by the reward weights: "careful" doubles the
-collision weight, "hasty" doubles the finish-time weight, "default" keeps the presets. Each style's
+collision weight, "hasty" doubles the finish-time weight, "default" keeps the presets; "generalist"
+(what `animate` uses by default) was trained on the randomised `furnished_room` family. Each style's
 policies are run directories (model.zip + config.yaml, as `boxpush2d train` writes them) under
 experiments/animation/policies/, trained by the commands in experiments/animation/README.md.
 "scripted" uses the built-in scripted stand-ins (boxpush2d.animate.scripted) and needs no files.
@@ -17,7 +18,8 @@ from boxpush2d.errors import BoxPushError
 
 POLICY_DIR = Path(__file__).resolve().parents[2] / "experiments" / "animation" / "policies"
 SCRIPTED = "scripted"
-DEFAULT_STYLE = SCRIPTED  # what `animate` uses without --style, --push and --navigate
+GENERALIST = "generalist"
+DEFAULT_STYLE = GENERALIST  # what `animate` uses without --style, --push and --navigate
 
 
 @dataclass(frozen=True)
@@ -42,6 +44,12 @@ STYLES: dict[str, Style] = {
         ),  # fmt: skip
         Style("careful", "collision weight doubled", POLICY_DIR / "careful_push", POLICY_DIR / "careful_navigate"),
         Style("hasty", "finish-time weight doubled", POLICY_DIR / "hasty_push", POLICY_DIR / "hasty_navigate"),
+        Style(
+            GENERALIST,
+            "trained on the furnished_room family (any room, agent and box); the default",
+            POLICY_DIR / "generalist_push",
+            POLICY_DIR / "generalist_navigate",
+        ),  # fmt: skip
         Style(SCRIPTED, "scripted stand-ins (no trained policy)", None, None),
     )
 }
@@ -59,3 +67,15 @@ def get_style(name: str) -> Style:
             "in experiments/animation/README.md, or use --style scripted"
         )
     return found
+
+
+def default_style() -> tuple[str, str | None]:
+    """The style `animate` uses without --style, --push and --navigate, and a note when it falls back:
+    the generalist policies once they are trained, else the scripted stand-ins."""
+    missing = STYLES[DEFAULT_STYLE].missing()
+    if not missing:
+        return DEFAULT_STYLE, None
+    return SCRIPTED, (
+        f"note: the {DEFAULT_STYLE} policies are not trained yet (no {missing[0]}; see "
+        "experiments/animation/README.md); using the scripted stand-ins"
+    )

@@ -29,11 +29,11 @@ JITTER = 0.3  # [m] of the box's start position (catalog scenes)
 def variant(scene: str, seed: int):
     """The scene of one seed: a generated dense scene, or a catalog scene with the box turned and moved
     and the agent placed anywhere free (validated like every scene)."""
-    from boxpush2d.scenes import FAMILIES, catalog, check_scene, generate
+    from boxpush2d.scenes import FAMILIES, catalog, catalog_names, check_scene, generate, load
 
     if scene in FAMILIES:
         return generate(scene, seed)
-    base = catalog(scene)
+    base = catalog(scene) if scene in catalog_names() else load(scene)  # a catalog name or a YAML file
     rng = np.random.default_rng(seed)
     box, agent = base.boxes[0], base.agents[0]
     for _ in range(1000):
@@ -72,9 +72,15 @@ def run_one(job: tuple[str, int, bool, str]) -> dict:
     return row
 
 
-def aggregate(rows: list[dict]) -> dict:
+def wilson(k: int, n: int) -> list[float]:
+    """The Wilson 95% interval of k successes in n trials."""
     from scipy import stats
 
+    ci = stats.binomtest(k, n).proportion_ci(0.95, method="wilson")
+    return [float(ci.low), float(ci.high)]
+
+
+def aggregate(rows: list[dict]) -> dict:
     out = {}
     for scene in dict.fromkeys(r["scene"] for r in rows):
         for wp in (True, False):
@@ -82,7 +88,6 @@ def aggregate(rows: list[dict]) -> dict:
             if not sel:
                 continue
             k, n = sum(r["success"] for r in sel), len(sel)
-            ci = stats.binomtest(k, n).proportion_ci(0.95, method="wilson")
             ok = [r for r in sel if r["success"]]
             out[f"{scene}/{'on' if wp else 'off'}"] = {
                 "scene": scene,
@@ -90,7 +95,7 @@ def aggregate(rows: list[dict]) -> dict:
                 "runs": n,
                 "successes": k,
                 "success_rate": k / n,
-                "ci95": [ci.low, ci.high],
+                "ci95": wilson(k, n),
                 "mean_time_success": float(np.mean([r["time"] for r in ok])) if ok else None,
                 "mean_collisions": float(np.mean([r["collisions"] for r in sel])),
             }

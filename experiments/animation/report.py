@@ -1,4 +1,5 @@
-"""Write the results table of README.md from the JSON files that measure_waypoints.py wrote.
+"""Write the results tables of README.md from the JSON files that measure_waypoints.py and
+measure_delivery.py wrote.
 
     python experiments/animation/report.py
 
@@ -15,6 +16,8 @@ from pathlib import Path
 HERE = Path(__file__).parent
 BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 POLICIES_BEGIN, POLICIES_END = "<!-- policies:begin -->", "<!-- policies:end -->"
+DELIVERY_BEGIN, DELIVERY_END = "<!-- delivery:begin -->", "<!-- delivery:end -->"
+HELDOUT_BEGIN, HELDOUT_END = "<!-- heldout:begin -->", "<!-- heldout:end -->"
 
 
 def _rate(a: dict) -> str:
@@ -54,6 +57,46 @@ def table(files: list[Path]) -> str:
     return "\n".join(lines) + "\n" + notes + "\nMade by:\n\n" + "\n".join(commands) + "\n"
 
 
+def _boxes(a: dict) -> str:
+    lo, hi = a["ci95"]
+    return f"{a['delivered']}/{a['boxes']} = {a['delivery_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def _why(a: dict) -> str:
+    return ", ".join(f"{kind} {n}" for kind, n in a["failures"].items()) or "-"
+
+
+def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
+    """One row per scene (or the held-out rooms pooled), policies and waypoint switch; with
+    `heldout_rooms`, one row per held-out room instead."""
+    lines = [
+        "| group | scene | policies | waypoints | seeds | boxes delivered [95% CI] | runs with every box "
+        "| not delivered: why | time [s] | collisions |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    commands = []
+    for f in files:
+        d = json.loads(f.read_text())
+        for a in d["aggregate"].values():
+            pooled = a["group"] == "heldout" and a["scene"] == "heldout"
+            if heldout_rooms != (a["group"] == "heldout" and not pooled):
+                continue
+            scene = f"{a['scenes']} rooms" if pooled else a["scene"]
+            lines.append(
+                f"| {a['group']} | {scene} | {a['policies']} | {'on' if a['waypoints'] else 'off'} "
+                f"| {d['seeds'][0]}-{d['seeds'][1]} | {_boxes(a)} | {a['runs_delivered']}/{a['runs']} | {_why(a)} "
+                f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} |"
+            )
+        commands.append(f"- `{f.relative_to(HERE.parent.parent)}`: `{d['command']}` ({d['wall_s']:.0f} s)")
+    notes = (
+        "\nDelivered: a box at its goal pose within its tolerances inside 240 s of simulated time per box. "
+        "Why: the named reason of each box not delivered (no path, jammed at (x, y), timed out at (x, y)), "
+        "counted. Time: mean simulated seconds of the runs with every box delivered. Collisions: agent-obstacle "
+        "and agent-wall contacts begun, mean over the runs. CI: Wilson 95% interval over boxes.\n"
+    )
+    return "\n".join(lines) + "\n" + notes + "\nMade by:\n\n" + "\n".join(commands) + "\n"
+
+
 def policies_table() -> str:
     """Each committed policy: its training budget and its success in the env it was trained in."""
     lines = [
@@ -82,9 +125,14 @@ def _replace(text: str, begin: str, end: str, body: str) -> str:
 
 
 def main() -> None:
-    files = sorted((HERE / "results").glob("*.json"))
+    files = sorted((HERE / "results").glob("waypoints_*.json"))
+    delivery = sorted((HERE / "results").glob("delivery*.json"))
     readme = HERE / "README.md"
     text = _replace(readme.read_text(), BEGIN, END, table(files))
+    if DELIVERY_BEGIN in text and delivery:
+        text = _replace(text, DELIVERY_BEGIN, DELIVERY_END, delivery_table(delivery))
+        text = _replace(text, HELDOUT_BEGIN, HELDOUT_END, delivery_table(delivery, heldout_rooms=True))
+        files = files + delivery
     text = _replace(text, POLICIES_BEGIN, POLICIES_END, policies_table())
     readme.write_text(text)
     print(f"wrote {readme} from {len(files)} result files")

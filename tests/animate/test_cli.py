@@ -35,7 +35,30 @@ def test_animate_writes_trajectory_video_viewer_and_prints_one_summary_line(tmp_
 def test_without_waypoints_the_summary_says_so(tmp_path):
     lines: list[str] = []
     animate_main(open_scene(), waypoints="off", out=tmp_path, video=False, html=False, echo=lines.append)
-    assert "waypoints off" in lines[1]
+    assert "waypoints off" in next(line for line in lines if line.startswith("open: "))
+
+
+def test_the_default_style_is_the_generalist_and_falls_back_to_scripted_with_a_note(tmp_path, monkeypatch):
+    from boxpush2d.animate import styles
+
+    missing = styles.Style("generalist", "", tmp_path / "no_push", tmp_path / "no_navigate")
+    monkeypatch.setitem(styles.STYLES, "generalist", missing)
+    lines: list[str] = []
+    result = animate_main(open_scene(), out=tmp_path / "a", video=False, html=False, echo=lines.append)
+    assert lines[0].startswith("note: the generalist policies are not trained yet") and "no_push" in lines[0]
+    assert result.policies == {"push": "scripted", "navigate": "scripted"}
+    # once they exist, they are what animate uses (here: the default style's files stand in for them)
+    monkeypatch.setitem(
+        styles.STYLES,
+        "generalist",
+        styles.Style("generalist", "", styles.STYLES["default"].push, styles.STYLES["default"].navigate),
+    )
+    assert styles.default_style() == ("generalist", None)
+    from boxpush2d.animate.run import resolve_roles
+
+    notes: list[str] = []
+    push, navigate = resolve_roles(None, None, None, notes.append)
+    assert notes == [] and push.label == str(styles.STYLES["default"].push) and push.env_id == "boxpush2d/Push-v0"
 
 
 def test_an_unknown_style_names_the_known_ones(tmp_path):

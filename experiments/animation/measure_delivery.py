@@ -1,0 +1,182 @@
+"""Boxes delivered by the animation process, and why the others were not.
+
+Scenes, in groups: the catalog's authored rooms (living_room, library, storeroom), the box study's
+generated `dense` scenes (one per seed), the twenty held-out rooms of `heldout/` (written after the
+family and the planner, never used for training or tuning) and the two-aisle warehouse of
+`scenes/warehouse.yaml` (the planner and controller were changed to handle it: not held out). Per
+seed an authored room is varied as in measure_waypoints.py (the box turned at random and moved by up
+to 0.3 m, the agent placed anywhere free). Each scene is animated by each set of policies (the
+scripted stand-ins, or a style of trained policies: default, generalist, ...) with waypoints on and
+off. A run ends with every box delivered, or with a named reason per box that was not (no path,
+jammed at (x, y), timed out at (x, y)). Writes a JSON file of every run and the aggregates;
+`report.py` turns the files into the README's delivery table.
+
+    python experiments/animation/measure_delivery.py --policies scripted,default --seeds 30 --workers 2 \\
+        --out experiments/animation/results/delivery.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).parent
+sys.path.insert(0, str(HERE))
+from measure_waypoints import roles, variant, wilson  # noqa: E402  (the one implementation of each)
+
+CATALOG = ("living_room", "library", "storeroom")
+GROUPS = ("catalog", "dense", "heldout", "warehouse")
+REASONS = ("no path", "jammed", "timed out")
+
+
+def scenes_of(group: str) -> list[str]:
+    """The scenes of a group: catalog names, the family name, or YAML paths relative to the repository."""
+    if group == "catalog":
+        return list(CATALOG)
+    if group == "dense":
+        return ["dense"]
+    if group == "heldout":
+        return [str(p.relative_to(HERE.parents[1])) for p in sorted((HERE / "heldout").glob("*.yaml"))]
+    if group == "warehouse":
+        return [str((HERE / "scenes" / "warehouse.yaml").relative_to(HERE.parents[1]))]
+    raise SystemExit(f"unknown group '{group}'; groups: {', '.join(GROUPS)}")
+
+
+def scene_name(scene: str) -> str:
+    return Path(scene).stem
+
+
+def reason_kind(reason: str) -> str:
+    """'jammed at (1.00, 2.00)' -> 'jammed'."""
+    return next((k for k in REASONS if reason.startswith(k)), "other")
+
+
+def available(policies: str) -> bool:
+    from boxpush2d.animate import get_style
+    from boxpush2d.errors import BoxPushError
+
+    if policies == "scripted":
+        return True
+    try:
+        get_style(policies)
+    except BoxPushError as err:
+        print(f"skipping --policies {policies}: {err}")
+        return False
+    return True
+
+
+def run_one(job: tuple[str, str, int, bool, str]) -> dict:
+    import torch
+
+    torch.set_num_threads(1)
+    from boxpush2d.animate import Animator, ControllerConfig
+
+    group, scene, seed, waypoints, policies = job
+    spec = variant(scene, seed)
+    push, navigate = roles(policies)
+    t = time.perf_counter()
+    result = Animator(spec, push, navigate, ControllerConfig(waypoints=waypoints), seed=seed).run()
+    return {
+        "group": group,
+        "scene": scene_name(scene),
+        "seed": seed,
+        "waypoints": waypoints,
+        "policies": policies,
+        "boxes": len(result.boxes),
+        "delivered": len(result.delivered),
+        "success": result.success,
+        "failures": result.failures,
+        "time": result.time,
+        "collisions": result.collisions,
+        "wall_s": time.perf_counter() - t,
+    }
+
+
+def summarise(rows: list[dict]) -> dict:
+    """Boxes delivered (Wilson CI over boxes), runs fully delivered, and the failures by kind."""
+    k, n = sum(r["delivered"] for r in rows), sum(r["boxes"] for r in rows)
+    kinds = [reason_kind(reason) for r in rows for reason in r["failures"].values()]
+    ok = [r["time"] for r in rows if r["success"]]
+    return {
+        "runs": len(rows),
+        "scenes": len({r["scene"] for r in rows}),
+        "boxes": n,
+        "delivered": k,
+        "delivery_rate": k / n if n else float("nan"),
+        "ci95": wilson(k, n) if n else [float("nan")] * 2,
+        "runs_delivered": sum(r["success"] for r in rows),
+        "failures": {kind: kinds.count(kind) for kind in (*REASONS, "other") if kinds.count(kind)},
+        "mean_time_success": float(np.mean(ok)) if ok else None,
+        "mean_collisions": float(np.mean([r["collisions"] for r in rows])),
+    }
+
+
+def aggregate(rows: list[dict]) -> dict:
+    """Per (policies, waypoints): each catalog scene, dense, the held-out rooms pooled and one by one,
+    and the warehouse."""
+    out = {}
+    for pol in dict.fromkeys(r["policies"] for r in rows):
+        for wp in (True, False):
+            sel = [r for r in rows if r["policies"] == pol and r["waypoints"] == wp]
+            for group in GROUPS:
+                mine = [r for r in sel if r["group"] == group]
+                if not mine:
+                    continue
+                if group == "heldout":
+                    out[f"{pol}/{'on' if wp else 'off'}/heldout"] = {"policies": pol, "waypoints": wp, "group": group,
+                                                                     "scene": "heldout", **summarise(mine)}  # fmt: skip
+                for scene in dict.fromkeys(r["scene"] for r in mine):
+                    key = f"{pol}/{'on' if wp else 'off'}/{group}/{scene}"
+                    out[key] = {"policies": pol, "waypoints": wp, "group": group, "scene": scene,
+                                **summarise([r for r in mine if r["scene"] == scene])}  # fmt: skip
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--policies", default="scripted", help="comma-separated: scripted and/or style names")
+    p.add_argument("--groups", default=",".join(GROUPS), help=f"comma-separated, of {', '.join(GROUPS)}")
+    p.add_argument("--waypoints", default="on,off", help="on, off or on,off")
+    p.add_argument("--seeds", type=int, default=30)
+    p.add_argument("--first-seed", type=int, default=0)
+    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--out", type=Path, required=True)
+    a = p.parse_args(argv)
+    policies = [x for x in a.policies.split(",") if available(x)]
+    switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
+    jobs = [(g, s, seed, wp, pol) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
+            for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
+    t = time.perf_counter()
+    if a.workers > 1:
+        with ProcessPoolExecutor(a.workers) as pool:
+            rows = list(pool.map(run_one, jobs, chunksize=1))
+    else:
+        rows = [run_one(j) for j in jobs]
+    command = "python " + " ".join([sys.argv[0], *(argv if argv is not None else sys.argv[1:])])
+    result = {
+        "command": command,
+        "policies": policies,
+        "seeds": [a.first_seed, a.first_seed + a.seeds - 1],
+        "wall_s": time.perf_counter() - t,
+        "machine": platform.platform(),
+        "aggregate": aggregate(rows),
+        "runs": rows,
+    }
+    a.out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = a.out.with_suffix(".tmp")
+    tmp.write_text(json.dumps(result, indent=2) + "\n")
+    tmp.replace(a.out)  # never half a results file
+    for key, v in result["aggregate"].items():
+        print(f"{key:48s} {v['delivered']:4d}/{v['boxes']:<4d} delivered {v['delivery_rate']:.2f} {v['failures']}")
+    print(f"wrote {a.out} in {result['wall_s']:.0f} s")
+
+
+if __name__ == "__main__":
+    main()

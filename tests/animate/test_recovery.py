@@ -1,0 +1,128 @@
+"""Jams and the reasons a box is not delivered: recovery by another face, room behind the box at
+every waypoint, boxes turned before a corridor, the two-aisle warehouse; with the scripted stand-ins
+(and a blind pusher that drives the box straight at its goal, as a policy without a map would)."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from boxpush2d.animate import Animator, ControllerConfig, RolePolicy, ScriptedPusher, plan_box
+from boxpush2d.animate.planner import recovery_point
+from boxpush2d.scenes import load
+from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
+from tests.animate.conftest import corner_scene, corridor_scene, open_scene, wall_scene
+
+WAREHOUSE = Path(__file__).parents[2] / "experiments" / "animation" / "scenes" / "warehouse.yaml"
+
+
+class BlindPusher(ScriptedPusher):
+    """Pushes the face that points at the goal, never minding obstacles and never unjamming itself."""
+
+    OPEN_WEIGHT = 0.0
+    JAM_TIME = math.inf
+
+
+def blind():
+    return RolePolicy(BlindPusher(), "boxpush2d/Push-v0", {}, "blind")
+
+
+def box_at(result, phase) -> tuple[float, float]:
+    return tuple(result.episode.pose[phase["end_step"], result.episode.bodies.index("crate"), :2])
+
+
+def test_a_box_jammed_on_a_shelf_end_is_pushed_free_by_another_face_and_delivered(scripted):
+    _, navigate = scripted
+    result = Animator(corner_scene(), blind(), navigate, ControllerConfig(waypoints=False)).run()
+    assert result.success, result.summary()
+    stalls = [p for p in result.phases if p["outcome"] == "stalled"]
+    assert stalls and stalls[0]["leg"] == 0
+    x, y = box_at(result, stalls[0])
+    assert 6.3 < x < 7.0 and y < 5.2  # against the shelf's face, below its end
+    recovery = [p for p in result.phases if p["leg"] == -1]
+    assert recovery and recovery[-1]["outcome"] == "reached"
+    rx, ry = box_at(result, recovery[-1])
+    assert ry > 5.6  # pushed north along the shelf, past its end (from the south face, not the west one)
+    assert result.phases[-1]["leg"] == 0 and result.phases[-1]["outcome"] == "reached"  # re-planned from there
+
+
+def test_a_box_that_stays_jammed_ends_with_where_it_jammed_not_a_circle_until_the_time_is_up(scripted):
+    _, navigate = scripted
+    config = ControllerConfig(waypoints=False, max_jams=1)
+    result = Animator(corner_scene(), blind(), navigate, config).run()
+    assert not result.success and result.delivered == []
+    reason = result.failures["crate"]
+    assert reason.startswith("jammed at (")
+    x, y = (float(v) for v in reason[len("jammed at (") : -1].split(", "))
+    assert (x, y) == pytest.approx(box_at(result, result.phases[-1]), abs=0.01)
+    assert result.time < 0.5 * config.box_time  # given up, not timed out
+    assert f"crate: {reason}" in result.summary() and result.to_dict()["failures"] == {"crate": reason}
+
+
+def test_a_box_without_a_path_is_named_and_the_animation_goes_on(scripted):
+    result = Animator(wall_scene(gap=None), *scripted).run()
+    assert result.failures == {"crate": "no path from (5.00, 7.00)"} and not result.success
+    assert result.time == 0.0 and result.phases == []
+    assert "crate: no path from (5.00, 7.00)" in result.summary()
+
+
+def test_a_box_out_of_time_is_timed_out_where_it_stands(scripted):
+    _, navigate = scripted
+    config = ControllerConfig(box_time=5.0, navigate_time=2.0)
+    result = Animator(open_scene(), RolePolicy(lambda obs: 5, "boxpush2d/Push-v0"), navigate, config).run()
+    assert result.failures == {"crate": "timed out at (6.00, 5.00)"}
+
+
+def test_recovery_points_leave_room_for_the_agent_and_avoid_the_directions_tried():
+    spec = corner_scene()
+    jammed = spec.replace(boxes=(spec.box().model_copy(update={"position": (6.72, 4.6)}),))
+    first = recovery_point(jammed, "crate", spec.goal)
+    assert first is not None and first[1] > 5.0 and abs(first[0] - 6.72) < 0.8  # north, along the shelf
+    again = recovery_point(jammed, "crate", spec.goal, tried=[math.atan2(first[1] - 4.6, first[0] - 6.72)])
+    assert again is not None and again[1] < 4.6  # that way was tried: now south
+    # a box boxed in on three sides and the fourth too narrow to stand in: no recovery
+    pocket = jammed.replace(
+        obstacles=(
+            *spec.obstacles,
+            {"name": "lid", "polygon": [(5.7, 5.05), (7.5, 5.05), (7.5, 5.6), (5.7, 5.6)]},
+            {"name": "back", "polygon": [(5.0, 3.0), (5.85, 3.0), (5.85, 5.6), (5.0, 5.6)]},
+            {"name": "floor", "polygon": [(5.85, 3.0), (7.5, 3.0), (7.5, 4.15), (5.85, 4.15)]},
+        )
+    )
+    assert recovery_point(pocket, "crate", spec.goal) is None
+
+
+def test_every_waypoint_of_the_warehouse_leaves_room_for_the_agent_behind_the_box():
+    spec = load(WAREHOUSE)
+    plan = plan_box(spec, "crate", spec.goal)
+    grid = OccupancyGrid.of(spec.replace(boxes=(), goal=None), grid_cell(spec), boxes=True)
+    cmap = grid.clearance()
+    box, r = spec.box(), spec.agent().radius
+    points = [tuple(plan.path[0]), *plan.waypoints, spec.goal.position]
+    for p, nxt in zip(points[1:-1], points[2:], strict=True):
+        u = np.subtract(nxt, p) / math.dist(nxt, p)
+        stand = np.asarray(p) - u * (0.5 * math.hypot(*box.size) + r + 0.1)
+        assert cmap[grid.index(stand)] >= r, (p, nxt)  # the agent fits where it pushes the box on
+
+
+def test_the_two_aisle_warehouse_is_delivered_round_the_rack_end(scripted):
+    spec = load(WAREHOUSE)
+    result = Animator(spec, *scripted).run()
+    assert result.success, result.summary()
+    x, y, a = result.episode.path("crate")[-1]
+    assert math.dist((x, y), spec.goal.position) <= 0.5 and abs(math.sin(a - spec.goal.angle)) <= math.sin(0.26)
+
+
+def test_a_box_is_turned_lengthwise_before_a_corridor_too_narrow_to_turn_it_in(scripted):
+    spec = corridor_scene(box_angle=math.pi / 2)
+    plan = plan_box(spec, "crate", spec.goal)
+    turned = [(p, a) for p, a in zip(plan.waypoints, plan.angles, strict=True) if a is not None]
+    assert len(turned) == 1
+    (px, py), angle = turned[0]
+    assert 6.0 < px < 8.0 and abs(py - 5.0) < 0.3  # just before the corridor's mouth at x = 8
+    assert abs(math.sin(angle)) < 0.05  # the box's long side along the corridor
+    leg = plan.legs()[plan.waypoints.index((px, py))]
+    assert leg.angle == angle and leg.symmetric
+    result = Animator(spec, *scripted).run()
+    assert result.success, result.summary()
