@@ -401,7 +401,10 @@ def animate_cmd(
     scene: Annotated[str, typer.Argument(help="Catalog name (living_room, library), scene YAML or family name.")],
     push: Annotated[Path | None, typer.Option(help="Push policy (model.zip or run dir).")] = None,
     navigate: Annotated[Path | None, typer.Option(help="Navigation policy (model.zip or run dir).")] = None,
-    style: Annotated[str | None, typer.Option(help="A named set of policies (careful, hasty, scripted, ...).")] = None,
+    style: Annotated[
+        str | None,
+        typer.Option(help="A named set of policies: generalist (the default), default, careful, hasty, scripted."),
+    ] = None,
     waypoints: Annotated[
         str, typer.Option(help="on: plan intermediate goals at open places; off: push direct.")
     ] = "on",

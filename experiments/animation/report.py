@@ -18,6 +18,7 @@ BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 POLICIES_BEGIN, POLICIES_END = "<!-- policies:begin -->", "<!-- policies:end -->"
 DELIVERY_BEGIN, DELIVERY_END = "<!-- delivery:begin -->", "<!-- delivery:end -->"
 HELDOUT_BEGIN, HELDOUT_END = "<!-- heldout:begin -->", "<!-- heldout:end -->"
+ROOMS_BEGIN, ROOMS_END = "<!-- heldout-rooms:begin -->", "<!-- heldout-rooms:end -->"
 
 
 def _rate(a: dict) -> str:
@@ -97,6 +98,25 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
     return "\n".join(lines) + "\n" + notes + "\nMade by:\n\n" + "\n".join(commands) + "\n"
 
 
+def heldout_rooms() -> str:
+    """What the held-out rooms hold, read from their files."""
+    from boxpush2d.scenes import load
+
+    specs = [load(p) for p in sorted((HERE / "heldout").glob("*.yaml"))]
+    agents, boxes = [s.agent() for s in specs], [b for s in specs for b in s.boxes]
+
+    def span(values, unit: str) -> str:
+        return f"{min(values):g}-{max(values):g} {unit}"
+
+    return (
+        f"{len(specs)} rooms ({', '.join(s.name for s in specs)}); agents of radius "
+        f"{span([a.radius for a in agents], 'm')}, {span([a.mass for a in agents], 'kg')}, "
+        f"{span([a.max_force for a in agents], 'N')}, {span([a.max_speed for a in agents], 'm/s')}; boxes of "
+        f"{span([v for b in boxes for v in b.size], 'm')} a side and {span([b.mass for b in boxes], 'kg')}; "
+        f"{sum(s.goal.angle is not None for s in specs)} of {len(specs)} goals with an orientation.\n"
+    )
+
+
 def policies_table() -> str:
     """Each committed policy: its training budget and its success in the env it was trained in."""
     lines = [
@@ -133,6 +153,8 @@ def main() -> None:
         text = _replace(text, DELIVERY_BEGIN, DELIVERY_END, delivery_table(delivery))
         text = _replace(text, HELDOUT_BEGIN, HELDOUT_END, delivery_table(delivery, heldout_rooms=True))
         files = files + delivery
+    if ROOMS_BEGIN in text:
+        text = _replace(text, ROOMS_BEGIN, ROOMS_END, heldout_rooms())
     text = _replace(text, POLICIES_BEGIN, POLICIES_END, policies_table())
     readme.write_text(text)
     print(f"wrote {readme} from {len(files)} result files")
