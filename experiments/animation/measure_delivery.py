@@ -18,18 +18,15 @@ jammed at (x, y), timed out at (x, y)). Writes a JSON file of every run and the 
 from __future__ import annotations
 
 import argparse
-import json
-import platform
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))
-from measure_waypoints import roles, variant, wilson  # noqa: E402  (the one implementation of each)
+from measure_waypoints import roles, run_all, variant, wilson, write_results  # noqa: E402  (one implementation)
 
 CATALOG = ("living_room", "library", "storeroom")
 GROUPS = ("catalog", "dense", "heldout", "warehouse")
@@ -154,25 +151,8 @@ def main(argv: list[str] | None = None) -> None:
     jobs = [(g, s, seed, wp, pol) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
     t = time.perf_counter()
-    if a.workers > 1:
-        with ProcessPoolExecutor(a.workers) as pool:
-            rows = list(pool.map(run_one, jobs, chunksize=1))
-    else:
-        rows = [run_one(j) for j in jobs]
-    command = "python " + " ".join([sys.argv[0], *(argv if argv is not None else sys.argv[1:])])
-    result = {
-        "command": command,
-        "policies": policies,
-        "seeds": [a.first_seed, a.first_seed + a.seeds - 1],
-        "wall_s": time.perf_counter() - t,
-        "machine": platform.platform(),
-        "aggregate": aggregate(rows),
-        "runs": rows,
-    }
-    a.out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = a.out.with_suffix(".tmp")
-    tmp.write_text(json.dumps(result, indent=2) + "\n")
-    tmp.replace(a.out)  # never half a results file
+    rows = run_all(run_one, jobs, a.workers)
+    result = write_results(a.out, argv, policies, [a.first_seed, a.first_seed + a.seeds - 1], t, aggregate(rows), rows)
     for key, v in result["aggregate"].items():
         print(f"{key:48s} {v['delivered']:4d}/{v['boxes']:<4d} delivered {v['delivery_rate']:.2f} {v['failures']}")
     print(f"wrote {a.out} in {result['wall_s']:.0f} s")

@@ -102,6 +102,34 @@ def aggregate(rows: list[dict]) -> dict:
     return out
 
 
+def run_all(fn, jobs: list, workers: int) -> list[dict]:
+    """fn over the jobs, in `workers` processes (one job at a time each), in order."""
+    if workers <= 1:
+        return [fn(j) for j in jobs]
+    with ProcessPoolExecutor(workers) as pool:
+        return list(pool.map(fn, jobs, chunksize=1))
+
+
+def write_results(out: Path, argv, policies, seeds: list[int], started: float, agg: dict, rows: list[dict]) -> dict:
+    """The results file: the command that made it, its wall time, the aggregates and every run,
+    written whole (a reader never sees half of one)."""
+    command = "python " + " ".join([sys.argv[0], *(argv if argv is not None else sys.argv[1:])])
+    result = {
+        "command": command,
+        "policies": policies,
+        "seeds": seeds,
+        "wall_s": time.perf_counter() - started,
+        "machine": platform.platform(),
+        "aggregate": agg,
+        "runs": rows,
+    }
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text(json.dumps(result, indent=2) + "\n")
+    tmp.replace(out)
+    return result
+
+
 def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--policies", default="scripted", help="scripted, or a style name (default, careful, hasty)")
@@ -114,23 +142,10 @@ def main(argv: list[str] | None = None) -> None:
     jobs = [(s, seed, wp, a.policies) for s in a.scenes.split(",")
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in (True, False)]  # fmt: skip
     t = time.perf_counter()
-    if a.workers > 1:
-        with ProcessPoolExecutor(a.workers) as pool:
-            rows = list(pool.map(run_one, jobs))
-    else:
-        rows = [run_one(j) for j in jobs]
-    command = "python " + " ".join([sys.argv[0], *(argv if argv is not None else sys.argv[1:])])
-    result = {
-        "command": command,
-        "policies": a.policies,
-        "seeds": [a.first_seed, a.first_seed + a.seeds - 1],
-        "wall_s": time.perf_counter() - t,
-        "machine": platform.platform(),
-        "aggregate": aggregate(rows),
-        "runs": rows,
-    }
-    a.out.parent.mkdir(parents=True, exist_ok=True)
-    a.out.write_text(json.dumps(result, indent=2) + "\n")
+    rows = run_all(run_one, jobs, a.workers)
+    result = write_results(
+        a.out, argv, a.policies, [a.first_seed, a.first_seed + a.seeds - 1], t, aggregate(rows), rows
+    )
     for key, v in result["aggregate"].items():
         print(f"{key:22s} {v['successes']:3d}/{v['runs']:<3d} success {v['success_rate']:.2f}")
     print(f"wrote {a.out} in {result['wall_s']:.0f} s")

@@ -18,6 +18,7 @@ BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 POLICIES_BEGIN, POLICIES_END = "<!-- policies:begin -->", "<!-- policies:end -->"
 DELIVERY_BEGIN, DELIVERY_END = "<!-- delivery:begin -->", "<!-- delivery:end -->"
 HELDOUT_BEGIN, HELDOUT_END = "<!-- heldout:begin -->", "<!-- heldout:end -->"
+GEN_BEGIN, GEN_END = "<!-- generation:begin -->", "<!-- generation:end -->"
 ROOMS_BEGIN, ROOMS_END = "<!-- heldout-rooms:begin -->", "<!-- heldout-rooms:end -->"
 
 
@@ -117,6 +118,21 @@ def heldout_rooms() -> str:
     )
 
 
+def generation_line() -> str:
+    """Generation + validation time per scene, from results/generation.json."""
+    path = HERE / "results" / "generation.json"
+    if not path.exists():
+        return "(not measured: run `python experiments/animation/bench_generation.py`)\n"
+    d = json.loads(path.read_text())
+    ms, ratio = d["median_ms"], d["ratio_to_sparse"]
+    others = ", ".join(f"`{f}` {ms[f]:.0f} ms" for f in ms if f != "furnished_room")
+    return (
+        f"Generating and validating one room takes {ms['furnished_room']:.0f} ms (median of {d['scenes']}; "
+        f"{others}, interleaved in the same run: x{ratio['furnished_room']:.2f} of `sparse`), made by "
+        f"`{d['command']}`; the validator's clearance grids are most of it.\n"
+    )
+
+
 def policies_table() -> str:
     """Each committed policy: its training budget and its success in the env it was trained in."""
     lines = [
@@ -153,6 +169,8 @@ def main() -> None:
         text = _replace(text, DELIVERY_BEGIN, DELIVERY_END, delivery_table(delivery))
         text = _replace(text, HELDOUT_BEGIN, HELDOUT_END, delivery_table(delivery, heldout_rooms=True))
         files = files + delivery
+    if GEN_BEGIN in text:
+        text = _replace(text, GEN_BEGIN, GEN_END, generation_line())
     if ROOMS_BEGIN in text:
         text = _replace(text, ROOMS_BEGIN, ROOMS_END, heldout_rooms())
     text = _replace(text, POLICIES_BEGIN, POLICIES_END, policies_table())
