@@ -9,7 +9,8 @@ to 0.3 m, the agent placed anywhere free). Each scene is animated by each set of
 scripted stand-ins, or a style of trained policies: default, generalist, ...) with waypoints on and
 off. A run ends with every box delivered, or with a named reason per box that was not (no path,
 jammed at (x, y), timed out at (x, y)). Writes a JSON file of every run and the aggregates;
-`report.py` turns the files into the README's delivery table.
+`report.py` turns the files into the README's delivery table. Each finished run is appended to
+OUT's `.runs.jsonl` at once, so an interrupted measurement resumes where it stopped when run again.
 
     python experiments/animation/measure_delivery.py --policies scripted,default --seeds 30 --workers 2 \\
         --out experiments/animation/results/delivery.json
@@ -18,6 +19,7 @@ jammed at (x, y), timed out at (x, y)). Writes a JSON file of every run and the 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -26,7 +28,7 @@ import numpy as np
 
 HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))
-from measure_waypoints import roles, run_all, variant, wilson, write_results  # noqa: E402  (one implementation)
+from measure_waypoints import roles, run_each, variant, wilson, write_results  # noqa: E402  (one implementation)
 
 CATALOG = ("living_room", "library", "storeroom")
 GROUPS = ("catalog", "dense", "heldout", "warehouse")
@@ -136,6 +138,10 @@ def aggregate(rows: list[dict]) -> dict:
     return out
 
 
+def _key(row: dict) -> tuple:
+    return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"])
+
+
 def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--policies", default="scripted", help="comma-separated: scripted and/or style names")
@@ -145,13 +151,27 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--no-run", action="store_true", help="only aggregate the runs already in OUT's .runs.jsonl")
     a = p.parse_args(argv)
     policies = [x for x in a.policies.split(",") if available(x)]
     switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
     jobs = [(g, s, seed, wp, pol) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
     t = time.perf_counter()
-    rows = run_all(run_one, jobs, a.workers)
+    log = a.out.with_suffix(".runs.jsonl")  # every finished run, at once: a rerun skips what is done
+    done = [json.loads(line) for line in log.read_text().splitlines()] if log.exists() else []
+    have = {_key(r) for r in done}
+    todo = [j for j in jobs if (j[0], scene_name(j[1]), j[2], j[3], j[4]) not in have]
+    print(f"{len(jobs)} runs, {len(jobs) - len(todo)} done before (in {log}), {len(todo)} to go", flush=True)
+    log.parent.mkdir(parents=True, exist_ok=True)
+    with log.open("a") as f:
+        for row in run_each(run_one, [] if a.no_run else todo, a.workers):
+            f.write(json.dumps(row) + "\n")
+            f.flush()
+    wanted = {(j[0], scene_name(j[1]), j[2], j[3], j[4]) for j in jobs}
+    rows = [
+        r for r in [*done, *(json.loads(x) for x in log.read_text().splitlines()[len(done) :])] if _key(r) in wanted
+    ]
     result = write_results(a.out, argv, policies, [a.first_seed, a.first_seed + a.seeds - 1], t, aggregate(rows), rows)
     for key, v in result["aggregate"].items():
         print(f"{key:48s} {v['delivered']:4d}/{v['boxes']:<4d} delivered {v['delivery_rate']:.2f} {v['failures']}")

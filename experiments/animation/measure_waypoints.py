@@ -104,10 +104,16 @@ def aggregate(rows: list[dict]) -> dict:
 
 def run_all(fn, jobs: list, workers: int) -> list[dict]:
     """fn over the jobs, in `workers` processes (one job at a time each), in order."""
+    return list(run_each(fn, jobs, workers))
+
+
+def run_each(fn, jobs: list, workers: int):
+    """fn over the jobs in `workers` processes, yielding each result in order as soon as it is done."""
     if workers <= 1:
-        return [fn(j) for j in jobs]
+        yield from (fn(j) for j in jobs)
+        return
     with ProcessPoolExecutor(workers) as pool:
-        return list(pool.map(fn, jobs, chunksize=1))
+        yield from pool.map(fn, jobs, chunksize=1)
 
 
 def write_results(out: Path, argv, policies, seeds: list[int], started: float, agg: dict, rows: list[dict]) -> dict:
