@@ -29,11 +29,11 @@ JITTER = 0.3  # [m] of the box's start position (catalog scenes)
 def variant(scene: str, seed: int):
     """The scene of one seed: a generated dense scene, or a catalog scene with the box turned and moved
     and the agent placed anywhere free (validated like every scene)."""
-    from boxpush2d.scenes import FAMILIES, catalog, check_scene, generate
+    from boxpush2d.scenes import FAMILIES, catalog, catalog_names, check_scene, generate, load
 
     if scene in FAMILIES:
         return generate(scene, seed)
-    base = catalog(scene)
+    base = catalog(scene) if scene in catalog_names() else load(scene)  # a catalog name or a YAML file
     rng = np.random.default_rng(seed)
     box, agent = base.boxes[0], base.agents[0]
     for _ in range(1000):
@@ -72,9 +72,15 @@ def run_one(job: tuple[str, int, bool, str]) -> dict:
     return row
 
 
-def aggregate(rows: list[dict]) -> dict:
+def wilson(k: int, n: int) -> list[float]:
+    """The Wilson 95% interval of k successes in n trials."""
     from scipy import stats
 
+    ci = stats.binomtest(k, n).proportion_ci(0.95, method="wilson")
+    return [float(ci.low), float(ci.high)]
+
+
+def aggregate(rows: list[dict]) -> dict:
     out = {}
     for scene in dict.fromkeys(r["scene"] for r in rows):
         for wp in (True, False):
@@ -82,7 +88,6 @@ def aggregate(rows: list[dict]) -> dict:
             if not sel:
                 continue
             k, n = sum(r["success"] for r in sel), len(sel)
-            ci = stats.binomtest(k, n).proportion_ci(0.95, method="wilson")
             ok = [r for r in sel if r["success"]]
             out[f"{scene}/{'on' if wp else 'off'}"] = {
                 "scene": scene,
@@ -90,11 +95,45 @@ def aggregate(rows: list[dict]) -> dict:
                 "runs": n,
                 "successes": k,
                 "success_rate": k / n,
-                "ci95": [ci.low, ci.high],
+                "ci95": wilson(k, n),
                 "mean_time_success": float(np.mean([r["time"] for r in ok])) if ok else None,
                 "mean_collisions": float(np.mean([r["collisions"] for r in sel])),
             }
     return out
+
+
+def run_all(fn, jobs: list, workers: int) -> list[dict]:
+    """fn over the jobs, in `workers` processes (one job at a time each), in order."""
+    return list(run_each(fn, jobs, workers))
+
+
+def run_each(fn, jobs: list, workers: int):
+    """fn over the jobs in `workers` processes, yielding each result in order as soon as it is done."""
+    if workers <= 1:
+        yield from (fn(j) for j in jobs)
+        return
+    with ProcessPoolExecutor(workers) as pool:
+        yield from pool.map(fn, jobs, chunksize=1)
+
+
+def write_results(out: Path, argv, policies, seeds: list[int], started: float, agg: dict, rows: list[dict]) -> dict:
+    """The results file: the command that made it, its wall time, the aggregates and every run,
+    written whole (a reader never sees half of one)."""
+    command = "python " + " ".join([sys.argv[0], *(argv if argv is not None else sys.argv[1:])])
+    result = {
+        "command": command,
+        "policies": policies,
+        "seeds": seeds,
+        "wall_s": time.perf_counter() - started,
+        "machine": platform.platform(),
+        "aggregate": agg,
+        "runs": rows,
+    }
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text(json.dumps(result, indent=2) + "\n")
+    tmp.replace(out)
+    return result
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -109,23 +148,10 @@ def main(argv: list[str] | None = None) -> None:
     jobs = [(s, seed, wp, a.policies) for s in a.scenes.split(",")
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in (True, False)]  # fmt: skip
     t = time.perf_counter()
-    if a.workers > 1:
-        with ProcessPoolExecutor(a.workers) as pool:
-            rows = list(pool.map(run_one, jobs))
-    else:
-        rows = [run_one(j) for j in jobs]
-    command = "python " + " ".join([sys.argv[0], *(argv if argv is not None else sys.argv[1:])])
-    result = {
-        "command": command,
-        "policies": a.policies,
-        "seeds": [a.first_seed, a.first_seed + a.seeds - 1],
-        "wall_s": time.perf_counter() - t,
-        "machine": platform.platform(),
-        "aggregate": aggregate(rows),
-        "runs": rows,
-    }
-    a.out.parent.mkdir(parents=True, exist_ok=True)
-    a.out.write_text(json.dumps(result, indent=2) + "\n")
+    rows = run_all(run_one, jobs, a.workers)
+    result = write_results(
+        a.out, argv, a.policies, [a.first_seed, a.first_seed + a.seeds - 1], t, aggregate(rows), rows
+    )
     for key, v in result["aggregate"].items():
         print(f"{key:22s} {v['successes']:3d}/{v['runs']:<3d} success {v['success_rate']:.2f}")
     print(f"wrote {a.out} in {result['wall_s']:.0f} s")
