@@ -141,6 +141,11 @@ def env_layout(env_id: str, env_kwargs: dict[str, Any]) -> dict[str, Any]:
         env.close()
 
 
+def _plain(value):
+    """numpy values (the batched core reports layouts as arrays) as JSON numbers and lists."""
+    return value.tolist() if hasattr(value, "tolist") else float(value)
+
+
 def export_onnx(model, env_id: str, env_kwargs: dict[str, Any], path: str | os.PathLike, source: str = "") -> Path:
     """Write the model's deterministic policy to `path` (.onnx) with its metadata; checks the graph."""
     import onnx
@@ -172,7 +177,7 @@ def export_onnx(model, env_id: str, env_kwargs: dict[str, Any], path: str | os.P
         proto = onnx.load(tmp)
         proto.doc_string = "boxpush2d policy: obs (batch, N) float32 -> action, logits; see metadata 'boxpush2d'"
         entry = proto.metadata_props.add()
-        entry.key, entry.value = METADATA_KEY, json.dumps(meta, default=float)
+        entry.key, entry.value = METADATA_KEY, json.dumps(meta, default=_plain)
         onnx.checker.check_model(proto)
         onnx.save(proto, tmp)
         os.replace(tmp, path)
