@@ -129,7 +129,8 @@ def generation_line() -> str:
     return (
         f"Generating and validating one room takes {ms['furnished_room']:.0f} ms (median of {d['scenes']}; "
         f"{others}, interleaved in the same run: x{ratio['furnished_room']:.2f} of `sparse`), made by "
-        f"`{d['command']}`; the validator's clearance grids are most of it.\n"
+        f"`{d['command']}`; the validator's clearance grids are most of it. Absolute times follow the machine's "
+        "load (compare the ratio).\n"
     )
 
 
