@@ -331,9 +331,13 @@ class BatchedVecEnv(VecEnv):
 
     def reset(self):
         n = self.num_envs
+        groups: dict[str, list[int]] = {}  # envs with the same options reset together
         for i in range(n):
-            maybe_options = self._options[i] or None
-            self.reset_infos[i] = self.core.reset([i], [self._seeds[i]], maybe_options)[0]
+            groups.setdefault(repr(self._options[i] or None), []).append(i)
+        for idx in groups.values():
+            options = self._options[idx[0]] or None
+            for i, info in zip(idx, self.core.reset(idx, [self._seeds[i] for i in idx], options), strict=True):
+                self.reset_infos[i] = info
         self._returns[:] = 0.0
         self._lengths[:] = 0
         self._reset_seeds()

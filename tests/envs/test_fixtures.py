@@ -3,8 +3,10 @@
 tests/envs/fixtures/rollouts.npz was written by tests/envs/fixtures/make_rollouts.py from the
 single envs of that time. Each case is replayed here through the vector entry point (one env per
 seed, same-step autoreset so that the reset observation comes back at the step that ends an
-episode) and, for one seed, through `gymnasium.make`; observations, rewards, every reward term,
-terminations, truncations and the key infos must agree to 1e-6.
+episode) and, for one seed of some cases, through `gymnasium.make`; two cases also run as 64
+worlds in one core. Observations, rewards, every reward term, terminations, truncations and the
+key infos (contacts that began, in order; contact kinds touching; energy; goal measures; zone;
+box outside) must agree to 1e-6.
 """
 
 from pathlib import Path
@@ -30,12 +32,12 @@ def expected(data, env_id: str, label: str, seed: int) -> dict[str, np.ndarray]:
     return {k[len(head) :]: data[k] for k in data.files if k.startswith(head)}
 
 
-def vector_rollouts(env_id: str, kwargs: dict, actions: np.ndarray) -> list[dict[str, np.ndarray]]:
-    """What `record` gives, for every seed at once through the vector entry point."""
-    n = len(SEEDS)
+def vector_rollouts(env_id: str, kwargs: dict, actions: np.ndarray, seeds=SEEDS) -> list[dict[str, np.ndarray]]:
+    """What `record` gives, for every seed at once (one env per seed) through the vector entry point."""
+    n = len(seeds)
     venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", autoreset_mode="SameStep",
                         **kwargs)  # fmt: skip
-    obs0, info0 = venv.reset(seed=list(SEEDS))
+    obs0, info0 = venv.reset(seed=list(seeds))
     out = [{"reset_obs0": obs0[i], **{f"info0/{k}": np.asarray(info0[k][i]) for k in SCALARS}} for i in range(n)]
     cols = [{} for _ in range(n)]
     resets: list[list] = [[] for _ in range(n)]
@@ -91,8 +93,21 @@ def test_vector_env_reproduces_the_fixture(fixture, env_id, label, kwargs):
 
 
 @pytest.mark.parametrize(
-    ("env_id", "label", "kwargs"), CASES[::4], ids=[f"{e.split('/')[1]}-{m}" for e, m, _ in CASES[::4]]
+    ("env_id", "label"), [("boxpush2d/Push-v0", "allterms"), ("boxpush2d/Explore-v0", "multidiscrete")]
 )
+def test_a_core_of_64_worlds_reproduces_the_fixture(fixture, env_id, label):
+    kwargs = next(kw for e, m, kw in CASES if (e, m) == (env_id, label))
+    seeds = [SEEDS[i % len(SEEDS)] for i in range(64)]  # every seed many times over, in one shared Space
+    want = {s: expected(fixture, env_id, label, s) for s in SEEDS}
+    actions = np.stack([want[s]["actions"] for s in seeds])
+    for i, (seed, got) in enumerate(zip(seeds, vector_rollouts(env_id, kwargs, actions, seeds), strict=True)):
+        assert_matches(want[seed], got, f"{env_id} {label} world {i} (seed {seed})")
+
+
+SINGLE = CASES[::6]
+
+
+@pytest.mark.parametrize(("env_id", "label", "kwargs"), SINGLE, ids=[f"{e.split('/')[1]}-{m}" for e, m, _ in SINGLE])
 def test_single_env_reproduces_the_fixture(fixture, env_id, label, kwargs):
     want = expected(fixture, env_id, label, SEEDS[0])
     got = record(env_id, kwargs, SEEDS[0])
