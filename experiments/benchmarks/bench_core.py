@@ -3,8 +3,8 @@
     PYTHONPATH=. python experiments/benchmarks/bench_core.py --out experiments/benchmarks/bench.json
 
 The measurements of `boxpush2d bench --json FILE` (boxpush2d/bench.py) with the batch sizes 8 and
-64, every ray budget, one round per method, shorter blocks and PPO runs, one evaluation episode
-per budget and no subprocess memory probe; the JSON records this config and command.
+64, the 12+12 ray budget only, one round per method, shorter blocks and PPO runs, one evaluation
+episode and no subprocess memory probe; the JSON records this config and command.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from boxpush2d.bench import BenchConfig, _command, _machine, print_table, run_be
 
 REDUCED = BenchConfig(
     num_envs=(8, 64),
-    rays=(12, 30, 60),
+    rays=(12,),
     env_steps=1024,
     rounds=1,
     ppo_envs=(8, 64),
