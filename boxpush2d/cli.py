@@ -77,7 +77,12 @@ def scenes_show(
     png: Annotated[Path | None, typer.Option(help="Write a picture of the scene.")] = None,
     seed: Seed = 0,
     param: Params = None,
-    size: Annotated[int, typer.Option(help="Picture width and height [px].")] = 640,
+    size: Annotated[int, typer.Option(help="The picture fits in SIZE x SIZE pixels.")] = 640,
+    look: Annotated[
+        str, typer.Option(help="clean: the arena at its own aspect ratio; debug: the study view.")
+    ] = "clean",
+    names: Annotated[bool, typer.Option("--names/--no-names", help="Object names on the objects.")] = True,
+    scale_bar: ScaleBar = None,
 ) -> None:
     """Summarise a scene and optionally draw it."""
     from boxpush2d.scenes import resolve
@@ -93,7 +98,10 @@ def scenes_show(
     if png is not None:
         from boxpush2d.render.frames import render_scene, save_png
 
-        save_png(render_scene(spec, size=(size, size), title=spec.name), png)
+        if size < 16:
+            raise BoxPushError(f"--size {size}: must be at least 16 pixels")
+        style = chosen_look(look, names=names, scale_bar=scale_bar)
+        save_png(render_scene(spec, size=(size, size), title=spec.name, look=style), png)
         out.print(f"wrote {png}", highlight=False, soft_wrap=True)
 
 
@@ -285,25 +293,57 @@ def record_cmd(
     )
 
 
+LookOption = Annotated[
+    str,
+    typer.Option(
+        help="debug: rays, HUD, trails; clean: the arena with its walls at its own aspect ratio, no rays, no HUD."
+    ),
+]
+Fps = Annotated[
+    float | None,
+    typer.Option(help="Resample time to this frame rate (24, 30, 60) at real speed (default: one frame per decision)."),
+]
+Speed = Annotated[float, typer.Option(help="Playback speed (2: twice as fast as real time).")]
+Trails = Annotated[
+    bool | None, typer.Option("--trails/--no-trails", help="Paths behind agent and box (default: the look's).")
+]
+Names = Annotated[bool | None, typer.Option("--names/--no-names", help="Object names on the objects.")]
+ScaleBar = Annotated[bool | None, typer.Option("--scale-bar/--no-scale-bar", help="A scale bar in metres.")]
+
+
+def chosen_look(look: str, trails: bool | None = None, names: bool | None = None, scale_bar: bool | None = None):
+    from boxpush2d.render.frames import get_look
+
+    return get_look(look).but(trails=trails, names=names, scale_bar=scale_bar)
+
+
 @app.command("video")
 @user_errors
 def video_cmd(
     inputs: Annotated[list[Path], typer.Argument(help="Trajectory files or run directories.")],
     out_file: Annotated[Path, typer.Option("--out", help="Output .mp4 (H.264) or .gif.")],
     episodes: Annotated[str | None, typer.Option(help="Episode indices, e.g. 0,2,3 (default: all).")] = None,
-    fps: Annotated[float, typer.Option(help="Frames per second.")] = 10.0,
-    size: Annotated[str, typer.Option(help="Frame size WIDTHxHEIGHT of one episode.")] = "512x512",
+    fps: Fps = None,
+    speed: Speed = 1.0,
+    size: Annotated[
+        str, typer.Option(help="Frame size WIDTHxHEIGHT of one episode (clean: the box it fits in).")
+    ] = "512x512",
+    look: LookOption = "debug",
+    trails: Trails = None,
+    names: Names = None,
+    scale_bar: ScaleBar = None,
     grid: Annotated[bool, typer.Option(help="Episodes (or runs) side by side instead of one after another.")] = False,
     progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
 ) -> None:
-    """Render recorded episodes to a video without a screen."""
+    """Render recorded episodes to a video without a screen, at real speed."""
     import itertools
 
     from boxpush2d.episodes import load_trajectory
     from boxpush2d.export.run import parse_indices
-    from boxpush2d.render.video import episode_frames, grid_frames, parse_size, write_video
+    from boxpush2d.render.video import episode_frames, frame_times, grid_frames, parse_size, playback_rate, write_video
 
     wh = parse_size(size)
+    style = chosen_look(look, trails, names, scale_bar)
     chosen = []
     for path in inputs:
         eps, _ = load_trajectory(path)
@@ -313,15 +353,17 @@ def video_cmd(
             (e, f"{label} #{i}" if label else f"episode {i}")
             for i, e in zip(index, [eps[i] for i in index], strict=True)
         ]
-    streams = [episode_frames(e, wh, title=t) for e, t in chosen]
+    rate = playback_rate(chosen[0][0], fps, speed)
+    streams = [episode_frames(e, wh, title=t, look=style, fps=fps, speed=speed) for e, t in chosen]
+    counts = [len(frame_times(e, fps, speed)) for e, _ in chosen]
     if grid:
-        frames, total = grid_frames(streams), max(len(e.time) for e, _ in chosen)
+        frames, total = grid_frames(streams), max(counts)
     else:
-        frames, total = itertools.chain(*streams), sum(len(e.time) for e, _ in chosen)
-    info = write_video(frames, out_file, fps, total=total, progress=progress)
+        frames, total = itertools.chain(*streams), sum(counts)
+    info = write_video(frames, out_file, rate, total=total, progress=progress)
     note = " (padded by one pixel to even sides for H.264)" if info["padded"] else ""
-    out.print(f"wrote {out_file}: {info['frames']} frames of {info['size'][0]}x{info['size'][1]}{note}",
-              highlight=False, soft_wrap=True)  # fmt: skip
+    out.print(f"wrote {out_file}: {info['frames']} frames of {info['size'][0]}x{info['size'][1]} at {rate:g} fps"
+              f"{note}", highlight=False, soft_wrap=True)  # fmt: skip
 
 
 @app.command("ablate")
@@ -396,9 +438,17 @@ def animate_cmd(
     order: Annotated[str | None, typer.Option(help="Comma-separated box names, the order to deliver them.")] = None,
     out_dir: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out/animate"),
     seed: Annotated[int, typer.Option(help="Seed of the episode (and of a generated scene).")] = 0,
+    look: LookOption = "clean",
+    fps: Fps = None,
+    speed: Speed = 1.0,
+    size: Annotated[str, typer.Option(help="Video frame size WIDTHxHEIGHT (clean: the box it fits in).")] = "640x640",
+    trails: Trails = None,
+    names: Names = None,
+    scale_bar: ScaleBar = None,
 ) -> None:
     """Walk to each box and push it to its goal pose: trajectory, MP4, viewer HTML and a one-line summary."""
     from boxpush2d.animate import animate_main
+    from boxpush2d.render.video import parse_size
 
     animate_main(
         scene,
@@ -409,6 +459,10 @@ def animate_cmd(
         order=order,
         out=out_dir,
         seed=seed,
+        look=chosen_look(look, trails, names, scale_bar),
+        fps=fps,
+        speed=speed,
+        size=parse_size(size),
         echo=lambda line: out.print(line, highlight=False, soft_wrap=True, markup=False),
     )
 

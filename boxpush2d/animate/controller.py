@@ -205,7 +205,7 @@ class Animator:
                 first = False
             self.touching = set(info["touching"])
             self.collisions += sum(began.count(k) for k in _COLLISION_KINDS)
-            self.recorder.step(action, reward, info, began, self.collisions, success=False, targets=0)
+            self.recorder.step(action, reward, info, began, self.collisions, success=False, targets=0, phase=kind)
             self.recorder.state(env, self.t0)
             if terminated or (kind == "push" and self._passed(*env.world.pose(box)[:2], line)):
                 outcome = "reached" if kind == "push" else "arrived"

@@ -1,7 +1,7 @@
 """`boxpush2d animate`: animate a scene with a push and a navigation policy and write its outputs.
 
 Outputs in OUT: `trajectories.npz` (one Episode; `boxpush2d video OUT` and `boxpush2d view OUT`
-read it), `animation.mp4` (with the planned paths and waypoints drawn on), `viewer.html` (offline
+read it), `animation.mp4` (the clean look by default; the debug look adds rays, HUD, the planned paths and waypoints), `viewer.html` (offline
 viser player) and `summary.json`; a one-line summary is printed.
 """
 
@@ -78,13 +78,8 @@ def load_scene(scene: str | Path | SceneSpec, seed: int) -> SceneSpec:
     return resolve(scene if isinstance(scene, SceneSpec) else str(scene), seed)
 
 
-def overlay(result: AnimationResult, size: tuple[int, int]) -> Callable[[np.ndarray], np.ndarray]:
-    """Draws the planned box paths, the waypoints and every box goal onto a frame."""
-    from boxpush2d.render.frames import GOAL, View
-    from boxpush2d.scenes.geometry import rect_polygon
-
-    view = View.fit(result.scene, size)
-    goals = [g for g in result.scene.box_goals() if g is not result.scene.goal]
+def overlay(result: AnimationResult, view) -> Callable[[np.ndarray], np.ndarray]:
+    """Draws the planned box paths and the waypoints onto a frame of `view` (the debug look's extra)."""
 
     def draw(frame: np.ndarray) -> np.ndarray:
         img = frame.copy()
@@ -92,28 +87,31 @@ def overlay(result: AnimationResult, size: tuple[int, int]) -> Callable[[np.ndar
             cv2.polylines(img, [view.px(plan.path)], False, PATH_COLOR, 1, cv2.LINE_AA, shift=4)
             for p in plan.waypoints:
                 cv2.circle(img, view.pt(p), max(3, round(0.12 * view.scale)), WAYPOINT_COLOR, -1, cv2.LINE_AA)
-        for g in goals:
-            box = result.scene.box(g.box)
-            poly = rect_polygon(g.position, box.size, g.angle if g.angle is not None else box.angle)
-            cv2.polylines(img, [view.px(poly)], True, GOAL, 2, cv2.LINE_AA, shift=4)
         return img
 
     return draw
 
 
 def write_outputs(result: AnimationResult, out: Path, video: bool = True, html: bool = True,
-                  size: tuple[int, int] = (640, 640), fps: float = 10.0) -> dict[str, Path]:  # fmt: skip
+                  size: tuple[int, int] = (640, 640), fps: float | None = None, speed: float = 1.0,
+                  look="clean") -> dict[str, Path]:  # fmt: skip
+    """The trajectory, the MP4 (in `look`, at real speed: `fps` resamples, `speed` changes it), the viewer
+    page and the summary."""
     from boxpush2d.episodes import save_trajectory
     from boxpush2d.scenes.io import write_text_atomic
 
     out = Path(out)
     files = {"trajectory": save_trajectory(out / TRAJECTORY_FILE, [result.episode], meta={"animate": result.to_dict()})}
     if video:
-        from boxpush2d.render.video import episode_frames, write_video
+        from boxpush2d.render.frames import FrameRenderer, get_look
+        from boxpush2d.render.video import episode_frames, playback_rate, write_video
 
-        draw = overlay(result, size)
-        frames = (draw(f) for f in episode_frames(result.episode, size, title=result.scene.name))
-        write_video(frames, out / VIDEO_FILE, fps=fps)
+        look = get_look(look)
+        frames = episode_frames(result.episode, size, title=result.scene.name, look=look, fps=fps, speed=speed)
+        if look.name == "debug":
+            draw = overlay(result, FrameRenderer(result.scene, size, look).view)
+            frames = (draw(f) for f in frames)
+        write_video(frames, out / VIDEO_FILE, fps=playback_rate(result.episode, fps, speed))
         files["video"] = out / VIDEO_FILE
     if html:
         from boxpush2d.render.viewer import export_html
@@ -135,12 +133,21 @@ def animate_main(
     video: bool = True,
     html: bool = True,
     echo: Callable[[str], Any] = print,
+    look="clean",
+    fps: float | None = None,
+    speed: float = 1.0,
+    size: tuple[int, int] = (640, 640),
 ) -> AnimationResult:
     """`boxpush2d animate SCENE`: plan, run the controller, write trajectory, MP4, HTML and summary.
 
     SCENE is a catalog name, a YAML file or a family name (generated with `seed`). Errors a user can
     make (unknown scene or style, a box with no path, a policy of the wrong task) raise BoxPushError.
     """
+    from boxpush2d.render.frames import get_look
+    from boxpush2d.render.video import check_rate
+
+    look = get_look(look)  # bad options fail before the animation runs
+    check_rate(fps), check_rate(speed, "--speed", "times real speed")
     spec = load_scene(scene, seed)
     push_role, nav_role = resolve_roles(push, navigate, style)
     if SCRIPTED in (push_role.label, nav_role.label):
@@ -152,7 +159,7 @@ def animate_main(
         echo(f"policies: push {push_role.label}, navigate {nav_role.label}")
     config = ControllerConfig(waypoints=parse_switch(waypoints, "--waypoints"))
     result = Animator(spec, push_role, nav_role, config, parse_order(order), seed).run()
-    files = write_outputs(result, Path(out), video=video, html=html)
+    files = write_outputs(result, Path(out), video=video, html=html, size=size, fps=fps, speed=speed, look=look)
     echo(result.summary())
     echo("wrote " + ", ".join(str(p) for p in files.values()))
     return result

@@ -1,6 +1,6 @@
 """The trajectory file: what happened in one or many episodes, saved without pickle.
 
-Format `boxpush2d-trajectory`, version 2: one `.npz` archive (numpy, `allow_pickle=False`) holding
+Format `boxpush2d-trajectory`, version 3: one `.npz` archive (numpy, `allow_pickle=False`) holding
 a JSON header as a uint8 array under `header`, and per episode i the arrays `e{i}/<name>`:
 
     time      (T+1,)        [s] simulated time; row 0 is the state after reset
@@ -14,6 +14,10 @@ a JSON header as a uint8 array under `header`, and per episode i the arrays `e{i
     energy    (T,)          [J] work against floor friction on the boxes in the decision
     success   (T,)          1 on the decision that finished the goal
     collisions, targets (T,) the episode's running counts of agent collisions and targets
+    phase     (T,)          index into header `phases` (navigate, push, settle, rest) of the decision
+    contact_box    (T+1,)   index into `bodies` of the box the agent touches, -1 when none
+    contact_face   (T+1,)   index into header `faces` (+x, +y, -x, -y: outward normal in the box's frame)
+    contact_offset (T+1,)   [m] where along that face, from its middle (see `episodes.labels`)
     rays      (T+1, R)      optional: hit fraction of each agent ray
     ray_tags  (T+1, R)      optional: index into header `ray_tags` of the tag hit, -1 on a miss
 
@@ -22,8 +26,13 @@ ray layout of the recorded sensor (`ray_owner`, per ray `ray_angles` [rad] from 
 `ray_offsets` [m] from its centre to where the ray starts, `ray_length` [m]; see
 `RaySensor.layout()`), and free-form `meta`.
 
-Version 1 files (no `ray_offsets`, no `ray_owner`) still load: their rays were the agent's and started at
-its radius, so that is what the migration fills in.
+The agent's facing is its recorded angle, its direction of travel comes from its velocity
+(`Episode.travel`), so the two stay apart.
+
+Older files still load. Version 1 (no `ray_offsets`, no `ray_owner`): its rays were the agent's and
+started at its radius, so that is what the migration fills in. Versions 1 and 2 (no phases, no contact):
+the phase is `push` where the agent touched a box in the decision and `navigate` elsewhere, the contact
+comes from the poses, as a plain env episode records them.
 """
 
 from __future__ import annotations
@@ -38,18 +47,20 @@ from typing import Any
 
 import numpy as np
 
+from boxpush2d.episodes import labels
 from boxpush2d.errors import BoxPushError
 from boxpush2d.scenes.spec import SceneSpec
 
 FORMAT = "boxpush2d-trajectory"
-VERSION = 2
-READS = (1, 2)  # versions load_trajectory accepts; older ones are migrated on load
+VERSION = 3
+READS = (1, 2, 3)  # versions load_trajectory accepts; older ones are migrated on load
 TRAJECTORY_FILE = "trajectories.npz"  # the name of a run's (or an animation's) trajectories
 CONTACT_KINDS = (
     "agent-box", "agent-obstacle", "agent-wall", "agent-agent", "box-box", "box-obstacle", "box-wall",
 )  # fmt: skip
 ARRAYS = ("time", "pose", "velocity", "action", "reward", "terms", "began", "touching", "energy", "success",
           "collisions", "targets")  # fmt: skip
+LABELS = ("phase", "contact_box", "contact_face", "contact_offset")  # since version 3
 
 
 class TrajectoryError(BoxPushError):
@@ -84,6 +95,35 @@ class Episode:
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     seed: int | None = None
     meta: dict[str, Any] = field(default_factory=dict)
+    phase: np.ndarray | None = None  # (T,) index into labels.PHASES; None: from contact (see __post_init__)
+    contact_box: np.ndarray | None = None  # (T+1,) index into bodies, -1: none
+    contact_face: np.ndarray | None = None  # (T+1,) index into labels.FACES, -1: none
+    contact_offset: np.ndarray | None = None  # (T+1,) [m]
+
+    def __post_init__(self) -> None:
+        # Labels not given (older files, hand-made episodes) are what a plain env episode records.
+        if self.phase is None:
+            k = CONTACT_KINDS.index("agent-box")
+            touched = np.asarray(self.touching).reshape(-1, len(CONTACT_KINDS))[:, k] > 0
+            self.phase = np.where(touched, labels.phase_index("push"), labels.phase_index("navigate")).astype(np.int8)
+        if self.contact_box is None or self.contact_face is None or self.contact_offset is None:
+            self.contact_box, self.contact_face, self.contact_offset = labels.box_contacts(
+                self.scene, self.bodies, self.pose, self.agent
+            )
+
+    @property
+    def agent(self) -> str:
+        """The agent the episode is about: the one named in meta, else the scene's first."""
+        name = self.meta.get("agent") or self.ray_owner
+        return name if name in self.bodies else (self.scene.agents[0].name if self.scene.agents else "")
+
+    def phases(self) -> list[str]:
+        """The phase name of every decision."""
+        return [labels.PHASES[int(k)] for k in self.phase]
+
+    def travel(self, name: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(T+1,) speed [m/s] and direction of travel [rad] of a body (NaN while it stands still)."""
+        return labels.travel(self.velocity[:, self.body_index(name or self.agent)])
 
     @property
     def steps(self) -> int:
@@ -129,6 +169,8 @@ class Episode:
             "ray_length": self.ray_length,
             "ray_offsets": self.ray_offsets,
             "ray_owner": self.ray_owner,
+            "phases": list(labels.PHASES),
+            "faces": list(labels.FACES),
             "env_id": self.env_id,
             "env_kwargs": self.env_kwargs,
             "seed": self.seed,
@@ -142,6 +184,8 @@ def _arrays(ep: Episode) -> dict[str, np.ndarray]:
         "time": ep.time, "pose": ep.pose, "velocity": ep.velocity, "action": ep.action, "reward": ep.reward,
         "terms": ep.term_values, "began": ep.began, "touching": ep.touching, "energy": ep.energy,
         "success": ep.success, "collisions": ep.collisions, "targets": ep.targets,
+        "phase": ep.phase, "contact_box": ep.contact_box, "contact_face": ep.contact_face,
+        "contact_offset": ep.contact_offset,
     }  # fmt: skip
     if ep.rays is not None:
         out["rays"], out["ray_tags"] = ep.rays, ep.ray_tags
@@ -250,6 +294,14 @@ def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, A
                 h = _migrate_v1(h, scene)
             except Exception as err:  # noqa: BLE001 - a v1 header naming an agent its scene lacks
                 raise TrajectoryError(f"{path}: episode {i}: cannot migrate its version 1 rays ({err})") from None
+        found = {n: files[f"e{i}/{n}"] for n in LABELS if f"e{i}/{n}" in files}
+        if version >= 3:
+            missing = [n for n in LABELS if n not in found]
+            if missing:
+                raise TrajectoryError(f"{path}: episode {i} lacks arrays {', '.join(missing)}")
+            bad = [n for n in LABELS[1:] if len(found[n]) != t + 1] + (["phase"] if len(found["phase"]) != t else [])
+            if bad or not np.isin(found["phase"], range(len(labels.PHASES))).all():
+                raise TrajectoryError(f"{path}: episode {i} has invalid label arrays: {', '.join(bad) or 'phase'}")
         rays = files.get(f"e{i}/rays")
         if rays is not None and len(h.get("ray_offsets", [])) != len(h.get("ray_angles", [])):
             raise TrajectoryError(
@@ -284,6 +336,7 @@ def load_trajectory(path: str | os.PathLike) -> tuple[list[Episode], dict[str, A
                 env_kwargs=h.get("env_kwargs", {}),
                 seed=h.get("seed"),
                 meta=h.get("meta", {}),
+                **found,  # absent before version 3: __post_init__ derives them
             )  # fmt: skip
         )
     return episodes, header.get("meta", {})

@@ -12,10 +12,11 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from boxpush2d.episodes import labels
 from boxpush2d.episodes.format import CONTACT_KINDS, Episode
 from boxpush2d.scenes.spec import SceneSpec
 
-ROWS = ("action", "reward", "terms", "began", "touching", "energy", "success", "collisions", "targets")
+ROWS = ("action", "reward", "terms", "began", "touching", "energy", "success", "collisions", "targets", "phase")
 
 
 class EpisodeRecorder:
@@ -80,10 +81,12 @@ class EpisodeRecorder:
         collisions: int | None = None,
         success: bool | None = None,
         targets: int | None = None,
+        phase: str | None = None,
     ) -> None:
         """Record one decision; `began`, `collisions`, `success` and `targets` default to the env's info
         (the animator gives its own: contacts going on across a phase switch did not begin, and its
-        counts run over the whole animation)."""
+        counts run over the whole animation). `phase` (one of `labels.PHASES`) is the controller's; by
+        default it is `push` while the agent touches a box in the decision, else `navigate`."""
         r = self.rows
         terms = {k[len("reward/") :]: float(v) for k, v in info.items() if k.startswith("reward/")}
         self.terms += [t for t in terms if t not in self.terms]
@@ -97,6 +100,7 @@ class EpisodeRecorder:
         r["success"].append(bool(info["is_success"]) if success is None else success)
         r["collisions"].append(int(info["collisions"]) if collisions is None else collisions)
         r["targets"].append(int(info["targets"]) if targets is None else targets)
+        r["phase"].append(labels.phase_index(phase or labels.phase_from_contact(info["touching"])))
 
     def mark_success(self) -> None:
         """Mark the last decision as the one that finished the task."""
@@ -135,6 +139,7 @@ class EpisodeRecorder:
             success=np.array(r["success"], dtype=bool),
             collisions=np.array(r["collisions"], dtype=np.int32),
             targets=np.array(r["targets"], dtype=np.int32),
+            phase=np.array(r["phase"], dtype=np.int8),
             rays=np.stack(self.rays) if layout else None,
             ray_tags=np.stack(self.tags) if layout else None,
             ray_tag_names=list(layout["tags"]) if layout else [],

@@ -1,5 +1,10 @@
 """Top-down frames drawn with OpenCV into RGB numpy arrays: one renderer for scenes, env frames
-and videos. The world frame's +y points up on screen."""
+and videos. The world frame's +y points up on screen.
+
+Two looks: `debug` (rays coloured by what they hit, a HUD, trails, a title; the arena letterboxed into
+the asked size) for studies, and `clean` (the arena with its walls filling a frame of its own aspect
+ratio, no rays, no HUD, no title; trails, object names and a scale bar only when asked) for clips.
+"""
 
 from __future__ import annotations
 
@@ -26,8 +31,43 @@ RAY_COLORS = {
 
 
 @dataclass(frozen=True)
+class Look:
+    """What a frame shows besides the scene and its bodies."""
+
+    name: str
+    rays: bool
+    hud: bool  # HUD lines and the title
+    trails: bool
+    names: bool = False  # object names on the objects
+    scale_bar: bool = False
+    whole: bool = False  # the frame takes the aspect ratio of the arena with its walls
+
+    def but(self, **changes: bool | None) -> Look:
+        """This look with the options that are not None changed."""
+        from dataclasses import replace
+
+        return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+
+LOOKS = {
+    "debug": Look("debug", rays=True, hud=True, trails=True),
+    "clean": Look("clean", rays=False, hud=False, trails=False, whole=True),
+}
+
+
+def get_look(look: Look | str, option: str = "--look") -> Look:
+    if isinstance(look, Look):
+        return look
+    if look not in LOOKS:
+        from boxpush2d.errors import BoxPushError
+
+        raise BoxPushError(f"{option} '{look}': expected one of {', '.join(LOOKS)}")
+    return LOOKS[look]
+
+
+@dataclass(frozen=True)
 class View:
-    """Maps world metres to pixels for an arena, fitted into `size` with a margin."""
+    """Maps world metres to pixels for an arena and its walls, fitted into `size`."""
 
     width: int
     height: int
@@ -37,10 +77,35 @@ class View:
 
     @classmethod
     def fit(cls, spec: SceneSpec, size: tuple[int, int] = (512, 512), margin_px: int = 8) -> View:
+        """The arena with its walls centred in a frame of exactly `size`, `margin_px` clear around it."""
         w, h = size
-        aw, ah = spec.arena.width, spec.arena.height
+        t = spec.arena.wall_thickness
+        aw, ah = spec.arena.width + 2 * t, spec.arena.height + 2 * t
         scale = min((w - 2 * margin_px) / aw, (h - 2 * margin_px) / ah)
-        return cls(w, h, scale, (w - aw * scale) / 2, (h - ah * scale) / 2)
+        return cls(w, h, scale, (w - aw * scale) / 2 + t * scale, (h - ah * scale) / 2 + t * scale)
+
+    @classmethod
+    def whole(cls, spec: SceneSpec, size: tuple[int, int] = (512, 512)) -> View:
+        """The largest frame within `size` of the arena-with-walls' aspect ratio (even sides, for H.264),
+        the walls' outer edges on the frame's edges."""
+        t = spec.arena.wall_thickness
+        aw, ah = spec.arena.width + 2 * t, spec.arena.height + 2 * t
+        s = min(size[0] / aw, size[1] / ah)
+
+        def even(v: float, up: bool = False) -> int:
+            return max(2, 2 * (round(v / 2) if up else int(v / 2)))
+
+        by_width = (even(s * aw), even(even(s * aw) * ah / aw, up=True))
+        by_height = (even(even(s * ah) * aw / ah, up=True), even(s * ah))
+        fits = [(w, h) for w, h in (by_width, by_height) if w <= size[0] and h <= size[1]] or [by_height]
+
+        def slack(wh: tuple[int, int]) -> float:  # [px] left blank beside the walls by rounding
+            k = min(wh[0] / aw, wh[1] / ah)
+            return max(wh[0] - k * aw, wh[1] - k * ah)
+
+        w, h = min(fits, key=slack)
+        scale = min(w / aw, h / ah)
+        return cls(w, h, scale, (w - aw * scale) / 2 + t * scale, (h - ah * scale) / 2 + t * scale)
 
     def px(self, pts) -> np.ndarray:
         p = np.asarray(pts, dtype=float).reshape(-1, 2)
@@ -79,17 +144,21 @@ HUD_INK = (20, 20, 20)
 
 
 class FrameRenderer:
-    """Draws frames of one scene; the static layer (floor, zones, goal, obstacles) is drawn once."""
+    """Draws frames of one scene in a look; the static layer (floor, zones, goals, obstacles, scale bar)
+    is drawn once. `size` is the frame's size for the debug look and the box a clean frame fits in;
+    `frame_size` is what comes out."""
 
-    def __init__(self, spec: SceneSpec, size: tuple[int, int] = (512, 512)):
+    def __init__(self, spec: SceneSpec, size: tuple[int, int] = (512, 512), look: Look | str = "debug"):
         self.spec = spec
         self.size = (int(size[0]), int(size[1]))
-        self.view = View.fit(spec, self.size)
+        self.look = get_look(look)
+        self.view = View.whole(spec, self.size) if self.look.whole else View.fit(spec, self.size)
+        self.frame_size = (self.view.width, self.view.height)
         self.background = self._static()
 
     def _static(self) -> np.ndarray:
         spec, view = self.spec, self.view
-        img = np.full((self.size[1], self.size[0], 3), 255, dtype=np.uint8)
+        img = np.full((view.height, view.width, 3), 255, dtype=np.uint8)
         w, h, t = spec.arena.width, spec.arena.height, spec.arena.wall_thickness
         _poly(img, view, [(-t, -t), (w + t, -t), (w + t, h + t), (-t, h + t)], WALL)
         _poly(img, view, [(0, 0), (w, 0), (w, h), (0, h)], friction_shade(spec.floor.friction))
@@ -97,9 +166,24 @@ class FrameRenderer:
             _poly(img, view, z.polygon, friction_shade(z.friction))
         if spec.goal is not None:
             _draw_goal(img, view, spec)
+        for g in spec.goals:  # the further box goals (the animation delivers them in turn)
+            _draw_box_pose(img, view, spec, g)
         for ob in spec.obstacles:
             _poly(img, view, obstacle_polygon(ob), ob.color)
+        if self.look.scale_bar:
+            _scale_bar(img, view, spec)
         return img
+
+    def _labels(self, img: np.ndarray, poses: Mapping[str, tuple[float, float, float]]) -> None:
+        spec = self.spec
+        where = [(z.name, np.mean(np.asarray(z.polygon, dtype=float), axis=0)) for z in spec.floor.zones]
+        where += [(ob.name, np.mean(obstacle_polygon(ob), axis=0)) for ob in spec.obstacles]
+        for body in (*spec.boxes, *spec.agents):
+            x, y, _ = poses.get(body.name, (*body.position, body.angle))
+            offset = body.radius + 0.25 if body in spec.agents else 0.0  # beside the agent, on the box
+            where.append((body.name, np.array([x, y + offset])))
+        for name, centre in where:
+            _label(img, self.view.pt(centre), name, _font_scale(self.view))
 
     def draw(
         self,
@@ -111,9 +195,11 @@ class FrameRenderer:
     ) -> np.ndarray:
         """A frame: bodies at `poses` (default: the scene's), rays as (start, end, tag hit) coloured
         by what they hit, `trails` as past (x, y) points per body name, and HUD text lines."""
-        spec, view = self.spec, self.view
+        spec, view, look = self.spec, self.view, self.look
         img = self.background.copy()
         poses = poses or {}
+        rays = rays if look.rays else ()
+        trails = trails if look.trails else None
         for name, pts in (trails or {}).items():
             if len(pts) > 1:
                 kind = "agent" if any(a.name == name for a in spec.agents) else "box"
@@ -125,16 +211,50 @@ class FrameRenderer:
             x, y, a = poses.get(b.name, (*b.position, b.angle))
             _poly(img, view, rect_polygon((x, y), b.size, a), b.color)
             _poly(img, view, rect_polygon((x, y), b.size, a), (80, 50, 20), filled=False)
-            _arrow(img, view, x, y, a, 0.45 * b.size[0], (80, 50, 20))
+            if look.hud:  # the debug look marks the box's heading
+                _arrow(img, view, x, y, a, 0.45 * b.size[0], (80, 50, 20))
         for ag in spec.agents:
             x, y, a = poses.get(ag.name, (*ag.position, ag.angle))
             r = max(2, round(ag.radius * view.scale))
             cv2.circle(img, view.pt((x, y)), r, ag.color, -1, lineType=cv2.LINE_AA)
             _arrow(img, view, x, y, a, ag.radius * 1.2, (255, 255, 255))
-        lines = ([title] if title else []) + list(hud)
+        if look.names:
+            self._labels(img, poses)
+        lines = ([title] if title else []) + list(hud) if look.hud else []
         if lines:
             _hud_panel(img, lines, scale=max(0.35, min(0.5, self.size[0] / 1000)))
         return img
+
+
+def _font_scale(view: View) -> float:
+    return max(0.3, min(0.6, view.width / 1400))
+
+
+def _label(img: np.ndarray, centre: tuple[int, int], text: str, scale: float) -> None:
+    """Text centred on a point, dark on a light outline so it reads on any floor or object."""
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    (tw, th), _ = cv2.getTextSize(text, font, scale, 1)
+    org = (int(centre[0] - tw / 2), int(centre[1] + th / 2))
+    cv2.putText(img, text, org, font, scale, (255, 255, 255), 3, cv2.LINE_AA)
+    cv2.putText(img, text, org, font, scale, HUD_INK, 1, cv2.LINE_AA)
+
+
+def nice_length(span: float) -> float:
+    """The largest 1, 2 or 5 times a power of ten that is at most `span` [m]."""
+    exp = math.floor(math.log10(span))
+    return max(m * 10.0**exp for m in (1, 2, 5) if m * 10.0**exp <= span)
+
+
+def _scale_bar(img: np.ndarray, view: View, spec: SceneSpec) -> None:
+    """A bar of a round length (about a fifth of the arena's width) in the arena's lower-left corner."""
+    length = nice_length(spec.arena.width / 5)
+    x0, y0 = 0.04 * spec.arena.width, 0.05 * spec.arena.height
+    a, b = view.pt((x0, y0)), view.pt((x0 + length, y0))
+    tick = max(3, round(0.01 * view.width))
+    cv2.line(img, a, b, HUD_INK, 2, cv2.LINE_AA)
+    for p in (a, b):
+        cv2.line(img, (p[0], p[1] - tick), (p[0], p[1] + tick), HUD_INK, 2, cv2.LINE_AA)
+    _label(img, ((a[0] + b[0]) // 2, a[1] - 2 * tick), f"{length:g} m", _font_scale(view))
 
 
 def _hud_panel(img: np.ndarray, lines: Sequence[str], scale: float) -> None:
@@ -158,9 +278,10 @@ def render_scene(
     title: str | None = None,
     trails: Mapping[str, np.ndarray] | None = None,
     hud: Sequence[str] = (),
+    look: Look | str = "debug",
 ) -> np.ndarray:
     """One frame of a scene (see FrameRenderer.draw); for many frames keep a FrameRenderer."""
-    return FrameRenderer(spec, size).draw(poses, rays, trails, hud, title)
+    return FrameRenderer(spec, size, look).draw(poses, rays, trails, hud, title)
 
 
 def _tolerance_circle(img, view: View, goal, thickness: int) -> None:
@@ -168,22 +289,18 @@ def _tolerance_circle(img, view: View, goal, thickness: int) -> None:
     cv2.circle(img, view.pt(goal.position), radius, GOAL, thickness, cv2.LINE_AA)
 
 
+def _draw_box_pose(img, view: View, spec: SceneSpec, g) -> None:
+    box = spec.box(g.box)
+    _tolerance_circle(img, view, g, 1)
+    if g.angle is not None:
+        _poly(img, view, rect_polygon(g.position, box.size, g.angle), GOAL, filled=False, thickness=2)
+        _arrow(img, view, *g.position, g.angle, 0.6 * box.size[0], GOAL)
+
+
 def _draw_goal(img, view: View, spec: SceneSpec) -> None:
     g = spec.goal
     if g.kind == "box_pose":
-        box = spec.box(g.box)
-        angle = g.angle if g.angle is not None else 0.0
-        _tolerance_circle(img, view, g, 1)
-        if g.angle is not None:
-            _poly(
-                img,
-                view,
-                rect_polygon(g.position, box.size, angle),
-                GOAL,
-                filled=False,
-                thickness=2,
-            )
-            _arrow(img, view, *g.position, angle, 0.6 * box.size[0], GOAL)
+        _draw_box_pose(img, view, spec, g)
     elif g.kind == "agent_reach":
         _tolerance_circle(img, view, g, 2)
     elif g.kind == "touch_target":

@@ -1,4 +1,9 @@
-"""Headless video export of trajectories: H.264 MP4 (yuv420p, plays in browsers) or GIF."""
+"""Headless video export of trajectories: H.264 MP4 (yuv420p, plays in browsers) or GIF.
+
+A clip plays at real speed: without `fps` one frame per recorded state at the decision rate; with `fps`
+(24, 30, 60, ...) time is resampled, the poses interpolated on SE(2) between decisions. `speed` changes
+the playback speed on purpose (2: twice as fast).
+"""
 
 from __future__ import annotations
 
@@ -9,28 +14,62 @@ import imageio.v2 as imageio
 import numpy as np
 
 from boxpush2d.episodes import Episode
+from boxpush2d.episodes.resample import check_rate, held_index, interpolate_poses, sample_times
 from boxpush2d.errors import BoxPushError
-from boxpush2d.render.frames import FrameRenderer, sheet
+from boxpush2d.render.frames import FrameRenderer, Look, get_look, sheet
 
 FORMATS = (".mp4", ".gif")
+
+
+def decision_time(ep: Episode) -> float:
+    """[s] of simulated time between recorded states (the median, so one odd step does not matter)."""
+    return float(np.median(np.diff(ep.time))) if len(ep.time) > 1 else 0.1
+
+
+def playback_rate(ep: Episode, fps: float | None, speed: float = 1.0) -> float:
+    """Frames per second of the file: `fps` when resampling, else the decision rate times `speed`."""
+    check_rate(speed, "--speed", "times real speed")
+    return float(fps) if check_rate(fps) is not None else speed / decision_time(ep)
+
+
+def frame_times(ep: Episode, fps: float | None = None, speed: float = 1.0) -> np.ndarray:
+    """Simulated times [s] of the frames: every recorded state without `fps`; with it, one frame every
+    speed / fps seconds of simulated time (so `fps` frames play one second times `speed`), the last
+    state included."""
+    if check_rate(fps) is None:
+        return np.asarray(ep.time, dtype=float)
+    step = check_rate(speed, "--speed", "times real speed") / fps
+    return float(ep.time[0]) + sample_times(float(ep.time[-1] - ep.time[0]), step)
 
 
 def episode_frames(
     ep: Episode,
     size: tuple[int, int] = (512, 512),
-    rays: bool = True,
-    trails: bool = True,
-    hud: bool = True,
+    rays: bool | None = None,
+    trails: bool | None = None,
+    hud: bool | None = None,
     title: str | None = None,
+    look: Look | str = "debug",
+    fps: float | None = None,
+    speed: float = 1.0,
 ) -> Iterator[np.ndarray]:
-    """One frame per recorded state (T + 1 of them): the start, then after each decision."""
-    renderer = FrameRenderer(ep.scene, size)
+    """Frames of an episode in a look (`rays`, `trails`, `hud` override the look's choice). Without `fps`
+    one per recorded state (T + 1: the start, then after each decision); with `fps` resampled in time
+    (see `frame_times`), poses interpolated on SE(2), rays and HUD of the last state before the frame."""
+    renderer = FrameRenderer(ep.scene, size, get_look(look).but(rays=rays, trails=trails, hud=hud))
     tracked = [n for n in (ep.meta.get("agent"), ep.meta.get("box")) if n]
-    for t in range(len(ep.time)):
-        poses = {n: tuple(ep.pose[t, i]) for i, n in enumerate(ep.bodies)}
-        segs = _ray_segments(ep, t) if rays else []
-        tr = {n: ep.path(n)[: t + 1, :2] for n in tracked} if trails else None
-        lines = _hud(ep, t) if hud else []
+    times = frame_times(ep, fps, speed)
+    exact = fps is None
+    poses_at = ep.pose if exact else interpolate_poses(ep.time, ep.pose, times)
+    held = np.arange(len(ep.time)) if exact else held_index(ep.time, times)
+    look_now = renderer.look
+    for f, t in enumerate(held):
+        poses = {n: tuple(poses_at[f, i]) for i, n in enumerate(ep.bodies)}
+        segs = _ray_segments(ep, t) if look_now.rays else []
+        tr = None
+        if look_now.trails:
+            tr = {n: np.vstack([ep.path(n)[: t + 1, :2], [poses[n][:2]]]) for n in tracked}
+        lines = _hud(ep, t, times[f]) if look_now.hud else []
         yield renderer.draw(poses, segs, tr, lines, title)
 
 
@@ -41,8 +80,8 @@ def _ray_segments(ep: Episode, t: int):
     return [(tuple(s), tuple(e), tag) for s, e, tag in zip(start, end, tags, strict=True)]
 
 
-def _hud(ep: Episode, t: int) -> list[str]:
-    lines = [f"t {ep.time[t]:5.1f} s   step {t}/{ep.steps}"]
+def _hud(ep: Episode, t: int, now: float | None = None) -> list[str]:
+    lines = [f"t {ep.time[t] if now is None else now:5.1f} s   step {t}/{ep.steps}"]
     if t > 0:
         lines.append(f"reward {ep.reward[t - 1]:+.3f}   return {ep.reward[:t].sum():+.2f}")
         terms = "  ".join(f"{n} {v:+.2f}" for n, v in zip(ep.terms, ep.term_values[t - 1], strict=True) if v)
@@ -84,8 +123,7 @@ def write_video(frames: Iterable[np.ndarray], out: str | Path, fps: float = 10.0
     out = Path(out)
     if out.suffix.lower() not in FORMATS:
         raise BoxPushError(f"{out}: unknown video format '{out.suffix}'; allowed: {', '.join(FORMATS)}")
-    if fps <= 0:
-        raise BoxPushError(f"--fps must be positive, got {fps}")
+    check_rate(fps)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.stem}.tmp{out.suffix}")
     if out.suffix.lower() == ".mp4":

@@ -86,7 +86,7 @@ def _rewrite(src, dst, header_change=None, drop=None):
 
 def test_wrong_version_format_and_missing_arrays(tmp_path):
     src = save_trajectory(tmp_path / "t.npz", recorded(episodes=1))
-    with pytest.raises(TrajectoryError, match="version 99; this boxpush2d reads versions 1, 2"):
+    with pytest.raises(TrajectoryError, match="version 99; this boxpush2d reads versions 1, 2, 3"):
         load_trajectory(_rewrite(src, tmp_path / "v.npz", lambda h: h.update(version=99)))
     with pytest.raises(TrajectoryError, match="format 'movie'"):
         load_trajectory(_rewrite(src, tmp_path / "f.npz", lambda h: h.update(format="movie")))

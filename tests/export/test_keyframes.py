@@ -11,6 +11,7 @@ from typer.testing import CliRunner
 
 from boxpush2d.cli import app
 from boxpush2d.episodes import load_trajectory
+from boxpush2d.export.keyframes import RIG_COLUMNS
 
 
 def test_csv_per_body_equals_the_trajectory(random_run, tmp_path):
@@ -23,8 +24,9 @@ def test_csv_per_body_equals_the_trajectory(random_run, tmp_path):
         for k, body in enumerate(ep.bodies):
             with open(tmp_path / "kf" / f"episode{i}_{body}.csv", newline="") as f:
                 rows = list(csv.reader(f))
-            assert rows[0] == ["t", "x", "y", "theta"] and len(rows) == ep.steps + 2
-            got = np.array(rows[1:], dtype=float)
+            rig = list(RIG_COLUMNS) if body == ep.agent else []
+            assert rows[0] == ["t", "x", "y", "theta", *rig] and len(rows) == ep.steps + 2
+            got = np.array([r[:4] for r in rows[1:]], dtype=float)
             np.testing.assert_allclose(got[:, 0], ep.time - ep.time[0], rtol=0, atol=1e-12)
             np.testing.assert_allclose(got[:, 1:3], ep.pose[:, k, :2], rtol=0, atol=1e-12)  # full precision
             np.testing.assert_allclose(np.cos(got[:, 3]), np.cos(ep.pose[:, k, 2]), atol=1e-12)

@@ -61,7 +61,8 @@ def test_grid_gif_lays_episodes_side_by_side(tmp_path, trajectory):
                                  "--size", "100x80", "--fps", "5", "--no-progress"])  # fmt: skip
     assert result.exit_code == 0, result.output
     frames = imageio.mimread(out)
-    assert len(frames) == 13 and frames[0].shape[:2] == (80 + 4, 2 * 100 + 6)
+    # 12 decisions of 0.1 s resampled at 5 fps: frames at 0, 0.2, ..., 1.2 s
+    assert len(frames) == 7 and frames[0].shape[:2] == (80 + 4, 2 * 100 + 6)
     assert not np.array_equal(frames[0], frames[-1])
 
 
