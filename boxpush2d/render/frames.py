@@ -176,8 +176,11 @@ class FrameRenderer:
 
     def _labels(self, img: np.ndarray, poses: Mapping[str, tuple[float, float, float]]) -> None:
         spec = self.spec
-        where = [(z.name, np.mean(np.asarray(z.polygon, dtype=float), axis=0)) for z in spec.floor.zones]
-        where += [(ob.name, np.mean(obstacle_polygon(ob), axis=0)) for ob in spec.obstacles]
+        for z in spec.floor.zones:  # in the zone's upper-left corner, clear of what stands on it
+            poly = np.asarray(z.polygon, dtype=float)
+            x0, y1 = poly[:, 0].min(), poly[:, 1].max()
+            _label(img, self.view.pt((x0, y1)), z.name, _font_scale(self.view), anchor="top-left")
+        where = [(ob.name, np.mean(obstacle_polygon(ob), axis=0)) for ob in spec.obstacles]
         for body in (*spec.boxes, *spec.agents):
             x, y, _ = poses.get(body.name, (*body.position, body.angle))
             offset = body.radius + 0.25 if body in spec.agents else 0.0  # beside the agent, on the box
@@ -227,16 +230,24 @@ class FrameRenderer:
 
 
 def _font_scale(view: View) -> float:
-    return max(0.3, min(0.6, view.width / 1400))
+    return max(0.33, min(0.6, max(view.width, view.height) / 1300))
 
 
-def _label(img: np.ndarray, centre: tuple[int, int], text: str, scale: float) -> None:
-    """Text centred on a point, dark on a light outline so it reads on any floor or object."""
+def _label(img: np.ndarray, at: tuple[int, int], text: str, scale: float, anchor: str = "centre") -> None:
+    """Text centred on a point (or with its top-left corner just inside it), dark on a translucent light
+    backing so it reads on any floor or object."""
     font = cv2.FONT_HERSHEY_SIMPLEX
-    (tw, th), _ = cv2.getTextSize(text, font, scale, 1)
-    org = (int(centre[0] - tw / 2), int(centre[1] + th / 2))
-    cv2.putText(img, text, org, font, scale, (255, 255, 255), 3, cv2.LINE_AA)
-    cv2.putText(img, text, org, font, scale, HUD_INK, 1, cv2.LINE_AA)
+    (tw, th), base = cv2.getTextSize(text, font, scale, 1)
+    if anchor == "centre":
+        x, y = int(at[0] - tw / 2), int(at[1] + th / 2)
+    else:
+        x, y = at[0] + 3, at[1] + th + 3
+    h, w = img.shape[:2]
+    x0, y0, x1, y1 = max(x - 2, 0), max(y - th - 2, 0), min(x + tw + 2, w), min(y + base, h)
+    if x1 > x0 and y1 > y0:
+        region = img[y0:y1, x0:x1]
+        region[:] = (0.35 * region + 0.65 * 255).astype(np.uint8)
+    cv2.putText(img, text, (x, y), font, scale, HUD_INK, 1, cv2.LINE_AA)
 
 
 def nice_length(span: float) -> float:
@@ -246,9 +257,10 @@ def nice_length(span: float) -> float:
 
 
 def _scale_bar(img: np.ndarray, view: View, spec: SceneSpec) -> None:
-    """A bar of a round length (about a fifth of the arena's width) in the arena's lower-left corner."""
+    """A bar of a round length (about a fifth of the arena's width) in the arena's lower-right corner
+    (agents mostly start lower left)."""
     length = nice_length(spec.arena.width / 5)
-    x0, y0 = 0.04 * spec.arena.width, 0.05 * spec.arena.height
+    x0, y0 = 0.96 * spec.arena.width - length, 0.05 * spec.arena.height
     a, b = view.pt((x0, y0)), view.pt((x0 + length, y0))
     tick = max(3, round(0.01 * view.width))
     cv2.line(img, a, b, HUD_INK, 2, cv2.LINE_AA)

@@ -30,59 +30,94 @@ GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_outside_circle", "
 
 class Arena(Closed):
     width: PosFloat  # [m]
+    """Inner width along x [m]; the walls lie outside it."""
     height: PosFloat  # [m]
+    """Inner height along y [m]; the walls lie outside it."""
     wall_thickness: PosFloat = 1.0  # [m] walls lie outside [0, width] x [0, height]
+    """Thickness of the four border walls [m], built outside [0, width] x [0, height]."""
 
 
 class Zone(Closed):
     """A floor region with its own friction; later zones lie over earlier ones."""
 
     name: str
+    """Name of the zone (shown by the name overlay)."""
     polygon: Polygon
+    """Outline of the zone as a list of at least 3 [x, y] points [m] in the world frame."""
     friction: Friction
+    """Coulomb floor friction coefficient in the zone, 0-2 (dimensionless)."""
 
 
 class Floor(Closed):
     friction: Friction = 0.5
+    """Coulomb floor friction coefficient where no zone lies, 0-2 (dimensionless)."""
     zones: tuple[Zone, ...] = ()
+    """Regions of their own friction; a later zone lies over an earlier one."""
 
 
 class Agent(Closed):
     name: str = "agent"
+    """Unique name of the agent, used by goals and in trajectories."""
     position: Vec2
+    """Start position [x, y] of the agent's centre [m]."""
     angle: float = 0.0  # [rad]
+    """Start heading [rad], counter-clockwise from +x."""
     radius: PosFloat = 0.5  # [m]
+    """Radius of the agent's disc [m]."""
     mass: PosFloat = 10.0  # [kg]
+    """Mass [kg]; floor friction on it is friction x mass x g."""
     max_force: PosFloat = 400.0  # [N] the drive's force limit
+    """Force limit of the drive that servos the agent's velocity [N]; heavy boxes slow it down."""
     max_speed: PosFloat = 3.0  # [m/s]
+    """Speed the drive commands at full action [m/s]."""
     max_angular_speed: PosFloat = 3.0  # [rad/s]
+    """Turn rate the drive commands at full action [rad/s]."""
     friction: Friction = 0.5  # contact friction against other bodies
+    """Contact friction of the agent against boxes, obstacles and walls, 0-2."""
     tag: str = "agent"
+    """Tag that rays report when they hit the agent."""
     color: Color = (40, 110, 220)
+    """Fill colour: an RGB triple 0-255, e.g. [40, 110, 220]."""
 
 
 class Box(Closed):
     name: str = "box"
+    """Unique name of the box, used by goals and in trajectories."""
     position: Vec2
+    """Start position [x, y] of the box's centre [m]."""
     angle: float = 0.0  # [rad]
+    """Start orientation [rad], counter-clockwise from +x."""
     size: Size2  # [m] along the box's x and y axes
+    """Side lengths [along x, along y] of the box in its own frame [m]."""
     mass: PosFloat = 10.0  # [kg]
+    """Mass [kg]; floor friction resists it with friction x mass x g."""
     friction: Friction = 0.5  # contact friction of its sides; floor friction comes from the floor
+    """Contact friction of the box's sides, 0-2; its floor friction comes from the floor."""
     tag: str = "box"
+    """Tag that rays report when they hit the box."""
     color: Color = (235, 140, 40)
+    """Fill colour: an RGB triple 0-255, e.g. [235, 140, 40]."""
 
 
 class Obstacle(Closed):
     """A static obstacle: a rectangle (`position`, `size`, `angle`) or a convex `polygon`."""
 
     name: str
+    """Name of the obstacle (shown by the name overlay and in validation messages)."""
     position: Vec2 | None = None
+    """Centre [x, y] of a rectangular obstacle [m] (with `size`; not with `polygon`)."""
     size: Size2 | None = None
+    """Side lengths [along x, along y] of a rectangular obstacle [m]."""
     angle: float = 0.0  # [rad]
+    """Orientation of a rectangular obstacle [rad], counter-clockwise from +x."""
     polygon: Polygon | None = None
+    """Outline of a convex obstacle as a list of at least 3 [x, y] points [m] (instead of position and size)."""
     friction: Friction = 0.5
+    """Contact friction of the obstacle's sides, 0-2."""
     tag: str = "obstacle"
+    """Tag that rays report when they hit the obstacle."""
     color: Color = (110, 110, 110)
+    """Fill colour: an RGB triple 0-255, e.g. [110, 110, 110]."""
 
     @model_validator(mode="after")
     def _one_shape(self) -> Obstacle:
@@ -98,13 +133,18 @@ class Target(Closed):
     """A square object the agent must touch (exploration); it is a sensor, not a wall."""
 
     position: Vec2
+    """Centre [x, y] of the target square [m]."""
     size: Size2 = (3.0, 3.0)
+    """Side lengths [along x, along y] of the target [m]."""
     tag: str = "target"
+    """Tag that rays report when they hit the target."""
 
 
 class Tolerance(Closed):
     position: PosFloat = 0.5  # [m] epsilon_p
+    """Distance within which a position counts as reached, epsilon_p [m]."""
     angle: PosFloat = 0.26  # [rad] epsilon_phi
+    """Angle within which an orientation counts as reached, epsilon_phi [rad]."""
 
 
 _GOAL_FIELDS: dict[str, tuple[set[str], set[str]]] = {
@@ -119,17 +159,29 @@ _GOAL_FIELDS: dict[str, tuple[set[str], set[str]]] = {
 
 class Goal(Closed):
     kind: Literal["box_pose", "agent_reach", "touch_target", "box_outside_circle", "box_in_region"]
+    """What finishes the episode: box_pose, agent_reach, touch_target, box_outside_circle or box_in_region."""
     box: str | None = None  # default: the first box
+    """Name of the box the goal is about (box_pose, box_in_region); default: the first box."""
     agent: str | None = None  # default: the first agent
+    """Name of the agent the goal is about (agent_reach, touch_target); default: the first agent."""
     boxes: tuple[str, ...] | None = None  # box_outside_circle: which boxes count (default all)
+    """box_outside_circle: the names of the boxes that count (default: all)."""
     position: Vec2 | None = None
+    """The goal position [x, y] [m] (box_pose: of the box's centre; agent_reach: of the agent's)."""
     angle: float | None = None  # omitted: orientation is ignored (epsilon_phi -> infinity)
+    """box_pose: the box's goal orientation [rad]; omitted, orientation does not count."""
     symmetric: bool = False  # a box's pose also matches when turned by pi
+    """box_pose: the orientation also matches turned by pi (for boxes whose two ends look alike)."""
     tolerance: Tolerance = Tolerance()
+    """How close counts as reached: position [m] and angle [rad]."""
     target: Target | None = None
+    """touch_target: the square the agent must touch."""
     center: Vec2 | None = None
+    """box_outside_circle: centre [x, y] of the circle [m]."""
     radius: PosFloat | None = None
+    """box_outside_circle: radius of the circle [m]."""
     polygon: Polygon | None = None
+    """box_in_region: the region, a list of at least 3 [x, y] points [m]."""
 
     @model_validator(mode="before")
     @classmethod
@@ -164,16 +216,25 @@ class SceneSpec(Closed):
     """A whole scene. Serialise with :meth:`to_yaml`; build physics with `physics.World(spec)`."""
 
     name: str
+    """Name of the scene (catalog name, or the family's)."""
     arena: Arena
+    """The walled rectangle everything lies in."""
     floor: Floor = Floor()
+    """Floor friction and its zones."""
     agents: Annotated[tuple[Agent, ...], Field(min_length=1)]
+    """The agents (at least one); the envs drive the first."""
     boxes: tuple[Box, ...] = ()
+    """The movable boxes."""
     obstacles: tuple[Obstacle, ...] = ()
+    """The static obstacles: rectangles or convex polygons."""
     goal: Goal | None = None
+    """The task's goal, which the envs use."""
     # Further box_pose goals, one per box, for scenes where several boxes each have their own pose
     # (the animation process delivers them in turn); `goal` stays the goal that the envs use.
     goals: tuple[Goal, ...] = ()
+    """Further box_pose goals, one per box, that the animation delivers in turn after `goal`."""
     meta: dict[str, Any] = {}  # provenance, e.g. the family, parameters and seed that made it
+    """Free-form provenance, e.g. the family, parameters and seed that made the scene."""
 
     @model_validator(mode="after")
     def _finite_meta(self) -> SceneSpec:

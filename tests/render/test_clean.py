@@ -91,8 +91,8 @@ def test_names_and_scale_bar_are_optional_overlays():
     assert (
         np.abs(named[y - 8 : y + 8, x - 30 : x + 30].astype(int) - plain[y - 8 : y + 8, x - 30 : x + 30]) > 60
     ).any()
-    lower_left = (slice(int(0.8 * r.view.height), None), slice(0, int(0.5 * r.view.width)))
-    assert not np.array_equal(barred[lower_left], plain[lower_left])
+    lower_right = (slice(int(0.8 * r.view.height), None), slice(int(0.5 * r.view.width), None))
+    assert not np.array_equal(barred[lower_right], plain[lower_right])
     assert np.array_equal(barred[: r.view.height // 2], plain[: r.view.height // 2])  # only down there
 
 

@@ -1,0 +1,64 @@
+"""Scene fields are documented (JSON Schema descriptions, the README reference) and a value of the wrong
+form gets an error that says the expected form; the README stands alone (its design notes, its stills)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from boxpush2d.cli import app
+from boxpush2d.scenes import catalog, catalog_names
+from boxpush2d.scenes.reference import END, START, reference
+from boxpush2d.scenes.spec import SceneSpec
+
+ROOT = Path(__file__).resolve().parents[2]
+ROOM = """name: room
+arena: {width: 8.0, height: 6.0}
+agents: [{position: [1, 1]}]
+boxes: [{name: chair, position: [4, 3], size: [0.6, 0.6], COLOR}]
+"""
+
+
+@pytest.mark.parametrize(
+    ("value", "expected"),
+    [
+        ("color: brown", "color: Input should be a valid tuple; expected a list of 3 integers 0-255 (fill colour: "
+                         "an RGB triple 0-255, e.g. [235, 140, 40])"),
+        ("color: [300, 0, 0]", "color[0]: Input should be less than or equal to 255"),
+        ("mass: heavy", "mass: Input should be a valid number, unable to parse string as a number; expected a "
+                        "number > 0 (mass [kg]"),
+        ("angle: [1, 2]", "angle: Input should be a valid number; expected a number (start orientation [rad]"),
+    ],
+)  # fmt: skip
+def test_type_errors_say_the_expected_form(tmp_path, value, expected):
+    f = tmp_path / "room.yaml"
+    f.write_text(ROOM.replace("COLOR", value))
+    result = CliRunner().invoke(app, ["scenes", "validate", str(f)])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert expected in " ".join(result.output.split()), result.output
+
+
+def test_every_scene_field_has_a_json_schema_description():
+    schema = SceneSpec.model_json_schema()
+    models = {"SceneSpec": schema, **schema["$defs"]}
+    missing = [f"{m}.{k}" for m, d in models.items() for k, v in d.get("properties", {}).items()
+               if not v.get("description")]  # fmt: skip
+    assert not missing and len(models) >= 10
+    assert "RGB triple 0-255" in schema["$defs"]["Box"]["properties"]["color"]["description"]
+    assert "pi" in schema["$defs"]["Goal"]["properties"]["symmetric"]["description"]
+
+
+def test_the_readme_reference_is_the_schema_and_stands_alone():
+    readme = (ROOT / "README.md").read_text()
+    section = readme.split(START, 1)[1].split(END, 1)[0]
+    assert section.strip() == reference().strip(), "run: python docs/scene_reference.py"
+    for key in ("color", "tag", "goals", "symmetric", "wall_thickness", "max_force", "tolerance", "zones"):
+        assert f"| `{key}` |" in section
+    assert "../shared" not in readme and "(docs/design.md)" in readme and (ROOT / "docs" / "design.md").exists()
+    for image in re.findall(r"\]\((docs/img/[^)]+\.png)\)", readme):
+        assert (ROOT / image).exists(), image
+    assert {p.stem for p in (ROOT / "docs" / "img").glob("*.png")} == set(catalog_names())  # python docs/stills.py
+    assert catalog("living_room").boxes  # the stills show the catalog as it is
