@@ -163,3 +163,9 @@ def test_exports_carry_phase_facing_travel_and_contact(tmp_path, animation):
     agent = doc["episodes"][0]["bodies"]["agent"]
     assert agent["phase"] == [r["phase"] for r in rows] and doc["rig"]["phases"] == list(PHASES)
     assert "phase" not in doc["episodes"][0]["bodies"]["crate"]
+    import pygltflib
+
+    res = CliRunner().invoke(app, ["export", str(path), "--gltf", str(tmp_path / "a.glb")])
+    assert res.exit_code == 0, res.output
+    rig = pygltflib.GLTF2.load(str(tmp_path / "a.glb")).animations[0].extras["rig"]
+    assert rig["agent"] == "agent" and rig["phase"] == agent["phase"] and rig["contact_face"] == agent["contact_face"]
