@@ -17,7 +17,7 @@ BROWSER_TIMEOUT = 20.0  # [s] the bound on every wait in a page
 THREE_VERSION = "0.187.0"  # three.js from npm, for the pages that play glTF
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")  # per module: a test that starts its own playwright must find none running
 def browser():
     if not CHROMIUM.exists():
         pytest.skip(f"{CHROMIUM} is missing: CI installs Debian's chromium (tests/render/BROWSER_SETUP.md)")
