@@ -25,7 +25,6 @@ an animation's extras name its `scene_index`.
 
 from __future__ import annotations
 
-import math
 import os
 import tempfile
 from pathlib import Path
@@ -36,7 +35,7 @@ import pygltflib as g
 
 from boxpush2d.episodes import Episode
 from boxpush2d.errors import BoxPushError
-from boxpush2d.export.keyframes import episode_summary, keyframes
+from boxpush2d.export.keyframes import check_fps, episode_summary, keyframes
 from boxpush2d.render.meshes import (
     AGENT_HEIGHT,
     BOX_HEIGHT,
@@ -255,8 +254,7 @@ def export_gltf(
         raise BoxPushError(f"--meshes '{meshes}': expected one of {', '.join(MESH_STYLES)}")
     if not episodes:
         raise BoxPushError(f"{source or 'input'}: no episodes to export")
-    if fps is not None and not (math.isfinite(fps) and fps > 0):
-        raise BoxPushError(f"--fps {fps}: expected a positive number of keyframes per second")
+    check_fps(fps)
     b = _Builder()
     layouts: list[tuple[dict, int, dict[str, int]]] = []
     for i, ep in episodes.items():
