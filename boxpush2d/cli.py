@@ -277,7 +277,7 @@ def eval_cmd(
         results[str(path)] = {"env": env_id, "aggregate": agg, "episodes": rows}
         all_rows += [{"model": str(path), **r} for r in rows]
     keys = list(next(iter(results.values()))["aggregate"])
-    table = Table("metric", *[Text(Path(m).name or m) for m in results])
+    table = Table("metric", *[escape(Path(m).name or m) for m in results])
     for k in keys:
         table.add_row(Text(k), *[Text(format_value(r["aggregate"].get(k))) for r in results.values()])
     out.print(table)

@@ -411,3 +411,12 @@ def test_validate_names_the_tasks_a_scene_suits():
     )
     assert result.exit_code == 0 and "suits boxpush2d/Explore-v0" in " ".join(result.output.split()), result.output
     assert "boxpush2d/Push-v0" not in result.output  # no box to push
+
+
+def test_user_text_in_tables_is_printed_literally(tmp_path):
+    import shutil
+
+    run = tmp_path / "pol[red]x"
+    shutil.copytree(ROOT / "experiments" / "animation" / "policies" / "default_push", run)
+    result = runner.invoke(app, ["eval", str(run), "--episodes", "1"])
+    assert result.exit_code == 0 and "pol[red]x" in result.output, result.output

@@ -14,7 +14,12 @@ def task_fit(spec: SceneSpec) -> dict[str, str | None]:
     fit: dict[str, str | None] = {}
     for env_id in ENV_IDS:
         try:
-            gym.make(env_id, scene=spec).close()  # the constructor builds the world, sensors and goal
+            env = gym.make(env_id, scene=spec)  # the constructor builds the world, sensors and goal
+            try:
+                env.reset(seed=0)
+                env.step(env.action_space.sample())  # the reward terms read the task's bodies
+            finally:
+                env.close()
             fit[env_id] = None
         except Exception as err:  # noqa: BLE001 - a report: every refusal is a reason, not a crash
             fit[env_id] = str(err).splitlines()[0] or type(err).__name__

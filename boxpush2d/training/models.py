@@ -38,7 +38,12 @@ _RESET_BY_SETUP = (
 # Rebuilt from the algorithm's hyperparameters (the run config's value, else the algorithm's default).
 _FROM_HYPERPARAMETERS = ("clip_range", "clip_range_vf", "train_freq")
 _ACTIVATIONS = ("SiLU", "Tanh", "ReLU", "ELU", "LeakyReLU", "GELU")
-_POLICY_KWARGS = {"net_arch", "activation_fn", "use_sde", "ortho_init", "log_std_init", "lstm_hidden_size"}
+# Policy kwargs rebuilt from their readable form: plain values, a layer list and a named activation.
+_POLICY_KWARGS = {
+    "net_arch", "activation_fn", "use_sde", "ortho_init", "log_std_init", "full_std", "use_expln", "squash_output",
+    "n_critics", "share_features_extractor", "normalize_images", "lstm_hidden_size", "n_lstm_layers",
+    "shared_lstm", "enable_critic_lstm",
+}  # fmt: skip
 
 
 # What an honest SB3 file's pickles name (measured on ppo, recurrent_ppo, sac and dqn files). The
