@@ -17,6 +17,7 @@ _SHIFT = 4
 WALL = (60, 60, 60)
 GOAL = (30, 160, 60)
 TARGET = (240, 120, 30)
+REGION = (200, 235, 200)  # a box_in_region goal's fill
 RAY_COLORS = {
     None: (200, 200, 200),
     "obstacle": (220, 60, 60),
@@ -189,7 +190,7 @@ def _draw_goal(img, view: View, spec: SceneSpec) -> None:
     elif g.kind == "touch_target":
         _poly(img, view, target_polygon(g.target), TARGET)
     elif g.kind == "box_in_region":
-        _poly(img, view, g.polygon, (200, 235, 200))
+        _poly(img, view, g.polygon, REGION)
         _poly(img, view, g.polygon, GOAL, filled=False, thickness=2)
     elif g.kind == "box_outside_circle":
         cv2.circle(img, view.pt(g.center), round(g.radius * view.scale), GOAL, 2, cv2.LINE_AA)
