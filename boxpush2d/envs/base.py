@@ -18,6 +18,7 @@ from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.observations import PARTS, require_parts
 from boxpush2d.errors import ConfigError
 from boxpush2d.physics import RaySensor, RaySensorConfig, World
+from boxpush2d.physics.camera import CameraConfig
 from boxpush2d.rewards import RewardFn, RewardParams, Snapshot, StepContext, resolve_weights
 from boxpush2d.rewards.context import stack_params
 from boxpush2d.scenes import FAMILIES, resolve
@@ -33,6 +34,7 @@ TUNABLE = ("scene_params", "rewards", "reward_params", "randomize", "max_steps",
 class SensorsConfig(Closed):
     agent: RaySensorConfig | None = None
     box: RaySensorConfig | None = None
+    camera: CameraConfig | None = None  # the goal's agent's egocentric image (observation key "image")
 
 
 class RandomizeConfig(Closed):
@@ -89,6 +91,8 @@ class BoxPushEnv(gym.Env):
         for part in cfg.observation:
             if part in ("agent_rays", "box_rays") and getattr(cfg.sensors, part.split("_")[0]) is None:
                 problems.append(f"observation: '{part}' needs sensors.{part.split('_')[0]}")
+        if not cfg.observation and cfg.sensors.camera is None:
+            problems.append("observation: no parts listed and no sensors.camera: the env would observe nothing")
         if problems:
             raise ConfigError(problems, f"{self.ENV_ID} kwargs")
         require_parts(cfg.observation)
@@ -101,10 +105,14 @@ class BoxPushEnv(gym.Env):
         self._new_episode(self._draw_scene(np.random.default_rng(0)))
         self.action_space = self.mode.space
         sizes = [PARTS[p].size(self) for p in cfg.observation]
-        low = np.concatenate([np.full(n, PARTS[p].low) for p, n in zip(cfg.observation, sizes, strict=True)])
-        high = np.concatenate([np.full(n, PARTS[p].high) for p, n in zip(cfg.observation, sizes, strict=True)])
+        pairs = list(zip(cfg.observation, sizes, strict=True))
+        low = np.concatenate([np.full(n, PARTS[p].low) for p, n in pairs] or [np.zeros(0)])
+        high = np.concatenate([np.full(n, PARTS[p].high) for p, n in pairs] or [np.zeros(0)])
         self.observation_space = spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
         self._low, self._high = low, high
+        self._camera = None
+        if cfg.sensors.camera is not None:
+            self.observation_space = observation_dict(cfg.sensors.camera, self.observation_space)
 
     # --- scene and episode ------------------------------------------------------------------
     def _draw_scene(self, rng: np.random.Generator) -> SceneSpec:
@@ -179,9 +187,21 @@ class BoxPushEnv(gym.Env):
             orientation_error=np.array([self.orientation_error()]),
         )
 
-    def _observe(self) -> np.ndarray:
-        values = np.concatenate([PARTS[p].read(self) for p in self.config.observation])
-        return np.clip(values, self._low, self._high).astype(np.float32)
+    def _observe(self) -> np.ndarray | dict[str, np.ndarray]:
+        parts = [PARTS[p].read(self) for p in self.config.observation]
+        values = np.clip(np.concatenate(parts) if parts else np.zeros(0), self._low, self._high).astype(np.float32)
+        camera = self.config.sensors.camera
+        if camera is None:
+            return values
+        if self._camera is None or self._camera_scene is not self.scene:  # a batch of one world
+            from boxpush2d.physics.camera import CameraBatch
+
+            self._camera = self._camera or CameraBatch(1, camera)
+            self._camera.load(0, self.scene, self.world.names, self.agent_name)
+            self._camera_scene = self.scene
+        state = np.array([[self.world.pose(n) for n in self.world.names]])
+        image = self._camera.render([0], state)[0].copy()
+        return observation_value(image, values)
 
     # --- gymnasium API ----------------------------------------------------------------------
     # --- the curriculum channel -------------------------------------------------------------
@@ -352,6 +372,21 @@ class BoxPushEnv(gym.Env):
         rays = [seg for s in self.sensors.values() for seg in s.segments()]
         hud = [f"t {self.world.time:5.1f} s  return {self.episode_return:+.2f}"]
         return renderer.draw(poses, rays, hud=hud)
+
+
+def observation_dict(camera: CameraConfig, vector: spaces.Box) -> spaces.Dict:
+    """The observation space of an env with a camera: its image and, if the task lists any, the vector parts."""
+    from boxpush2d.physics.camera import camera_space
+
+    items = {"image": camera_space(camera)}
+    if vector.shape[0]:
+        items["vector"] = vector
+    return spaces.Dict(items)
+
+
+def observation_value(image: np.ndarray, vector: np.ndarray) -> dict[str, np.ndarray]:
+    """An observation of `observation_dict`'s space (batched or not: the last axis of vector is the part)."""
+    return {"image": image, "vector": vector} if vector.shape[-1] else {"image": image}
 
 
 def behind_box_goal(spec: SceneSpec, margin: float = 0.3) -> SceneSpec:

@@ -29,9 +29,10 @@ from numba import njit
 
 from boxpush2d.envs import goals
 from boxpush2d.envs.actions import make_action_mode
-from boxpush2d.envs.base import OBSTACLE_KINDS, BoxPushEnv
+from boxpush2d.envs.base import OBSTACLE_KINDS, BoxPushEnv, observation_value
 from boxpush2d.envs.observations import PARTS, VELOCITY_BOUND
 from boxpush2d.errors import PhysicsGuardError
+from boxpush2d.physics.camera import CameraBatch
 from boxpush2d.physics.contacts import _KIND_ORDER
 from boxpush2d.physics.raycast import RayBatch, _poly_distance
 from boxpush2d.physics.world import ITERATIONS, G, World
@@ -442,6 +443,7 @@ class Core:
             self.history[k] = np.zeros((n, sc.stack, sc.count * sc.ray_width))
         self._fresh = np.ones(n, dtype=bool)
         self.obs = np.zeros((n, int(edges[-1])), dtype=np.float32)
+        self.camera = CameraBatch(n, cfg.sensors.camera) if cfg.sensors.camera is not None else None
         self.n_boxes_obs = len(s0.scene.boxes)
         # per-world episode state
         self.steps = np.zeros(n, dtype=np.int64)
@@ -631,6 +633,8 @@ class Core:
         # sensors
         sensors = [slot.sensors.get(k) for k in self.sensor_keys]
         self.rays.load(i, world, sensors, names)
+        if self.camera is not None:
+            self.camera.load(i, spec, names, slot.agent_name)
         self._fresh[i] = True
         self._loaded[i] = True
 
@@ -877,6 +881,21 @@ class Core:
         for key, sl in self._ray_parts:
             values[:, sl] = self.history[key][idx].reshape(len(idx), -1)
         self.obs[idx] = np.clip(values, self.low, self.high)
+        if self.camera is not None:
+            self.camera.render(idx, state)
+
+    def observations(self, copy: bool = True) -> np.ndarray | dict[str, np.ndarray]:
+        """Every world's observation: the (N, dim) array, or with a camera a dict of (N, ...) arrays."""
+        vector = self.obs.copy() if copy else self.obs
+        if self.camera is None:
+            return vector
+        return observation_value(self.camera.images.copy() if copy else self.camera.images, vector)
+
+    def observation_of(self, i: int) -> np.ndarray | dict[str, np.ndarray]:
+        """World i's observation (a copy)."""
+        if self.camera is None:
+            return self.obs[i].copy()
+        return observation_value(self.camera.images[i].copy(), self.obs[i].copy())
 
     def sync(self, idx=None) -> None:
         """Copy the arrays' state into the slots (world time, episode counters, the sensors' last

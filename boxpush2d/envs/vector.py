@@ -157,7 +157,7 @@ class BatchedVectorEnv(VectorEnv):
         self._autoreset_envs = np.zeros(num_envs, dtype=np.bool_)
 
     def _out(self) -> np.ndarray:
-        return self.core.obs.copy() if self.copy else self.core.obs
+        return self.core.observations(self.copy)
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
         n = self.num_envs
@@ -196,7 +196,7 @@ class BatchedVectorEnv(VectorEnv):
             infos = step_infos(core, active & ~done)
             final_obs = np.full(n, None, dtype=object)
             for i in np.flatnonzero(done):
-                final_obs[i] = core.obs[i].copy()
+                final_obs[i] = core.observation_of(i)
             idx = np.flatnonzero(done)
             resets = core.reset(idx)
             items = [(int(i), {**info, "final_obs": final_obs[i]}) for i, info in zip(idx, resets, strict=True)]
@@ -336,7 +336,7 @@ class BatchedVecEnv(VecEnv):
         self._lengths[:] = 0
         self._reset_seeds()
         self._reset_options()
-        return self.core.obs.copy()
+        return self.core.observations()
 
     def step_async(self, actions: np.ndarray) -> None:
         self.actions = actions
@@ -368,13 +368,13 @@ class BatchedVecEnv(VecEnv):
                 if self.monitor:
                     episode = {"r": round(float(self._returns[i]), 6), "l": int(self._lengths[i]), "t": now}
                     dict.__setitem__(info, "episode", episode)
-                dict.__setitem__(info, "terminal_observation", core.obs[i].copy())
+                dict.__setitem__(info, "terminal_observation", core.observation_of(i))
             for i, reset_info in zip(done_idx, core.reset(done_idx), strict=True):
                 self.reset_infos[i] = reset_info
             self._returns[done_idx] = 0.0
             self._lengths[done_idx] = 0
         infos.reward_terms = {f"reward/{k}": (v, core.term_mask[k]) for k, v in out["parts"].items()}
-        return core.obs.copy(), rewards, dones, infos
+        return core.observations(), rewards, dones, infos
 
     def close(self) -> None:
         self.core.close()

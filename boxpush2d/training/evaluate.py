@@ -139,7 +139,7 @@ def _check_spaces(env: gym.Env, policy: Policy) -> None:
     model = getattr(policy, "model", None)
     if model is None:
         return
-    want, got = model.observation_space.shape, env.observation_space.shape
+    want, got = _shapes(model.observation_space), _shapes(env.observation_space)
     if want != got:
         from boxpush2d.errors import BoxPushError
 
@@ -147,3 +147,10 @@ def _check_spaces(env: gym.Env, policy: Policy) -> None:
             f"the model expects observations of shape {want} but this env gives {got}: evaluate the "
             "model's run directory (it holds the env's settings) or an env configured like it"
         )
+
+
+def _shapes(space: gym.Space):
+    """A Box's shape, or {key: shape} of a Dict (a camera env's image and vector)."""
+    if isinstance(space, gym.spaces.Dict):
+        return {k: v.shape for k, v in space.spaces.items()}
+    return space.shape

@@ -216,6 +216,16 @@ def make_env(cfg: RunConfig):
     return venv
 
 
+def policy_name(algo: str, observation_space) -> str:
+    """SB3's policy for the space: MLP for a vector, MultiInput (a CNN on the camera's `image`,
+    an MLP on the rest) for a Dict; the LSTM variants for recurrent PPO."""
+    from gymnasium import spaces
+
+    if isinstance(observation_space, spaces.Dict):
+        return "MultiInputLstmPolicy" if algo == "recurrent_ppo" else "MultiInputPolicy"
+    return "MlpLstmPolicy" if algo == "recurrent_ppo" else "MlpPolicy"
+
+
 def _new_model(cfg: RunConfig, venv):
     cls = algo_class(cfg.algo)
     net = cfg.network
@@ -223,9 +233,8 @@ def _new_model(cfg: RunConfig, venv):
         "net_arch": [net.hidden_units] * net.num_layers,
         "activation_fn": ACTIVATIONS[net.activation],
     }
-    policy = "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy"
     return cls(
-        policy,
+        policy_name(cfg.algo, venv.observation_space),
         venv,
         seed=cfg.seed,
         device="cpu",
