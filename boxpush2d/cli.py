@@ -430,8 +430,15 @@ def animate_cmd(
 def bench_cmd(
     json_out: Annotated[Path | None, typer.Option("--json", help="Write the results as JSON here.")] = None,
     quick: Annotated[bool, typer.Option(help="A ~20 s smoke run.")] = False,
+    camera: Annotated[bool, typer.Option(help="Camera envs against the ray env instead.")] = False,
 ) -> None:
-    """Batched vs reference vector env, the physics-only limit, PPO throughput and memory, as ratios."""
+    """Batched vs reference vector env, the physics-only limit, PPO throughput and memory, as ratios;
+    with --camera, the camera envs' throughput against the ray env's."""
+    if camera:
+        from boxpush2d.bench_camera import camera_bench_main
+
+        camera_bench_main(json_out, quick)
+        return
     from boxpush2d.bench import bench_main
 
     bench_main(json_out, quick)

@@ -92,3 +92,16 @@ def test_a_camera_config_error_names_the_field():
         gym.make("boxpush2d/Push-v0", sensors={"camera": {"channels": "depth"}})
     with pytest.raises(ConfigError, match="observe nothing"):
         gym.make("boxpush2d/Push-v0", sensors={"agent": None, "box": None}, observation=[])
+
+
+def test_camera_bench_runs_end_to_end_on_a_tiny_config():
+    from boxpush2d.bench_camera import CameraBenchConfig, camera_kwargs, run_camera_bench
+
+    kw = camera_kwargs("boxpush2d/Push-v0", "tags", 64, 12.0)
+    assert kw["observation"] == ["goal_in_box", "orientation", "box_in_agent", "agent_velocity"]
+    result = run_camera_bench(CameraBenchConfig(num_envs=2, steps=5, rounds=1, cameras=(("rgb", 64),)))
+    rows = {r["env"]: r for r in result["rows"]}
+    assert set(rows) == {"rays 12+12", "camera rgb 64x64"}
+    assert rows["rays 12+12"]["vs_rays"] == 1.0 and rows["camera rgb 64x64"]["steps_per_s"] > 0
+    (aim,) = result["aims"].values()
+    assert aim["value"] == rows["camera rgb 64x64"]["vs_rays"]
