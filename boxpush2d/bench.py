@@ -497,21 +497,26 @@ def print_table(result: dict[str, Any], console=None) -> None:
 
 def bench_main(json_out: Path | None, quick: bool) -> dict[str, Any]:
     """Run the benchmark (`quick`: a ~20 s smoke run), print the table, write JSON if asked."""
+    return run_and_report(run_bench, QUICK if quick else BenchConfig(), print_table, json_out, quick)
+
+
+def run_and_report(run, cfg, printer, json_out: Path | None, quick: bool) -> dict[str, Any]:
+    """`run(cfg, progress)` under a status line; the result with its command, machine and load
+    printed by `printer(result, console)` and written as JSON if asked (also `bench --camera`)."""
     from rich.console import Console
 
     console = Console()
     if not console.is_terminal:  # a log or a pipe: keep the table's columns whole
         console = Console(width=160)
-    cfg = QUICK if quick else BenchConfig()
     load = list(os.getloadavg())
     started = time.perf_counter()
     with console.status("benchmark") as status:
-        result = run_bench(cfg, progress=lambda msg: status.update(msg))
+        result = run(cfg, progress=lambda msg: status.update(msg))
     result["quick"] = quick
     result["wall_s"] = time.perf_counter() - started
     result["command"] = _command()
     result["machine"] = {**_machine(), "load_average_at_start": load}
-    print_table(result, console)
+    printer(result, console)
     if json_out is not None:
         json_out = Path(json_out)
         json_out.parent.mkdir(parents=True, exist_ok=True)

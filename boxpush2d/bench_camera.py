@@ -12,10 +12,7 @@ alike; the figures are ratios camera / ray of env steps per second. Aim: >= 1/3 
 
 from __future__ import annotations
 
-import json
-import os
 import statistics
-import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -97,24 +94,7 @@ def print_camera_table(result: dict[str, Any], console) -> None:
 
 
 def camera_bench_main(json_out: Path | None, quick: bool) -> dict[str, Any]:
-    from rich.console import Console
+    from boxpush2d.bench import run_and_report
 
-    from boxpush2d.bench import _command, _machine
-
-    console = Console()
-    if not console.is_terminal:
-        console = Console(width=160)
-    cfg = QUICK if quick else CameraBenchConfig()
-    load = list(os.getloadavg())
-    started = time.perf_counter()
-    with console.status("camera benchmark") as status:
-        result = run_camera_bench(cfg, progress=lambda msg: status.update(msg))
-    result.update(quick=quick, wall_s=time.perf_counter() - started, command=_command(),
-                  machine={**_machine(), "load_average_at_start": load})  # fmt: skip
-    print_camera_table(result, console)
-    if json_out is not None:
-        json_out = Path(json_out)
-        json_out.parent.mkdir(parents=True, exist_ok=True)
-        json_out.write_text(json.dumps(result, indent=2) + "\n")
-        console.print(f"wrote {json_out}")
-    return result
+    return run_and_report(run_camera_bench, QUICK if quick else CameraBenchConfig(), print_camera_table,
+                          json_out, quick)  # fmt: skip
