@@ -72,7 +72,13 @@ class ModelFileError(BoxPushError):
     """A model file that is not a readable SB3 model of the expected kind, or carries pickled code."""
 
 
-def policy_name(algo: str) -> str:
+def policy_name(algo: str, observation_space=None) -> str:
+    """SB3's policy for the space: MLP for a vector, MultiInput (a CNN on the camera's `image`,
+    an MLP on the rest) for a Dict; the LSTM variants for recurrent PPO."""
+    from gymnasium import spaces
+
+    if isinstance(observation_space, spaces.Dict):
+        return "MultiInputLstmPolicy" if algo == "recurrent_ppo" else "MultiInputPolicy"
     return "MlpLstmPolicy" if algo == "recurrent_ppo" else "MlpPolicy"
 
 
@@ -237,7 +243,7 @@ def safe_custom_objects(
             continue
         _check_pickle(key, value, path)
         if key == "policy_class":
-            objects[key] = cls.policy_aliases[policy_name(algo)]
+            objects[key] = cls.policy_aliases[policy_name(algo, observation_space)]
         elif key == "policy_kwargs":
             objects[key] = _policy_kwargs(value, path)
         elif key == "observation_space":

@@ -22,7 +22,7 @@ from boxpush2d.errors import BoxPushError, ConfigError
 from boxpush2d.files import RunDir, atomic_path, write_text_atomic
 from boxpush2d.training.config import RunConfig, algo_class, check_algo_action_space, load_run_config
 from boxpush2d.training.evaluate import evaluate, model_policy, write_csv
-from boxpush2d.training.models import load_model
+from boxpush2d.training.models import load_model, policy_name
 from boxpush2d.training.normalize import NormStats, RunningNorm
 
 ACTIVATIONS = {"silu": torch.nn.SiLU, "tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
@@ -302,10 +302,13 @@ def policy_kwargs(cfg: RunConfig) -> dict[str, Any]:
 
 
 def _new_model(cfg: RunConfig, venv):
+    from gymnasium import spaces
+
     cls = algo_class(cfg.algo)
-    policy = "MlpLstmPolicy" if cfg.algo == "recurrent_ppo" else "MlpPolicy"
+    if cfg.network.normalize_observations and not isinstance(venv.observation_space, spaces.Box):
+        raise ConfigError(["network.normalize_observations: needs a vector observation (a Box), not a camera's Dict"])
     return cls(
-        policy,
+        policy_name(cfg.algo, venv.observation_space),
         venv,
         seed=cfg.seed,
         device="cpu",
