@@ -58,6 +58,7 @@ def main() -> None:
     args = ap.parse_args()
 
     seeds = {}
+    run_dirs = {}
     curve_rows = []
     for run in sorted(args.runs):
         if args.keep is not None and args.keep.resolve() not in run.resolve().parents:
@@ -68,6 +69,7 @@ def main() -> None:
                     shutil.copy2(run / name, dest / name)
             for part in run.glob("progress.until_*.csv"):
                 shutil.copy2(part, dest / part.name)
+        run_dirs[run.name] = run
         evals = [r for r in _rows(run / "eval.csv") if r["success_rate"] not in ("", "nan")]
         steps = [int(r["timesteps"]) for r in evals]
         success = [float(r["success_rate"]) for r in evals]
@@ -88,12 +90,19 @@ def main() -> None:
                         for k in seeds if int(t) in seeds[k]["timesteps"]] for t in grid}  # fmt: skip
     iqms = {t: iqm(v) for t, v in by_step.items() if len(v) == len(seeds)}
     first = next((t for t in sorted(iqms) if iqms[t] >= args.target), None)
+    # the same over the seeds that finished their budget (a summary.json), while others still run
+    done = [k for k in seeds if (run_dirs[k] / "summary.json").exists()]
+    done_iqms = {int(t): iqm([seeds[k]["success_rate"][seeds[k]["timesteps"].index(int(t))] for k in done])
+                 for t in grid if done and all(int(t) in seeds[k]["timesteps"] for k in done)}  # fmt: skip
     result = {
         "target": args.target,
         "n_seeds": len(seeds),
         "iqm_by_timesteps": iqms,
         "iqm_timesteps_to_target": first,
         "best_iqm": max(iqms.values()) if iqms else None,
+        "finished_seeds": done,
+        "finished_iqm_by_timesteps": done_iqms,
+        "finished_iqm_timesteps_to_target": next((t for t in sorted(done_iqms) if done_iqms[t] >= args.target), None),
         "mean_band": {k: [float(x) for x in v] for k, v in band.items()},
         "seeds": seeds,
         "command": "python " + " ".join(sys.argv),
@@ -112,10 +121,13 @@ def main() -> None:
         ax.fill_between(grid, band["ci_low"], band["ci_high"], alpha=0.3, label="mean, 95% bootstrap CI")
         ax.plot(grid, band["mean"], lw=1.5)
         if iqms:
-            ax.plot(sorted(iqms), [iqms[t] for t in sorted(iqms)], "k--", lw=1.2, label="IQM over seeds")
+            ax.plot(sorted(iqms), [iqms[t] for t in sorted(iqms)], "k--", lw=1.2, label="IQM over all seeds")
+        if done_iqms and len(done) < len(seeds):
+            ax.plot(sorted(done_iqms), [done_iqms[t] for t in sorted(done_iqms)], "k:", lw=1.2,
+                    label=f"IQM over the {len(done)} finished seeds")  # fmt: skip
         ax.axhline(args.target, color="r", lw=0.8, ls=":")
         ax.set(xlabel="timesteps", ylabel="success rate (full task)", ylim=(-0.02, 1.02),
-               title=f"{len(seeds)} seeds; thin lines: each seed")  # fmt: skip
+               title=f"{len(seeds)} seeds ({len(done)} finished); thin lines: each seed")  # fmt: skip
         ax.legend(loc="upper left", fontsize=8)
         fig.tight_layout()
         args.png.parent.mkdir(parents=True, exist_ok=True)

@@ -22,7 +22,7 @@ network:
   normalize_observations: true
 n_envs: 16
 vec_env: batched
-total_timesteps: 2000000
+total_timesteps: 1000000
 seed: 1
 eval:
   every: 100000
