@@ -33,7 +33,7 @@ def test_a_study_runs_and_rerunning_skips_what_is_done(tiny_study, tmp_path):
 
 def test_a_failing_run_is_recorded_and_the_study_goes_on(tiny_study, tmp_path):
     """Bad values fail at expansion now; a run can still fail at run time (here: its folder is a file)."""
-    study = tiny_study(variants={"full": {}, "broken": {"eval.episodes": 2}}, seeds=(0,))
+    study = tiny_study(variants={"full": {}, "broken": {"hyperparameters.gamma": 0.97}}, seeds=(0,))
     broken = next(r for r in expand(*load_study(study)[:2]) if r.variant == "broken")
     (tmp_path / "out" / "runs").mkdir(parents=True)
     (tmp_path / "out" / "runs" / broken.id).write_text("a file where the run's folder goes")
