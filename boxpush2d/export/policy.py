@@ -117,7 +117,7 @@ def env_layout(env_id: str, env_kwargs: dict[str, Any]) -> dict[str, Any]:
             }
         elif isinstance(space, gym.spaces.Discrete):
             action |= {"space": "discrete", "n": int(space.n),
-                       "table": {str(i): mode.normalised(i).tolist() for i in range(int(space.n))}}  # fmt: skip
+                       "table": {str(i): np.asarray(mode.normalised(i)).reshape(-1).tolist() for i in range(int(space.n))}}  # fmt: skip
         else:
             action |= {"space": "multidiscrete", "nvec": [int(n) for n in space.nvec]}
         arena = env.scene.arena
