@@ -38,9 +38,12 @@ def page(browser):
 
 
 @pytest.fixture(scope="session")
-def three_js(request) -> Path:
-    """The `three` npm package's folder (build/ and examples/jsm/), installed once per cache."""
-    root = Path(request.config.cache.mkdir(f"npm-three-{THREE_VERSION}"))
+def three_js(request, tmp_path_factory) -> Path:
+    """The `three` npm package's folder (build/ and examples/jsm/), installed once per cache
+    (once per session when pytest runs without its cache, `-p no:cacheprovider`)."""
+    cache = getattr(request.config, "cache", None)
+    name = f"npm-three-{THREE_VERSION}"
+    root = Path(cache.mkdir(name)) if cache is not None else tmp_path_factory.mktemp(name)
     pkg = root / "node_modules" / "three"
     if (pkg / "build" / "three.module.js").is_file():
         return pkg
