@@ -255,7 +255,9 @@ def sense(envs, pose,
             last = dyn_base + dyn_count[e]
             s = 0
             while s < last:
-                if s == n_static[e]:  # static shapes first, then the moving bodies
+                # static shapes first, then the moving bodies; with the static slots exactly full the
+                # bodies start right here (jumping to dyn_base again would never advance)
+                if s == n_static[e] and s != dyn_base:
                     s = dyn_base
                     continue
                 if (grp[e, s] != 0 and grp[e, s] == q_group) or (cat[e, s] & q_mask) == 0 or smask[e, s] == 0:
