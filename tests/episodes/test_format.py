@@ -15,6 +15,7 @@ from boxpush2d.episodes import (
     load_trajectory,
     save_trajectory,
 )
+from tests.recording import random_episode
 
 
 def recorded(env_id="boxpush2d/Push-v0", episodes=2, **kwargs):
@@ -97,12 +98,7 @@ def test_wrong_version_format_and_missing_arrays(tmp_path):
 
 
 def test_header_carries_the_sensor_ray_layout_and_segments_match_the_sensor():
-    env = RecordEpisodes(gym.make("boxpush2d/Push-v0", max_steps=5), rays=True)
-    env.reset(seed=3)
-    env.action_space.seed(3)
-    for _ in range(5):
-        env.step(env.action_space.sample())
-    (ep,) = env.episodes
+    env, ep = random_episode(seed=3, steps=5)
     sensor = env.unwrapped.sensors["agent"]
     layout = sensor.layout()
     assert ep.ray_owner == layout["owner"] == env.unwrapped.agent_name

@@ -4,27 +4,21 @@ aspect ratio with its walls fully inside, names and a scale bar only when asked;
 from __future__ import annotations
 
 import cv2
-import gymnasium as gym
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
 import boxpush2d  # noqa: F401
 from boxpush2d.cli import app
-from boxpush2d.episodes import RecordEpisodes
 from boxpush2d.render.frames import WALL, FrameRenderer, get_look
 from boxpush2d.render.video import episode_frames
 from boxpush2d.scenes import catalog
+from tests.recording import random_episode
 
 
 @pytest.fixture(scope="module")
 def episode():
-    env = RecordEpisodes(gym.make("boxpush2d/Push-v0", max_steps=6), rays=True)
-    env.reset(seed=4)
-    env.action_space.seed(4)
-    for _ in range(6):
-        env.step(env.action_space.sample())
-    (ep,) = env.episodes
+    _, ep = random_episode(seed=4, steps=6)
     assert ep.has_rays
     return ep
 
