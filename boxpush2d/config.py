@@ -231,9 +231,15 @@ def _bounds(meta: list[Any], integer: bool) -> str:
     hi = next(((m.le, "<=") for m in meta if isinstance(m, at.Le)), None) or next(
         ((m.lt, "<") for m in meta if isinstance(m, at.Lt)), None
     )
-    if lo and hi and lo[1] == ">=" and hi[1] == "<=":
-        return f" {lo[0]}-{hi[0]}" if integer else f" in [{lo[0]}, {hi[0]}]"
-    return "".join(f" {op} {v}" for v, op in (b for b in (lo, hi) if b))
+
+    def num(v: Any) -> str:
+        return f"{v:.7g}" if isinstance(v, float) else str(v)  # 12.56637, not 12.566370614359172
+
+    if lo and hi:
+        if integer and lo[1] == ">=" and hi[1] == "<=":
+            return f" {lo[0]}-{hi[0]}"
+        return f" in {'[' if lo[1] == '>=' else '('}{num(lo[0])}, {num(hi[0])}{']' if hi[1] == '<=' else ')'}"
+    return "".join(f" {op} {num(v)}" for v, op in (b for b in (lo, hi) if b))
 
 
 def _nouns(tp: Any, meta: list[Any] = ()) -> tuple[str, str]:

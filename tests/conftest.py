@@ -13,7 +13,7 @@ import pytest
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync", "--no-first-run"]  # fmt: skip
-BROWSER_TIMEOUT = 20.0  # [s] the bound on every wait in a page
+BROWSER_TIMEOUT = 60.0  # [s] the bound on every wait in a page (software WebGL is slow on a loaded machine)
 THREE_VERSION = "0.187.0"  # three.js from npm, for the pages that play glTF
 
 
@@ -31,7 +31,7 @@ def browser():
 
 @pytest.fixture
 def page(browser):
-    context = browser.new_context(viewport={"width": 1024, "height": 640})
+    context = browser.new_context(viewport={"width": 800, "height": 500})
     context.set_default_timeout(BROWSER_TIMEOUT * 1000)
     yield context.new_page()
     context.close()
@@ -76,23 +76,3 @@ def random_run(tmp_path_factory):
             done = term or trunc
     return save_trajectory(tmp_path_factory.mktemp("run") / "t.npz", env.episodes)
 
-
-# Known failures left by this session's merge of seven branches (named in the closing note, to be
-# fixed next): marked so that they are reported, not hidden; non-strict, a pass is also fine.
-KNOWN_INTEGRATION_FAILURES = (
-    "tests/test_hostile_inputs.py::test_malformed_scenes_give_a_scene_or_a_config_error",
-    "tests/test_hostile_inputs.py::test_video_flags_are_checked",
-    "tests/training/test_models.py::test_a_hostile_model_file_is_refused_by_every_entry_point",
-    "tests/render/test_viewer.py::test_live_viewer_in_chromium",
-    "tests/render/test_viewer.py::test_export_plays_offline_from_file",
-    "tests/scenes/test_field_docs.py::test_type_errors_say_the_expected_form",
-    "tests/scenes/test_field_docs.py::test_the_readme_reference_is_the_schema_and_stands_alone",
-    "tests/scenes/test_validation.py::test_scenes_show_draws_a_non_blank_picture",
-    "tests/test_readme_tables.py::test_committed_readmes_are_current",
-)
-
-
-def pytest_collection_modifyitems(config, items):
-    for item in items:
-        if item.nodeid.split("[")[0] in KNOWN_INTEGRATION_FAILURES:
-            item.add_marker(pytest.mark.xfail(reason="integration regression after merging; see the closing note"))

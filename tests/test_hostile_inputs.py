@@ -317,8 +317,10 @@ def test_video_flags_are_checked(tmp_path, recording):
     traj = tmp_path / "t.npz"
     np.savez(traj, header=np.frombuffer(json.dumps(recording[0]).encode(), dtype=np.uint8), **recording[1])
     for flags, message in (
-        (["--fps", "nan"], "--fps must be a number"),
-        (["--fps", "-1"], "--fps must be a number"),
+        (["--fps", "nan"], "--fps nan: expected a positive number of frames per second"),
+        (["--fps", "-1"], "--fps -1.0: expected a positive number of frames per second"),
+        (["--fps", "1e9"], "--fps must be a number in (0, 240.0]"),
+        (["--speed", "0"], "--speed 0.0: expected a positive number"),
         (["--size", "40000x40000"], "must be 16 to 4096"),
         (["--size", "0x0"], "must be 16 to 4096"),
     ):

@@ -149,7 +149,7 @@ class Episode:
 
     def ray_segments(self, t: int) -> tuple[np.ndarray, np.ndarray, list[str | None]]:
         """The recorded rays at state t in the world frame: starts (R, 2), ends (R, 2) and the tag hit."""
-        x, y, heading = self.path(self.ray_owner or self.meta.get("agent") or self.bodies[0])[t]
+        x, y, heading = self.path(self.ray_owner if self.ray_owner in self.bodies else self.agent)[t]
         ang = heading + np.asarray(self.ray_angles)
         d = np.c_[np.cos(ang), np.sin(ang)]
         start = np.array([x, y]) + np.asarray(self.ray_offsets)[:, None] * d
@@ -329,6 +329,8 @@ def _episode(path: Path, i: int, h: dict[str, Any], files: dict[str, np.ndarray]
     unknown = [b for b in h["bodies"] if b not in known]
     if unknown:
         fail(f"bodies {', '.join(unknown)} are not agents or boxes of its scene")
+    if h.get("ray_owner") and h["ray_owner"] not in h["bodies"]:
+        fail(f"header 'ray_owner' {h['ray_owner']!r} is not one of its bodies")
     missing = [n for n in ARRAYS if f"e{i}/{n}" not in files]
     if missing:
         fail(f"lacks arrays {', '.join(missing)}")

@@ -196,9 +196,9 @@ class Goal(Closed):
     @model_validator(mode="before")
     @classmethod
     def _fields_of_kind(cls, data: Any) -> Any:
-        if not isinstance(data, dict):
-            return data
-        if "kind" in data and data["kind"] not in _GOAL_FIELDS:
+        if not isinstance(data, dict) or "kind" not in data:
+            return data  # pydantic names what is missing or of the wrong form
+        if not isinstance(data["kind"], str) or data["kind"] not in _GOAL_FIELDS:
             raise ValueError("kind: " + unknown_name_message("goal kind", str(data["kind"]), GOAL_KINDS))
         required, optional = _GOAL_FIELDS[data["kind"]]
         allowed = sorted(required | optional | {"kind"})

@@ -352,7 +352,8 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
     try:
         check_algo_action_space(cfg.algo, venv.action_space, cfg.env.id)
         run.root.mkdir(parents=True, exist_ok=True)
-        write_text_atomic(run.config, yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
+        if checkpoint is None:  # a resumed run's config.yaml is rewritten only once its checkpoint loads
+            _write_config(cfg, run)
     except BaseException:
         venv.close()
         raise
@@ -362,6 +363,10 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
         if checkpoint is None and run.latest_checkpoint() is None:
             _forget_failed_start(run, fresh_dir)
         raise
+
+
+def _write_config(cfg: RunConfig, run: RunDir) -> None:
+    write_text_atomic(run.config, yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False))
 
 
 def _forget_failed_start(run: RunDir, fresh_dir: bool) -> None:
@@ -385,6 +390,7 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
             except (OSError, ValueError):
                 raise BoxPushError(f"{state_file}: missing or damaged checkpoint state; cannot resume") from None
             model = load_model(checkpoint, cfg.algo, env=venv, hyperparameters=cfg.hyperparameters)
+            _write_config(cfg, run)  # the same config, perhaps with a new total_timesteps
             try:
                 if "rng" in state:
                     restore_rng_state(state["rng"])

@@ -29,8 +29,9 @@ boxes: [{name: chair, position: [4, 3], size: [0.6, 0.6], COLOR}]
                          "an RGB triple 0-255, e.g. [235, 140, 40])"),
         ("color: [300, 0, 0]", "color[0]: Input should be less than or equal to 255"),
         ("mass: heavy", "mass: Input should be a valid number, unable to parse string as a number; expected a "
-                        "number > 0 (mass [kg]"),
-        ("angle: [1, 2]", "angle: Input should be a valid number; expected a number (start orientation [rad]"),
+                        "number in (0, 1000000] (mass [kg]"),
+        ("angle: [1, 2]", "angle: Input should be a valid number; expected a number in [-12.56637, 12.56637] "
+                          "(start orientation [rad]"),
     ],
 )  # fmt: skip
 def test_type_errors_say_the_expected_form(tmp_path, value, expected):

@@ -100,5 +100,7 @@ def test_scenes_show_draws_a_non_blank_picture(tmp_path):
     import cv2
 
     img = cv2.imread(str(png))
-    assert img.shape == (640, 640, 3) and len(np.unique(img.reshape(-1, 3), axis=0)) > 10
+    h, w, _ = img.shape  # the clean look: the whole 20 x 14 m arena with its 1 m walls, true aspect ratio
+    assert max(h, w) <= 640 and w >= 630 and abs(w / h - 22.0 / 16.0) < 0.01, img.shape
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) > 10
     assert "living_room" in result.output
