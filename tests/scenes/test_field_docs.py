@@ -63,3 +63,22 @@ def test_the_readme_reference_is_the_schema_and_stands_alone():
         assert (ROOT / image).exists(), image
     assert {p.stem for p in (ROOT / "docs" / "img").glob("*.png")} == set(catalog_names())  # python docs/stills.py
     assert catalog("living_room").boxes  # the stills show the catalog as it is
+
+
+def test_the_readme_example_scene_is_valid_and_its_agent_is_one_the_generalist_policies_know():
+    from boxpush2d.config import parse_yaml
+    from boxpush2d.scenes.generators import FurnishedRoomParams
+    from boxpush2d.scenes.io import parse_scene
+
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(r"```yaml\n(name: living_room\n.*?)```", readme, re.S).group(1)
+    scene = parse_scene(parse_yaml(block, "README.md"), "README.md")
+    family = FurnishedRoomParams()
+    for agent in scene.agents:  # the README says the example agent lies within the family's ranges
+        for value, (lo, hi) in (
+            (agent.radius, family.agent_radius),
+            (agent.mass, family.agent_mass),
+            (agent.max_force, family.agent_max_force),
+            (agent.max_speed, family.agent_max_speed),
+        ):
+            assert lo <= value <= hi
