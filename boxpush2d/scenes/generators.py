@@ -584,8 +584,8 @@ def furnished_room(rng: np.random.Generator, p: FurnishedRoomParams) -> SceneSpe
         if m <= g[0] <= w - m and m <= g[1] <= h - m and b.circle_free(g, half_diag, gap=0.05):
             box_at, goal_at = at, g
             break
-    if box_at is None:  # no room for the box: the generator's retry draws another room
-        box_at, goal_at = (w / 2, h / 2), (w / 2, h / 2)
+    if box_at is None:  # generate() draws another room (a box already at its goal would be a free success)
+        raise _Redraw("no free place for the box and its goal")
     floor_mu = max([b.friction] + [z.friction for z in b.zones])
     mass = _draw(rng, p.box_mass)
     force = max(_draw(rng, p.agent_max_force), round(p.push_force_margin * floor_mu * mass * G, 1))
@@ -601,7 +601,9 @@ def furnished_room(rng: np.random.Generator, p: FurnishedRoomParams) -> SceneSpe
         if radius <= pos[0] <= w - radius and radius <= pos[1] <= h - radius and b.circle_free(pos, radius, 0.1):
             placed = pos
             break
-    b.agent(placed or (radius, radius), _angle(rng), **agent)
+    if placed is None:  # a corner fallback could put the agent inside a piece of furniture
+        raise _Redraw("no free place for the agent round the box")
+    b.agent(placed, _angle(rng), **agent)
     oriented = bool(rng.random() < p.oriented)
     b.set_goal(
         kind="box_pose",
@@ -654,6 +656,10 @@ def family(name: str) -> Family:
     return FAMILIES[name]
 
 
+class _Redraw(Exception):
+    """A family's draw found no room for something: generate() draws again (counted as a try)."""
+
+
 def family_params(name: str, params: dict[str, Any] | Closed | None = None) -> Closed:
     fam = family(name)
     if isinstance(params, fam.params):
@@ -677,6 +683,9 @@ def generate(
             spec = fam.make(gen, p)
         except ValidationError as err:  # parameters that make a scene the schema refuses
             raise ConfigError(format_validation_error(err, None), f"scene_params of '{name}'") from None
+        except _Redraw as err:
+            problems = [str(err)]
+            continue
         problems = check_scene(spec)
         if not problems:
             meta = {"family": name, "params": p.model_dump(mode="json"), **spec.meta}

@@ -12,17 +12,22 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BIN=${BIN:-.venv/bin}
+BUDGET=${BUDGET:-}  # timesteps per run, if not the config's total_timesteps (stop early: BUDGET=<last checkpoint>)
+RUNS=${RUNS:-runs}  # where the run folders go; one outside the checkout survives a fresh clone
 roles=("${@:-push navigate}")
-mkdir -p runs/animation
-log=runs/animation/generalist.log
+mkdir -p "$RUNS/animation"
+log=$RUNS/animation/generalist.log
 
 run_role() {
-  local role=$1 run="runs/animation/${1}_generalist" dest="experiments/animation/policies/generalist_${1}"
+  local role=$1 run="$RUNS/animation/${1}_generalist" dest="experiments/animation/policies/generalist_${1}"
   if [[ -f "$run/model.zip" && -f "$run/summary.json" ]]; then
     echo "$(date -u +%FT%TZ) $role: finished earlier ($run)"
   else
     echo "$(date -u +%FT%TZ) $role: training (resuming from the last checkpoint if there is one)"
-    "$BIN/boxpush2d" train "experiments/animation/configs/${role}_generalist.yaml" --run-dir "$run" --resume --no-progress
+    local budget=()
+    if [ -n "$BUDGET" ]; then budget=(--total-timesteps "$BUDGET"); fi
+    "$BIN/boxpush2d" train "experiments/animation/configs/${role}_generalist.yaml" --run-dir "$run" --resume --no-progress \
+      "${budget[@]}"
   fi
   mkdir -p "$dest"
   cp "$run/model.zip" "$run/config.yaml" "$run/summary.json" "$dest/"
@@ -31,8 +36,8 @@ run_role() {
 
 if [[ "${FOREGROUND:-}" != 1 ]]; then  # relaunch under nohup: it survives the terminal closing
   FOREGROUND=1 setsid nohup bash "$0" "$@" >>"$log" 2>&1 &
-  echo $! > runs/animation/generalist.pid
-  echo "training in the background (pid $(cat runs/animation/generalist.pid)); log: $log"
+  echo $! > "$RUNS/animation/generalist.pid"
+  echo "training in the background (pid $(cat "$RUNS/animation/generalist.pid")); log: $log"
   exit 0
 fi
 for role in ${roles[@]}; do run_role "$role"; done
