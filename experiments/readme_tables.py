@@ -362,7 +362,36 @@ def settings(folder: Path) -> Callable[[], list[str]]:
     return make
 
 
+PUSH_CURVE = HERE / "benchmarks" / "push_sparse_curve.json"
+
+
+def push_curve() -> list[str]:
+    """Push-v0 at its defaults: success on the full task against steps, per seed and the IQM over seeds."""
+    d = json.loads(PUSH_CURVE.read_text())
+    names = sorted(d["seeds"])
+    steps = sorted(int(t) for t in d["iqm_by_timesteps"])
+    head = "| steps | " + " | ".join(names) + " | IQM |"
+    rows = [head, "|" + "---|" * (len(names) + 2)]
+    for t in steps:
+        vals = [d["seeds"][k]["success_rate"][d["seeds"][k]["timesteps"].index(t)] for k in names]
+        rows.append(f"| {t:,} | " + " | ".join(f"{v:.2f}" for v in vals) + f" | {d['iqm_by_timesteps'][str(t)]:.2f} |")
+    reached = d["iqm_timesteps_to_target"]
+    episodes = {yaml.safe_load((PUSH_CURVE.parent / "push_sparse" / k / "config.yaml").read_text())["eval"]["episodes"]
+                for k in names}  # fmt: skip
+    first = {k: d["seeds"][k]["timesteps_to_target"] for k in names}
+    return [
+        f"Written by `{COMMAND}` from `{PUSH_CURVE.relative_to(HERE.parent)}` (made by `{d['command']}`): the",
+        f"success rate on the full task ({'/'.join(map(str, sorted(episodes)))} episodes per evaluation) of {d['n_seeds']} seeds. The IQM over the seeds",
+        f"first reaches {d['target']} at {reached:,} steps" if reached else f"never reaches {d['target']}",
+        f"(the aim: within 2,000,000); its best is {d['best_iqm']:.2f}. Each seed's first evaluation at or above",
+        f"{d['target']}: " + ", ".join(f"{k} {v:,}" if v else f"{k} not reached" for k, v in first.items()) + ".",
+        "",
+        *rows,
+    ]
+
+
 BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
+    HERE / "push_recipe" / "README.md": {"push-curve": push_curve},
     BOX / "README.md": {
         "settings": settings(BOX),
         "reward-terms": box_reward_terms,
