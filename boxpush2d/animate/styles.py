@@ -51,6 +51,12 @@ STYLES: dict[str, Style] = {
             POLICY_DIR / "generalist_push",
             POLICY_DIR / "generalist_navigate",
         ),  # fmt: skip
+        Style(
+            "generalist-navigate",
+            "the generalist navigation policy with the scripted pusher",
+            None,
+            POLICY_DIR / "generalist_navigate",
+        ),  # fmt: skip
         Style(SCRIPTED, "scripted stand-ins (no trained policy)", None, None),
     )
 }
