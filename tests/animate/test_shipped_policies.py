@@ -9,11 +9,12 @@ from boxpush2d.animate.run import resolve_roles
 from boxpush2d.animate.styles import GENERALIST, STYLES
 from boxpush2d.scenes import catalog
 
-pytestmark = pytest.mark.skipif(
+needs_both = pytest.mark.skipif(
     bool(STYLES[GENERALIST].missing()), reason="the generalist policies are not trained yet (train_generalist.sh)"
 )
 
 
+@needs_both
 def test_the_generalist_policies_load_and_animate_uses_them_by_default():
     notes: list[str] = []
     push, navigate = resolve_roles(None, None, None, notes.append)
@@ -21,7 +22,17 @@ def test_the_generalist_policies_load_and_animate_uses_them_by_default():
     assert push.env_id == "boxpush2d/Push-v0" and navigate.env_id == "boxpush2d/Navigate-v0"
 
 
+@needs_both
 def test_the_generalist_policies_deliver_the_living_room_ottoman():
     push, navigate = resolve_roles(None, None, GENERALIST)
+    result = Animator(catalog("living_room"), push, navigate, seed=0).run()
+    assert result.success, result.summary()
+
+
+def test_the_shipped_generalist_navigation_policy_brings_the_scripted_pusher_to_the_ottoman():
+    """The navigation half is shipped (policies/generalist_navigate); with the scripted pusher it delivers
+    the living room's ottoman."""
+    push, navigate = resolve_roles(None, None, "generalist-navigate")
+    assert navigate.env_id == "boxpush2d/Navigate-v0" and navigate.label == str(STYLES["generalist-navigate"].navigate)
     result = Animator(catalog("living_room"), push, navigate, seed=0).run()
     assert result.success, result.summary()
