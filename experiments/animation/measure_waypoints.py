@@ -48,12 +48,10 @@ def variant(scene: str, seed: int):
 
 
 def roles(policies: str):
-    from boxpush2d.animate import get_style, scripted_role, trained_role
+    """(push, navigate) of a style; a role the style leaves to the scripted stand-in gets it."""
+    from boxpush2d.animate.run import resolve_roles
 
-    if policies == "scripted":
-        return scripted_role("push"), scripted_role("navigate")
-    style = get_style(policies)
-    return trained_role("push", style.push), trained_role("navigate", style.navigate)
+    return resolve_roles(None, None, policies)
 
 
 def run_one(job: tuple[str, int, bool, str]) -> dict:
