@@ -169,6 +169,7 @@ class MultiPushEnv(ParallelEnv):
         self.episode_energy = 0.0
         self.params = stack_params([cfg.reward_params] * len(names))
         self._read()
+        self.box_distance = _distance_to_polygon(self.box_state[:, :2], self.region)  # [m] 0 inside
         obs = self._observations()
         return {a: obs[i] for i, a in enumerate(self.agents)}, {a: {} for a in self.agents}
 
@@ -195,8 +196,7 @@ class MultiPushEnv(ParallelEnv):
         d[:, self.delivered] = np.inf
         return d.argmin(axis=1)
 
-    def _snapshot(self, agents, velocities, boxes, target, open_boxes) -> Snapshot:
-        dist = _distance_to_polygon(boxes[:, :2], self.region)
+    def _snapshot(self, agents, velocities, boxes, dist, target, open_boxes) -> Snapshot:
         k = len(agents)
         return Snapshot(agent=agents, agent_velocity=velocities, box=boxes[target],
                         has_box=np.full(k, open_boxes.any()),
@@ -267,15 +267,15 @@ class MultiPushEnv(ParallelEnv):
             energy += sum(world.step_energy.values())
             self._read()
         self.steps += 1
-        inside = np.array([point_in_polygon(x, y, self.region) for x, y in self.box_state[:, :2]], dtype=bool)
-        new = inside & ~self.delivered
+        prev_dist, self.box_distance = self.box_distance, _distance_to_polygon(self.box_state[:, :2], self.region)
+        new = (self.box_distance == 0.0) & ~self.delivered
         self.delivered |= new
         self.episode_collisions += began
         self.episode_energy += energy
         all_done = bool(self.delivered.all())
-        prev = self._snapshot(prev_agents, prev_vel, prev_boxes, target, open_before)
+        prev = self._snapshot(prev_agents, prev_vel, prev_boxes, prev_dist, target, open_before)
         cur = self._snapshot(self.agent_state[:, :3].copy(), self.agent_state[:, 3:].copy(), self.box_state[:, :3],
-                             target, open_before)  # fmt: skip
+                             self.box_distance, target, open_before)  # fmt: skip
         e = np.full(k, energy)
         ctx = StepContext(prev=prev, cur=cur, dt=decision_dt, step=np.full(k, self.steps), params=self.params,
                           box_radius=np.ones(k), collided=collided, collisions_began=began,

@@ -204,6 +204,10 @@ class EnvSection(Closed):
 
     @model_validator(mode="after")
     def _boxpush_id(self) -> EnvSection:
+        from boxpush2d.multi import is_multi
+
+        if is_multi(self.id):  # a multi-agent id: its agents become the slots of one VecEnv
+            return self
         try:
             check_env_id(self.id)
         except ConfigError as err:
@@ -260,6 +264,15 @@ class RunConfig(Closed):
         if bad:
             raise ValueError("hyperparameters: " + "; ".join(bad))
         problems = hyperparameter_problems(self.algo, self.hyperparameters, self.n_envs)
+        from boxpush2d.multi import is_multi
+
+        if is_multi(self.env.id):
+            unsupported = {"algo": self.algo != "ppo", "vec_env": self.vec_env != "dummy",
+                           "curriculum": self.curriculum is not None, "intrinsic": self.intrinsic is not None,
+                           "rewards": self.rewards is not None}  # fmt: skip
+            problems += [f"{k}: a multi-agent env id ({self.env.id}) trains with algo ppo, vec_env dummy, no "
+                         "curriculum, intrinsic or top-level rewards (set env.kwargs.group_rewards / agent_rewards)"
+                         for k, bad in unsupported.items() if bad]  # fmt: skip
         if problems:
             raise ValueError("; ".join(problems))
         return self

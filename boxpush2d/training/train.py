@@ -20,6 +20,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 from boxpush2d.episodes import save_trajectory
 from boxpush2d.errors import BoxPushError, ConfigError
 from boxpush2d.files import RunDir, atomic_path, write_text_atomic
+from boxpush2d.multi import is_multi
 from boxpush2d.training.config import RunConfig, algo_class, check_algo_action_space, load_run_config
 from boxpush2d.training.evaluate import evaluate, model_policy, write_csv
 from boxpush2d.training.models import load_model, policy_name
@@ -99,6 +100,8 @@ class TaskEval(BaseCallback):
 
     def run(self, rays: bool = False) -> dict[str, float]:
         ev = self.cfg.eval
+        if is_multi(self.cfg.env.id):
+            return self._run_multi()
         self.last_episodes, agg, self.last_trajectories = evaluate(
             self.cfg.env.id,
             self.cfg.env_kwargs(),
@@ -121,6 +124,49 @@ class TaskEval(BaseCallback):
         for k in ("success_rate", "return", "collisions_per_minute", "path_optimality"):
             self.logger.record(f"eval/{k}", row[k])
         return row
+
+    def _run_multi(self) -> dict[str, float]:
+        from boxpush2d.multi.evaluate import evaluate_multi
+
+        ev = self.cfg.eval
+        model = self.model
+        self.last_episodes, agg = evaluate_multi(self.cfg.env.id, self.cfg.env_kwargs(),
+                                                 lambda obs: model.predict(obs, deterministic=ev.deterministic)[0],
+                                                 ev.episodes, ev.seed)  # fmt: skip
+        self.last_trajectories = None  # not recorded for several agents yet
+        row = {"timesteps": int(self.num_timesteps), **agg}
+        if self.rows and int(self.rows[-1]["timesteps"]) == row["timesteps"]:
+            self.rows[-1] = row
+        else:
+            self.rows.append(row)
+        write_csv(self.path, self.rows)
+        for k in ("success_rate", "delivered_fraction", "return"):
+            self.logger.record(f"eval/{k}", row[k])
+        return row
+
+
+class AgentTermStats(BaseCallback):
+    """Several agents: per rollout, the mean of every reward term of each agent (`agents/<name>/reward/...`)."""
+
+    def __init__(self):
+        super().__init__()
+        self._sums: dict[str, float] = {}
+        self._counts: dict[str, int] = {}
+
+    def _on_step(self) -> bool:
+        for info in self.locals["infos"]:
+            agent = info.get("agent")
+            for k, v in info.items():
+                if agent is not None and k.startswith("reward/"):
+                    key = f"agents/{agent}/{k}"
+                    self._sums[key] = self._sums.get(key, 0.0) + float(v)
+                    self._counts[key] = self._counts.get(key, 0) + 1
+        return True
+
+    def _on_rollout_end(self) -> None:
+        for k, v in self._sums.items():
+            self.logger.record(k, v / self._counts[k])
+        self._sums, self._counts = {}, {}
 
 
 class Checkpoints(BaseCallback):
@@ -268,6 +314,12 @@ def config_differences(old: RunConfig, new: RunConfig, allowed: tuple[str, ...] 
 
 
 def make_env(cfg: RunConfig):
+    from boxpush2d.multi import is_multi
+
+    if is_multi(cfg.env.id):  # parameter sharing: every agent a slot
+        from boxpush2d.multi.vec import MultiAgentVecEnv
+
+        return MultiAgentVecEnv(cfg.env.id, cfg.n_envs, seed=cfg.seed, env_kwargs=cfg.env_kwargs())
     if cfg.vec_env == "batched":
         from boxpush2d.envs.vector import make_batched_vec_env
 
@@ -410,6 +462,8 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
         stats = TermStats()
         evaluator = TaskEval(cfg, run.root)
         callbacks: list[BaseCallback] = [stats, evaluator]
+        if is_multi(cfg.env.id):
+            callbacks.append(AgentTermStats())
         if cfg.network.normalize_observations:
             callbacks.insert(0, NormStats())
         curriculum_cb = _curriculum_callback(cfg, run.root, state.get("curriculum"))
@@ -431,7 +485,8 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
         model.save(tmp)
     final = evaluator.run(rays=True)
     write_csv(run.final_episodes, evaluator.last_episodes)
-    save_trajectory(run.trajectories, evaluator.last_trajectories, meta={"run": str(run.root)})
+    if evaluator.last_trajectories is not None:
+        save_trajectory(run.trajectories, evaluator.last_trajectories, meta={"run": str(run.root)})
     summary = {
         "timesteps": int(model.num_timesteps),
         "wall_seconds": time.perf_counter() - started,
