@@ -362,7 +362,34 @@ def settings(folder: Path) -> Callable[[], list[str]]:
     return make
 
 
+# --- the top README's env tables, from the registries --------------------------------------------
+def env_table() -> list[str]:
+    from boxpush2d.envs.tasks import TASKS
+
+    rows = [[f"`{t.ENV_ID}`", (t.__doc__ or "").strip().splitlines()[0].rstrip(".").lower(),
+             f"`{t.DEFAULTS['scene']}`", f"`{t.DEFAULT_PRESET}`"] for t in TASKS]  # fmt: skip
+    header = ["id", "task (the class docstring's first line)", "default scene", "default reward preset"]
+    return [f"Written by `{COMMAND}` from the registry (`boxpush2d.envs.tasks.TASKS`).", "", *table(header, rows)]
+
+
+def multi_env_table() -> list[str]:
+    from boxpush2d.multi import MULTI_ENV_SPECS, MULTI_ENV_SUMMARIES
+    from boxpush2d.multi.parallel import MultiConfig
+
+    cfg = MultiConfig()
+
+    def weights(w: dict[str, float]) -> str:
+        return ", ".join(f"{k} {v:g}" for k, v in w.items())
+
+    rows = [[f"`{i}`", MULTI_ENV_SUMMARIES[i], f"`{spec['scene']}` {compact(spec['scene_params'])}",
+             weights(cfg.group_rewards), weights(cfg.agent_rewards)] for i, spec in MULTI_ENV_SPECS.items()]  # fmt: skip
+    header = ["id", "task", "default scene", "group reward terms", "per-agent reward terms"]
+    return [f"Written by `{COMMAND}` from the registry (`boxpush2d.multi.MULTI_ENV_SPECS`).", "",
+            *table(header, rows)]  # fmt: skip
+
+
 BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
+    HERE.parent / "README.md": {"envs": env_table, "multi-envs": multi_env_table},
     BOX / "README.md": {
         "settings": settings(BOX),
         "reward-terms": box_reward_terms,

@@ -17,6 +17,10 @@ MULTI_ENV_SPECS: dict[str, dict[str, Any]] = {
     "boxpush2d/PushCollab-v0": {"scene": "push_collab", "scene_params": {"n_agents": 2, "needs": [2]}},
 }
 MULTI_ENV_IDS = tuple(MULTI_ENV_SPECS)
+MULTI_ENV_SUMMARIES = {  # the README's table of multi-agent ids is written from these
+    "boxpush2d/PushCollab-v0": "push a box that one agent cannot slide alone into the goal strip, together",
+}
+assert set(MULTI_ENV_SUMMARIES) == set(MULTI_ENV_IDS)
 
 
 def _task_kwargs(task: str, kwargs: dict[str, Any]) -> dict[str, Any]:
@@ -46,4 +50,4 @@ def is_multi(env_id: str) -> bool:
     return env_id in MULTI_ENV_IDS or f"boxpush2d/{env_id}" in MULTI_ENV_IDS
 
 
-__all__ = ["MULTI_ENV_IDS", "MULTI_ENV_SPECS", "env", "is_multi", "parallel_env"]
+__all__ = ["MULTI_ENV_IDS", "MULTI_ENV_SPECS", "MULTI_ENV_SUMMARIES", "env", "is_multi", "parallel_env"]
