@@ -271,6 +271,7 @@ def eval_cmd(
     algo: Annotated[str | None, typer.Option(help="Algorithm of a bare .zip (ppo, sac, dqn, recurrent_ppo).")] = None,
 ) -> None:
     """Task metrics of one or more policies on the same scenes and seeds, side by side."""
+    from boxpush2d.multi import is_multi
     from boxpush2d.training.evaluate import evaluate, format_value, load_policy, write_csv
 
     results, all_rows = {}, []
@@ -279,7 +280,12 @@ def eval_cmd(
         if scene is not None:
             kwargs = {**kwargs, "scene": scene}
             kwargs.pop("scene_params", None)
-        rows, agg, _ = evaluate(env_id, kwargs, policy, episodes, seed, wall)
+        if is_multi(env_id):  # the shared policy acts for every agent; group and per-agent metrics
+            from boxpush2d.multi.evaluate import evaluate_multi
+
+            rows, agg = evaluate_multi(env_id, kwargs, policy, episodes, seed)
+        else:
+            rows, agg, _ = evaluate(env_id, kwargs, policy, episodes, seed, wall)
         results[str(path)] = {"env": env_id, "aggregate": agg, "episodes": rows}
         all_rows += [{"model": str(path), **r} for r in rows]
     keys = list(next(iter(results.values()))["aggregate"])

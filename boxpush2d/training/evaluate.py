@@ -109,8 +109,15 @@ def write_csv(path: Path, rows: list[dict]) -> None:
 
 
 def env_spaces(env_id: str, env_kwargs: dict[str, Any]) -> tuple[gym.Space, gym.Space]:
-    """(observation, action) space of an env built like `gym.make(env_id, **env_kwargs)`."""
+    """(observation, action) space of an env built like `gym.make(env_id, **env_kwargs)` (of one agent, the
+    same for all, for a multi-agent id)."""
+    from boxpush2d.multi import is_multi, parallel_env
     from boxpush2d.training.config import check_env_id
+
+    if is_multi(env_id):
+        penv = parallel_env(env_id, **env_kwargs)
+        agent = penv.possible_agents[0]
+        return penv.observation_space(agent), penv.action_space(agent)
 
     env = gym.make(check_env_id(env_id), **env_kwargs)
     try:
@@ -130,7 +137,9 @@ def load_policy(path: Path, env_id: str | None, algo: str | None):
 
     path = Path(path)
     run = RunDir(path if path.is_dir() else path.parent)
-    if env_id is not None:
+    from boxpush2d.multi import is_multi
+
+    if env_id is not None and not is_multi(env_id):
         check_env_id(env_id)
     if run.is_run():  # the run's config holds the env's settings
         cfg = load_run_config(run.config)

@@ -90,6 +90,11 @@ def test_push_collab_trains_a_shared_policy_that_saves_and_loads(tmp_path):
         env.action_space(a).contains(int(x)) for a, x in zip(env.agents, acts, strict=True)
     )
     assert load_run_config(run / "config.yaml").env.id == "boxpush2d/PushCollab-v0"
+    out = tmp_path / "eval.csv"
+    ev = runner.invoke(app, ["eval", str(run), "--episodes", "1", "--csv", str(out)])
+    assert ev.exit_code == 0, ev.output
+    row = next(csv.DictReader(out.open()))
+    assert {"delivered_fraction", "return/agent_0", "collisions/agent_1"} <= set(row) and "success_rate" in ev.output
 
 
 def test_multi_agent_run_config_names_what_it_does_not_support(tmp_path):
