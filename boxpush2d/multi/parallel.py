@@ -14,9 +14,9 @@ Observation (per agent, float32):
     centre in the agent's frame (/ diagonal); clipped to [-1, 1].
 Action: the action mode's space (default `discrete6`), the same for every agent.
 Reward:
-    agent i gets Σ group_rewards (terms over the group's measures: `forward` is the summed
-    progress of the undelivered boxes to the goal region, `success` 1 on a decision that delivers a
-    box, `time`) plus Σ agent_rewards (terms over agent i's own measures: `approach` to its nearest
+    agent i gets Σ group_rewards (terms evaluated once, over the group's measures: `forward` is the
+    summed progress of the undelivered boxes to the goal region (0 while a box meets an obstacle or
+    wall), `success` 1 on a decision that delivers a box, `time`) plus Σ agent_rewards (terms over agent i's own measures: `approach` to its nearest
     undelivered box, `collisions`, `pushing`, `action`, ...). `infos[agent]` has every weighted term as
     `reward/group/<term>` and `reward/agent/<term>`.
 Termination:
@@ -81,7 +81,8 @@ def _distance_to_polygon(p: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """[m] from each point (M, 2) to the polygon (0 inside)."""
     a, b = poly, np.roll(poly, -1, axis=0)
     ab = b - a
-    t = np.clip(np.einsum("mvk,vk->mv", p[:, None] - a[None], ab) / np.einsum("vk,vk->v", ab, ab), 0.0, 1.0)
+    length2 = np.maximum(np.einsum("vk,vk->v", ab, ab), 1e-24)  # a repeated vertex: a zero-length edge
+    t = np.clip(np.einsum("mvk,vk->mv", p[:, None] - a[None], ab) / length2, 0.0, 1.0)
     near = a[None] + t[..., None] * ab[None]
     d = np.linalg.norm(p[:, None] - near, axis=-1).min(axis=1)
     inside = np.array([point_in_polygon(x, y, poly) for x, y in p], dtype=bool)
@@ -164,6 +165,7 @@ class MultiPushEnv(ParallelEnv):
         self.delivered = np.zeros(len(self.box_names), dtype=bool)
         self.steps = 0
         self.energy_norm = EnergyNormaliser(len(names))
+        self.group_energy = EnergyNormaliser(1)
         self.returns = np.zeros(len(names))
         self.episode_collisions = np.zeros(len(names), dtype=np.int64)
         self.episode_energy = 0.0
@@ -236,7 +238,7 @@ class MultiPushEnv(ParallelEnv):
         batch = self.mode.check(batch, "agents")
         dt, decision_dt = cfg.physics_dt, cfg.physics_dt * cfg.decision_period
         fwd, left, omega = self.mode.command(batch, decision_dt)
-        prev_agents, prev_vel, prev_boxes = self.agent_state[:, :3].copy(), self.agent_state[:, 3:].copy(), None
+        prev_agents, prev_vel = self.agent_state[:, :3].copy(), self.agent_state[:, 3:].copy()
         prev_boxes = self.box_state[:, :3].copy()
         target = self._nearest_box(prev_agents, prev_boxes)
         open_before = ~self.delivered
@@ -245,7 +247,7 @@ class MultiPushEnv(ParallelEnv):
         touched = np.zeros((k, len(self.box_names)), dtype=bool)
         row = {a: i for i, a in enumerate(names)}
         box_row = {b: j for j, b in enumerate(self.box_names)}
-        energy = 0.0
+        energy, box_collided, box_began = 0.0, False, 0
         for _ in range(cfg.decision_period):
             heading = self.agent_state[:, 2]
             c, s = np.cos(heading), np.sin(heading)
@@ -255,6 +257,9 @@ class MultiPushEnv(ParallelEnv):
             for contact in world.step(dt).contacts:
                 i = row.get(contact.a)
                 if i is None:
+                    if contact.kind in OBSTACLE_KINDS:  # a box against an obstacle or wall
+                        box_collided = True
+                        box_began += int(contact.began)
                     continue
                 if contact.kind in OBSTACLE_KINDS:
                     collided[i] = True
@@ -284,7 +289,10 @@ class MultiPushEnv(ParallelEnv):
                           energy_cost=self.energy_norm.energy_cost(e, pushing),
                           episode_energy_cost=np.zeros(k), success=np.full(k, bool(new.any())),
                           target_reached=np.zeros(k, dtype=bool), action=self.mode.normalised(batch))  # fmt: skip
-        group, group_parts = weighted_terms(dict(cfg.group_rewards), ctx)
+        gctx = self._group_context(ctx, box_collided, box_began, prev_boxes, target, open_before)
+        group, group_parts = weighted_terms(dict(cfg.group_rewards), gctx)  # one row: the group's
+        group = np.repeat(group, k)
+        group_parts = {t: np.repeat(v, k) for t, v in group_parts.items()}
         own, own_parts = weighted_terms(dict(cfg.agent_rewards), ctx)
         reward = group + own
         self.returns += np.where(self.live, reward, 0.0)
@@ -312,6 +320,33 @@ class MultiPushEnv(ParallelEnv):
             self._load_rays()
         self.agents = [a for a in self.agents if not (terms[a] or truncs[a])]
         return out_obs, rewards, terms, truncs, infos
+
+    def _group_context(self, ctx: StepContext, box_collided: bool, box_began: int, prev_boxes: np.ndarray,
+                       target: np.ndarray, open_boxes: np.ndarray) -> StepContext:  # fmt: skip
+        """The group's measures as a batch of one: the agents' mean pose and velocity, the first open box,
+        the boxes' summed distance to the goal, a collision when a box meets an obstacle or wall, pushing
+        when any agent pushes, the agents' mean action."""
+        live = self.live
+
+        def snap(s: Snapshot, boxes: np.ndarray) -> Snapshot:
+            first = int(np.flatnonzero(open_boxes)[0]) if open_boxes.any() else 0
+            return Snapshot(agent=s.agent[live].mean(axis=0, keepdims=True),
+                            agent_velocity=s.agent_velocity[live].mean(axis=0, keepdims=True),
+                            box=boxes[first : first + 1], has_box=s.has_box[:1], goal_distance=s.goal_distance[:1],
+                            orientation_error=s.orientation_error[:1])  # fmt: skip
+
+        one = np.array
+        return StepContext(prev=snap(ctx.prev, prev_boxes), cur=snap(ctx.cur, self.box_state[:, :3]), dt=ctx.dt,
+                           step=ctx.step[:1], params=stack_params([self.config.reward_params]),
+                           box_radius=np.ones(1), collided=one([box_collided]),
+                           collisions_began=one([box_began + ctx.collisions_began.sum()]),
+                           agent_collisions_began=one([ctx.agent_collisions_began.sum()]),
+                           episode_collisions=one([ctx.episode_collisions.sum()]),
+                           impact_speed=one([ctx.impact_speed.sum()]), pushing=one([ctx.pushing.any()]),
+                           energy=ctx.energy[:1],
+                           energy_cost=self.group_energy.energy_cost(ctx.energy[:1], one([ctx.pushing.any()])),
+                           episode_energy_cost=np.zeros(1), success=ctx.success[:1], target_reached=np.zeros(1, bool),
+                           action=ctx.action[live].mean(axis=0, keepdims=True))  # fmt: skip
 
     def state(self) -> np.ndarray:
         """The group's state for a centralised critic: every agent's and box's pose and velocity, flat."""

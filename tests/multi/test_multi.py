@@ -142,3 +142,29 @@ def test_unknown_task_term_or_key_is_a_config_error():
         multi.parallel_env(group_rewards={"forwrd": 1.0})
     with pytest.raises(ConfigError, match="retire"):
         multi.parallel_env(retire="sometimes")
+
+
+def test_group_terms_are_the_groups_progress_and_the_same_for_every_agent():
+    """Two agents push the heavy box towards the goal strip: the group's `forward` is the box's progress to
+    the strip (hand-computed from its x), each agent's `approach` is 0 while it pushes."""
+    side, m = box_side(2), box_mass(2, 400.0, 0.5)
+    spec = SceneSpec.model_validate({
+        "name": "pair", "arena": {"width": 14, "height": 10}, "floor": {"friction": 0.5},
+        "agents": [{"name": f"agent_{i}", "position": [4.0 - side / 2 - 0.5, 5.0 + d]} for i, d in enumerate((-0.55, 0.55))],
+        "boxes": [{"name": "box_0", "position": [4.0, 5.0], "size": [side, side], "mass": m}],
+        "goal": {"kind": "box_in_region", "polygon": [[11.5, 0], [14, 0], [14, 10], [11.5, 10]]},
+    })  # fmt: skip
+    env = multi.parallel_env(scene=spec, action_mode="continuous")
+    env.reset(seed=0)
+    ahead = np.array([0.0, 1.0], dtype=np.float32)
+    moved = 0.0
+    for _ in range(15):
+        x0 = env.box_state[0, 0]
+        _, rewards, _, _, infos = env.step({a: ahead for a in env.agents})
+        progress = env.box_state[0, 0] - x0  # the strip lies along +x: distance falls by the box's x gain
+        moved += progress
+        for a in env.possible_agents:
+            assert infos[a]["reward/group/forward"] == pytest.approx(progress, abs=1e-9)
+        assert infos["agent_0"]["reward/group/forward"] == infos["agent_1"]["reward/group/forward"]
+    assert moved > 1.0
+    assert all(infos[a]["pushing"] and infos[a]["reward/agent/approach"] == 0.0 for a in env.possible_agents)
