@@ -70,7 +70,10 @@ def check_env_id(env_id: str) -> str:
     else:
         ok = isinstance(entry, type) and issubclass(entry, BoxPushEnv)
     if not ok:
-        raise ConfigError([f"env id: {unknown_name_message('boxpush2d env id', text, list(ENV_IDS))}"])
+        from boxpush2d.multi import MULTI_ENV_IDS
+
+        known = [*ENV_IDS, *MULTI_ENV_IDS]
+        raise ConfigError([f"env id: {unknown_name_message('boxpush2d env id', text, known)}"])
     return name
 
 
