@@ -28,7 +28,8 @@ def _task_kwargs(task: str, kwargs: dict[str, Any]) -> dict[str, Any]:
     if key not in MULTI_ENV_SPECS:
         raise ConfigError([f"task: {unknown_name_message('multi-agent env id', task, list(MULTI_ENV_IDS))}"])
     base = dict(MULTI_ENV_SPECS[key])
-    params = {**base.get("scene_params", {}), **kwargs.pop("scene_params", {})}
+    own = kwargs.get("scene", base["scene"]) == base["scene"]  # the task's scene_params are for its own scene
+    params = {**(base["scene_params"] if own else {}), **kwargs.pop("scene_params", {})}
     return {**base, **kwargs, "scene_params": params}
 
 

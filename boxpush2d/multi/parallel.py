@@ -40,6 +40,7 @@ from pydantic import Field
 from boxpush2d.config import Closed, parse_model
 from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.base import OBSTACLE_KINDS
+from boxpush2d.errors import ConfigError
 from boxpush2d.multi.scene import CollabParams, collab_scene
 from boxpush2d.physics import RaySensor, RaySensorConfig, World
 from boxpush2d.physics.raycast import BodyStates, RayBatch
@@ -130,7 +131,8 @@ class MultiPushEnv(ParallelEnv):
         else:
             spec = resolve(cfg.scene, rng, cfg.scene_params or None)
         if spec.goal is None or spec.goal.kind != "box_in_region" or not spec.boxes:
-            raise ValueError(f"scene '{spec.name}': the multi-agent push needs boxes and a box_in_region goal")
+            raise ConfigError([f"scene: '{spec.name}' has no boxes or no box_in_region goal; the multi-agent push "
+                               "needs both (or use the generated 'push_collab')"])  # fmt: skip
         return spec
 
     def reset(self, seed: int | None = None, options: dict | None = None):
@@ -142,7 +144,8 @@ class MultiPushEnv(ParallelEnv):
         spec = self._draw_scene(self.np_random)
         names = [a.name for a in spec.agents]
         if names != self.possible_agents or [b.name for b in spec.boxes] != self.box_names:
-            raise ValueError("every scene of one env must have the same agents and boxes")
+            raise ConfigError(["scene: every scene of one env must have the same agents and boxes (the spaces "
+                               f"were fixed by {self.possible_agents} and {self.box_names})"])  # fmt: skip
         self.scene, cfg = spec, self.config
         self.world = World(spec)
         self.agents = list(self.possible_agents)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Annotated
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from boxpush2d.config import Closed
 from boxpush2d.physics.world import G
@@ -26,6 +26,14 @@ class CollabParams(Closed):
     max_force: Annotated[float, Field(gt=0)] = 400.0  # [N] every agent's drive limit
     goal_width: Annotated[float, Field(gt=0)] = 2.5  # [m] the goal strip along the right wall
 
+    @model_validator(mode="after")
+    def _enough_agents(self) -> CollabParams:
+        if max(self.needs, default=1) > self.n_agents:
+            raise ValueError(f"needs: a box needs {max(self.needs)} agents but n_agents is {self.n_agents}")
+        if not self.needs:
+            raise ValueError("needs: give at least one box (the agents each box needs, 1-3)")
+        return self
+
 
 def box_mass(need: int, max_force: float, friction: float) -> float:
     """[kg] mass whose floor friction is (need - 1/2) agents' max_force."""
@@ -39,8 +47,6 @@ def box_side(need: int) -> float:
 
 def collab_scene(rng: np.random.Generator, params: CollabParams) -> SceneSpec:
     p = params
-    if max(p.needs, default=1) > p.n_agents:
-        raise ValueError(f"a box needs {max(p.needs)} agents but the scene has {p.n_agents}")
     lane = p.height / p.n_agents
     agents = [
         {"name": f"agent_{i}", "position": [float(rng.uniform(1.0, 2.5)), float((i + 0.5) * lane)],

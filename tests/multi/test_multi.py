@@ -142,6 +142,10 @@ def test_unknown_task_term_or_key_is_a_config_error():
         multi.parallel_env(group_rewards={"forwrd": 1.0})
     with pytest.raises(ConfigError, match="retire"):
         multi.parallel_env(retire="sometimes")
+    with pytest.raises(ConfigError, match="needs 3 agents but n_agents is 2"):
+        multi.parallel_env(scene_params={"needs": [3]})
+    with pytest.raises(ConfigError, match="box_in_region"):
+        multi.parallel_env(scene="sparse", scene_params={})
 
 
 def test_group_terms_are_the_groups_progress_and_the_same_for_every_agent():
