@@ -41,6 +41,7 @@ def _execute(config: dict[str, Any], run_dir: Path, evaluation: dict[str, Any]) 
     import torch
 
     from boxpush2d.files import RunDir
+    from boxpush2d.multi import is_multi
     from boxpush2d.training.config import RunConfig
     from boxpush2d.training.evaluate import env_spaces, evaluate, model_policy
     from boxpush2d.training.models import load_model
@@ -58,8 +59,14 @@ def _execute(config: dict[str, Any], run_dir: Path, evaluation: dict[str, Any]) 
     own = cfg.env_kwargs()
     for scene in evaluation.get("scenes") or [""]:
         kwargs = eval_env_kwargs(own, scene)
-        _, agg, _ = evaluate(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"], evaluation["seed"],
-                             evaluation.get("wall"))  # fmt: skip
+        if is_multi(cfg.env.id):  # the shared policy acts for every agent
+            from boxpush2d.multi.evaluate import evaluate_multi
+
+            _, agg = evaluate_multi(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"],
+                                    evaluation["seed"])  # fmt: skip
+        else:
+            _, agg, _ = evaluate(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"], evaluation["seed"],
+                                 evaluation.get("wall"))  # fmt: skip
         metrics[scene] = agg
     curves = []
     import csv

@@ -114,18 +114,31 @@ def _reward_keys(raw: dict[str, Any]) -> list[str]:
 
 
 def _scene_params_model(raw: dict[str, Any]):
+    from boxpush2d.multi import MULTI_ENV_SPECS, is_multi
     from boxpush2d.scenes.generators import FAMILIES
 
     env = raw.get("env") if isinstance(raw.get("env"), dict) else {}
     kwargs = env.get("kwargs") if isinstance(env.get("kwargs"), dict) else {}
-    scene = kwargs.get("scene") or _env_class(str(env.get("id", ""))).DEFAULTS.get("scene")
+    env_id = str(env.get("id", ""))
+    if is_multi(env_id):  # several agents: the push_collab generator's parameters (n_agents, needs, ...)
+        from boxpush2d.multi.scene import CollabParams
+
+        own = MULTI_ENV_SPECS[env_id if env_id in MULTI_ENV_SPECS else f"boxpush2d/{env_id}"]["scene"]
+        return CollabParams if kwargs.get("scene", own) == own else None
+    scene = kwargs.get("scene") or _env_class(env_id).DEFAULTS.get("scene")
     fam = FAMILIES.get(scene) if isinstance(scene, str) else None
     return fam.params if fam else None
 
 
 def _env_config(raw: dict[str, Any]):
     from boxpush2d.envs.base import EnvConfig
+    from boxpush2d.multi import is_multi
 
+    env = raw.get("env") if isinstance(raw.get("env"), dict) else {}
+    if is_multi(str(env.get("id", ""))):
+        from boxpush2d.multi.parallel import MultiConfig
+
+        return MultiConfig
     return EnvConfig
 
 
@@ -232,6 +245,7 @@ def eval_env_kwargs(own: dict[str, Any], scene: str) -> dict[str, Any]:
 def _check_env(cfg: RunConfig, variant: str, evaluation: StudyEval) -> None:
     """Build the env, every evaluation scene, the curriculum and the curiosity config now: a bad
     value fails here (and at --dry-run), not in a worker after every run has trained."""
+    from boxpush2d.multi import is_multi, parallel_env
     from boxpush2d.training.curiosity import CuriosityConfig
     from boxpush2d.training.train import load_run_curriculum
 
@@ -243,6 +257,13 @@ def _check_env(cfg: RunConfig, variant: str, evaluation: StudyEval) -> None:
         raise ConfigError([f"variant '{variant}': {p}" for p in err.problems], err.source) from None
     for scene in evaluation.scenes or [""]:
         where = f"variant '{variant}'" + (f", eval scene '{scene}'" if scene else "")
+        if is_multi(cfg.env.id):
+            try:
+                penv = parallel_env(cfg.env.id, **eval_env_kwargs(cfg.env_kwargs(), scene))
+                penv.reset(seed=evaluation.seed)
+            except ConfigError as err:
+                raise ConfigError([f"{where}: {p}" for p in err.problems]) from None
+            continue
         try:
             env = gym.make(cfg.env.id, **eval_env_kwargs(cfg.env_kwargs(), scene))
             try:
