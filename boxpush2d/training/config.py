@@ -70,7 +70,10 @@ def check_env_id(env_id: str) -> str:
     else:
         ok = isinstance(entry, type) and issubclass(entry, BoxPushEnv)
     if not ok:
-        raise ConfigError([f"env id: {unknown_name_message('boxpush2d env id', text, list(ENV_IDS))}"])
+        from boxpush2d.multi import MULTI_ENV_IDS
+
+        known = [*ENV_IDS, *MULTI_ENV_IDS]
+        raise ConfigError([f"env id: {unknown_name_message('boxpush2d env id', text, known)}"])
     return name
 
 
@@ -204,6 +207,10 @@ class EnvSection(Closed):
 
     @model_validator(mode="after")
     def _boxpush_id(self) -> EnvSection:
+        from boxpush2d.multi import is_multi
+
+        if is_multi(self.id):  # a multi-agent id: its agents become the slots of one VecEnv
+            return self
         try:
             check_env_id(self.id)
         except ConfigError as err:
@@ -260,6 +267,15 @@ class RunConfig(Closed):
         if bad:
             raise ValueError("hyperparameters: " + "; ".join(bad))
         problems = hyperparameter_problems(self.algo, self.hyperparameters, self.n_envs)
+        from boxpush2d.multi import is_multi
+
+        if is_multi(self.env.id):
+            unsupported = {"algo": self.algo != "ppo", "vec_env": self.vec_env != "dummy",
+                           "curriculum": self.curriculum is not None, "intrinsic": self.intrinsic is not None,
+                           "rewards": self.rewards is not None}  # fmt: skip
+            problems += [f"{k}: a multi-agent env id ({self.env.id}) trains with algo ppo, vec_env dummy, no "
+                         "curriculum, intrinsic or top-level rewards (set env.kwargs.group_rewards / agent_rewards)"
+                         for k, bad in unsupported.items() if bad]  # fmt: skip
         if problems:
             raise ValueError("; ".join(problems))
         return self
