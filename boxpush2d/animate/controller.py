@@ -37,6 +37,7 @@ from boxpush2d.animate.planner import (
     recovery_point,
 )
 from boxpush2d.animate.scripted import box_gap
+from boxpush2d.animate.settle import SETTLE_ACTION_MODE, Rester, SettleConfig, Settler, angle_error
 from boxpush2d.config import Closed
 from boxpush2d.envs import goals as goal_measures
 from boxpush2d.episodes import Episode, EpisodeRecorder
@@ -76,6 +77,7 @@ class ControllerConfig(Closed):
     max_recoveries: Annotated[int, Field(ge=0)] = 8  # in all, per box
     recovery_tolerance: Annotated[float, Field(gt=0)] = 0.35  # [m] of the point a jammed box is pushed to
     planner: PlannerConfig = PlannerConfig()
+    settle: SettleConfig = SettleConfig()
 
 
 @dataclass
@@ -91,6 +93,8 @@ class AnimationResult:
     policies: dict[str, str]
     waypoints: bool
     failures: dict[str, str] = field(default_factory=dict)  # box -> why it was not delivered
+    # box -> position_error [m], angle_error [rad], speed [m/s] at the end of the clip, and settled
+    final: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     @property
     def success(self) -> bool:
@@ -104,6 +108,11 @@ class AnimationResult:
             f" ({', '.join(self.delivered) or 'none'}){why}, time {self.time:.1f} s, {self.collisions} collisions,"
             f" waypoints {'on' if self.waypoints else 'off'}, push: {self.policies['push']},"
             f" navigate: {self.policies['navigate']}"
+            + "".join(
+                f"; {box} at the end: {f['position_error']:.3f} m, {f['angle_error']:.3f} rad, {f['speed']:.3f} m/s"
+                + ("" if f["settled"] else " (not settled)")
+                for box, f in self.final.items()
+            )
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -119,6 +128,7 @@ class AnimationResult:
             "policies": self.policies,
             "legs": sum(len(p.legs()) for p in self.plans),
             "phases": len(self.phases),
+            "final": self.final,
         }
 
 
@@ -205,25 +215,14 @@ class Animator:
         cfg = self.config
         role = self.push if kind == "push" else self.navigate
         env, obs = self._env(role, box, goal, kind)
-        if not self.recorder.time:
-            self.recorder.state(env, self.t0)
-        start_step, start = self.recorder.steps, self.t0
+        start_step, start = self._begin(env)
         watch = _Watch(cfg, 0.5 * math.hypot(*self.scene.box(box).size), goal.angle is not None)
         first = True
         while True:
             action = role.act(obs)
-            obs, reward, terminated, _, info = env.step(action)
+            obs, terminated, info = self._step(env, action, kind, first)
+            first = False
             now = self.t0 + env.world.time
-            began = list(info["contacts_began"])
-            if first:  # a contact that went on across the switch did not begin now
-                for touching in self.touching:
-                    if touching in began:
-                        began.remove(touching)
-                first = False
-            self.touching = set(info["touching"])
-            self.collisions += sum(began.count(k) for k in _COLLISION_KINDS)
-            self.recorder.step(action, reward, info, began, self.collisions, success=False, targets=0, phase=kind)
-            self.recorder.state(env, self.t0)
             if terminated or (kind == "push" and self._passed(*env.world.pose(box)[:2], line)):
                 outcome = "reached" if kind == "push" else "arrived"
             elif now >= deadline:
@@ -234,6 +233,29 @@ class Animator:
                 outcome = watch(now, box_gap(env), info)
             if outcome is not None:
                 break
+        self._end(env, kind, box, leg, start_step, start, outcome)
+        return outcome
+
+    def _begin(self, env) -> tuple[int, float]:
+        if not self.recorder.time:
+            self.recorder.state(env, self.t0)
+        return self.recorder.steps, self.t0
+
+    def _step(self, env, action, kind: str, first: bool):
+        """One decision of a phase env, recorded with the phase's label: (obs, terminated, info)."""
+        obs, reward, terminated, _, info = env.step(action)
+        began = list(info["contacts_began"])
+        if first:  # a contact that went on across the switch did not begin now
+            for touching in self.touching:
+                if touching in began:
+                    began.remove(touching)
+        self.touching = set(info["touching"])
+        self.collisions += sum(began.count(k) for k in _COLLISION_KINDS)
+        self.recorder.step(action, reward, info, began, self.collisions, success=False, targets=0, phase=kind)
+        self.recorder.state(env, self.t0)
+        return obs, terminated, info
+
+    def _end(self, env, kind: str, box: str, leg: int, start_step: int, start: float, outcome: str) -> None:
         w = env.world
         self.poses = {n: w.pose(n) for n in self.poses}
         self.velocities = {n: w.velocity(n) for n in self.poses}
@@ -250,7 +272,48 @@ class Animator:
                 "outcome": outcome,
             }  # fmt: skip
         )
+
+    def _hold(self, kind: str, controller, goal: Goal, time_limit: float) -> str:
+        """Runs the settle or rest controller (continuous actions through the push env's drive) until
+        it is done ("settled" / "rested") or `time_limit` [s] has passed ("budget")."""
+        role = RolePolicy(controller, self.push.env_id, {**self.push.env_kwargs, "action_mode": SETTLE_ACTION_MODE})
+        env, obs = self._env(role, goal.box, goal, kind)
+        start_step, start = self._begin(env)
+        first, outcome = True, "budget"
+        while env.world.time < time_limit:
+            obs, _, _ = self._step(env, controller(obs), kind, first)
+            first = False
+            if controller.done:
+                outcome = "settled" if kind == "settle" else "rested"
+                break
+        self._end(env, kind, goal.box, -2, start_step, start, outcome)
         return outcome
+
+    def _settle(self, goal: Goal) -> None:
+        """Brings a delivered box to rest on its pose within the animation tolerance, then the agent to
+        its rest pose."""
+        cfg = self.config.settle
+        if not cfg.enabled:
+            return
+        exact = goal.model_copy(update={"tolerance": cfg.tolerance})
+        self._hold("settle", Settler(cfg), exact, cfg.time)
+        self._hold("rest", Rester(cfg), exact, cfg.rest_time)
+
+    def final_errors(self) -> dict[str, dict[str, float | bool]]:
+        """Per box at the end of the clip: position error [m], angle error [rad] (either end leading at
+        a symmetric goal), speed [m/s], and whether it rests within the animation tolerance."""
+        cfg = self.config.settle
+        out = {}
+        for g in self.goals:
+            x, y, angle = self.poses[g.box]
+            vx, vy, _ = self.velocities[g.box]
+            pos = math.dist((x, y), g.position)
+            ang = abs(angle_error(g.angle, g.symmetric, angle))
+            speed = math.hypot(vx, vy)
+            within = pos <= cfg.tolerance.position and ang <= cfg.tolerance.angle
+            out[g.box] = {"position_error": pos, "angle_error": ang, "speed": speed,
+                          "settled": within and speed < cfg.still_speed}  # fmt: skip
+        return out
 
     def _leg_done(self, box: str, goal: Goal, line=None) -> bool:
         from boxpush2d.physics import World
@@ -273,6 +336,7 @@ class Animator:
             reason = self._deliver(goal, plans)
             if reason is None:
                 delivered.append(goal.box)
+                self._settle(goal)
             else:
                 reasons[goal.box] = reason
         if not self.recorder.time:  # nothing to do: every box already at its pose
@@ -282,6 +346,7 @@ class Animator:
         if delivered == [g.box for g in self.goals]:
             rec.mark_success()
         policies = {"push": self.push.label, "navigate": self.navigate.label}
+        final = self.final_errors()
         meta = {
             "agent": self.scene.agent().name,
             "box": self.goals[0].box,
@@ -295,6 +360,7 @@ class Animator:
                 "plans": [p.to_dict() for p in plans],
                 "phases": self.phases,
                 "failures": reasons,
+                "final": final,
             },
         }
         episode = rec.episode(self.scene, self.seed, meta, env_id="boxpush2d/animate")
@@ -310,6 +376,7 @@ class Animator:
             policies=policies,
             waypoints=self.config.waypoints,
             failures=reasons,
+            final=final,
         )
 
     def _deliver(self, goal: Goal, plans: list[BoxPlan]) -> str | None:

@@ -352,7 +352,13 @@ class GridWalker:
 
     def step(self, target, turn: bool = True) -> int:
         """The discrete6 action towards `target` [m] (turning the agent to the way first if `turn`)."""
-        ax, ay, ah = self.env.world.pose(self.env.agent_name)
+        ah = self.env.world.pose(self.env.agent_name)[2]
+        a = np.array(self.env.world.pose(self.env.agent_name)[:2])
+        return steer(ah, self.point(target) - a, turn)
+
+    def point(self, target) -> np.ndarray:
+        """The point [m] to head for now on the way to `target`."""
+        ax, ay, _ = self.env.world.pose(self.env.agent_name)
         a = np.array([ax, ay])
         goal = np.asarray(target, dtype=float)
         moved = self._goal is None or np.linalg.norm(goal - self._goal) > 0.3
@@ -363,12 +369,11 @@ class GridWalker:
             self.detour = math.inf if steps is None else float(np.linalg.norm(steps, axis=1).sum()) - math.dist(a, goal)
         self._age += 1
         if self._path is None:
-            return steer(ah, goal - a, turn)
+            return goal
         d = np.linalg.norm(self._path - a, axis=1)
         k = int(np.argmin(d))
         ahead = np.flatnonzero(d[k:] >= self.LOOKAHEAD)
-        point = self._path[k + int(ahead[0])] if ahead.size else self._path[-1]
-        return steer(ah, point - a, turn)
+        return self._path[k + int(ahead[0])] if ahead.size else self._path[-1]
 
 
 class ScriptedNavigator:

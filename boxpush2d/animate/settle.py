@@ -1,0 +1,292 @@
+"""Settle and rest: after a box's last leg, bring it to rest on its goal pose within the animation
+tolerance, then step the agent back.
+
+:class:`Settler` is a privileged controller like the scripted stand-ins (it reads the simulator's
+poses), acting through the same force-limited drive as every policy: it gives `continuous` actions
+(turn rate, forward acceleration), so it can walk and push at any speed up to the agent's limits,
+and never sets a pose or a velocity. The box is corrected by slow strokes, one at a time:
+
+- a *turn* stroke pushes a long side near one end (the torque turns the box) until the box has
+  turned by its angle error;
+- a *shift* stroke pushes the face whose normal lies along the larger of the position error's two
+  components in the box's frame, through its middle, by that component.
+
+Between strokes the agent walks round the box (by the corners of a rectangle about it) to the next
+face. When both errors are within `SettleConfig.finish` of the tolerance and the box has stopped,
+the box is settled. :class:`Rester` then takes the agent to its rest pose: in contact (it stands
+still), a step back from the box, or a given point.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import Field
+
+from boxpush2d.animate.scripted import GridWalker, ScriptedPusher
+from boxpush2d.config import Closed
+from boxpush2d.scenes.geometry import wrap_angle
+from boxpush2d.scenes.spec import Tolerance
+
+SETTLE_ACTION_MODE = "continuous"  # the settle and rest phases' action mode (any speed, any turn rate)
+REST_MODES = ("contact", "step_back", "point")
+
+
+class SettleConfig(Closed):
+    enabled: bool = True  # False: the clip ends as the last leg ends (the box may still be sliding)
+    tolerance: Tolerance = Tolerance(position=0.05, angle=0.05)  # the animation tolerance, tighter than training's
+    finish: Annotated[float, Field(gt=0, le=1)] = 0.6  # strokes stop within this fraction of the tolerance
+    time: Annotated[float, Field(gt=0)] = 90.0  # [s] of simulated time per box for settling
+    rest: Literal["contact", "step_back", "point"] = "step_back"
+    rest_point: tuple[float, float] | None = None  # [m] where the agent rests (rest: point)
+    step_back: Annotated[float, Field(gt=0)] = 0.6  # [m] gap between the agent and the box at rest
+    rest_time: Annotated[float, Field(gt=0)] = 30.0  # [s] of simulated time to reach the rest pose
+    still_speed: Annotated[float, Field(gt=0)] = 0.02  # [m/s] below this the box counts as at rest
+    push_speed: Annotated[float, Field(gt=0)] = 0.25  # [m/s] fastest push of a stroke
+    walk_speed: Annotated[float, Field(gt=0)] = 1.0  # [m/s] fastest walk between strokes
+
+
+def angle_error(goal_angle: float | None, symmetric: bool, angle: float) -> float:
+    """[rad] signed angle from `angle` to the goal orientation (0 without one; a symmetric goal is
+    reached with either end leading)."""
+    if goal_angle is None:
+        return 0.0
+    phi = wrap_angle(goal_angle - angle)
+    return wrap_angle(2.0 * phi) / 2.0 if symmetric else phi
+
+
+class _Unicycle:
+    """Turns targets (a heading, a speed) into `continuous` actions (k_phi, k_v) for the env's mode."""
+
+    def __init__(self, env):
+        self.env = env
+        agent = env.scene.agent(env.agent_name)
+        cfg = env.config
+        self.dt = cfg.physics_dt * cfg.decision_period
+        self.max_speed, self.max_omega = agent.max_speed, agent.max_angular_speed
+        self.accel = self.max_speed / env.mode.ACCEL_TIME
+
+    def act(self, turn: float, speed: float) -> np.ndarray:
+        """Turn by `turn` [rad] in this decision (as far as the limit allows) and move at `speed` [m/s]."""
+        now = float(self.env.mode.speed[0])
+        k_v = (speed - now) / (self.accel * self.dt)
+        k_phi = turn / (self.max_omega * self.dt)
+        return np.clip(np.array([k_phi, k_v], dtype=np.float32), -1.0, 1.0)
+
+    def walk(self, ah: float, a, target, top: float, facing: float | None = None) -> tuple[np.ndarray, bool]:
+        """(action, arrived): to `target`, turning first, then to `facing` [rad] there."""
+        to = np.asarray(target, dtype=float) - a
+        d = float(np.linalg.norm(to))
+        if d > 0.03:
+            e = wrap_angle(math.atan2(to[1], to[0]) - ah)
+            speed = 0.0 if abs(e) > 0.3 else min(top, 1.5 * d) * math.cos(e)
+            return self.act(e, speed), False
+        if facing is None:
+            return self.act(0.0, 0.0), True
+        e = wrap_angle(facing - ah)
+        return self.act(e, 0.0), abs(e) < 0.03
+
+
+def _face(size, box_angle: float, k: int):
+    a = box_angle + (k % 4) * math.pi / 2
+    n = np.array([math.cos(a), math.sin(a)])
+    t = np.array([-n[1], n[0]])
+    half_n, half_t = (0.5 * size[0], 0.5 * size[1]) if k % 2 == 0 else (0.5 * size[1], 0.5 * size[0])
+    return n, t, half_n, half_t
+
+
+def _clear(a, target, b, bh: float, size, clearance: float) -> bool:
+    """Whether the straight way from `a` to `target` keeps `clearance` from the box (centre `b`, angle `bh`)."""
+    c, s = math.cos(bh), math.sin(bh)
+
+    def local(p):
+        d = np.asarray(p, dtype=float) - b
+        return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+
+    hx, hy = 0.5 * size[0] + clearance, 0.5 * size[1] + clearance
+    pa, pt = local(a), local(target)
+    line = pa + np.linspace(0.0, 1.0, 25)[:, None] * (pt - pa)
+    return not ((np.abs(line[:, 0]) < hx - 0.05) & (np.abs(line[:, 1]) < hy - 0.05)).any()
+
+
+def _walk_round(drive, walker, env, box, target, top: float, facing: float | None = None):
+    """(action, arrived): to `target` straight when it is near and the way clears the box, else along
+    the walker's grid path round the obstacles and the boxes; then to `facing`."""
+    w = env.world
+    ax, ay, ah = w.pose(env.agent_name)
+    bx, by, bh = w.pose(box.name)
+    a, target = np.array([ax, ay]), np.asarray(target, dtype=float)
+    radius = env.scene.agent(env.agent_name).radius
+    near = np.linalg.norm(target - a) < 0.8 and _clear(a, target, np.array([bx, by]), bh, box.size, radius)
+    if near:
+        return drive.walk(ah, a, target, top, facing)
+    action, _ = drive.walk(ah, a, walker.point(target), top)
+    return action, False
+
+
+class Settler:
+    """The fine-alignment controller (continuous actions) for the box of its bound env, whose goal is
+    the box's pose with the animation tolerance. `done` is True once the box rests within it."""
+
+    GAP = 0.12  # [m] between the agent and a face where a stroke starts
+    STROKE_TIME = 8.0  # [s] longest stroke
+    STROKE_OFFSET = 0.8  # of the half side: where a turn stroke pushes
+    APPROACH_TIME = 15.0  # [s] to reach a stroke's start, else that stroke is blocked ...
+    BLOCKED_TIME = 30.0  # [s] ... for this long
+
+    def __init__(self, config: SettleConfig):
+        self.config = config
+        self.env = None
+        self.stroke: dict | None = None
+        self.done = False
+        self.strokes = 0
+
+    def bind(self, env) -> None:
+        self.env = env
+        self.drive = _Unicycle(env)
+        self.box = env.scene.box(env.box_name)
+        self.radius = env.scene.agent(env.agent_name).radius
+        self.pusher = ScriptedPusher()  # its clearance map tells where the agent can stand
+        self.pusher.bind(env)
+
+    def reset(self) -> None:
+        self.stroke, self.done, self.strokes = None, False, 0
+        self.blocked: dict[tuple[int, float], float] = {}  # (face, offset sign) -> until when
+
+    def errors(self) -> tuple[np.ndarray, float]:
+        """(position error [m] as a world vector from the box to the goal, angle error [rad])."""
+        env = self.env
+        g = env.scene.goal
+        bx, by, bh = env.world.pose(env.box_name)
+        return np.array(g.position) - (bx, by), angle_error(g.angle, g.symmetric, bh)
+
+    def __call__(self, obs) -> np.ndarray:
+        env, cfg = self.env, self.config
+        w = env.world
+        ax, ay, ah = w.pose(env.agent_name)
+        bx, by, bh = w.pose(env.box_name)
+        a, b = np.array([ax, ay]), np.array([bx, by])
+        e, phi = self.errors()
+        tol = cfg.tolerance
+        if self.stroke is None:
+            vx, vy, spin = w.velocity(env.box_name)
+            close = np.linalg.norm(e) <= cfg.finish * tol.position and abs(phi) <= cfg.finish * tol.angle
+            if close:
+                self.done = math.hypot(vx, vy) < 0.5 * cfg.still_speed and abs(spin) < 0.05
+                return self.drive.act(0.0, 0.0)
+            self.stroke = self._plan(e, phi, bh, w.time)
+            self.strokes += 1
+        st = self.stroke
+        n, t, half_n, half_t = _face(self.box.size, bh, st["k"])
+        stand = b - n * (half_n + self.radius + self.GAP) + st["offset"] * t
+        if st["stage"] == "approach":
+            facing = math.atan2(n[1], n[0])
+            action, there = _walk_round(self.drive, self.pusher.walker, env, self.box, stand, cfg.walk_speed, facing)
+            if there:
+                st.update(stage="push", t=w.time, pose=(bx, by, bh))
+            elif w.time - st["since"] > self.APPROACH_TIME:  # cannot get there: another stroke for a while
+                self.blocked[(st["k"], math.copysign(1.0, st["offset"]))] = w.time + self.BLOCKED_TIME
+                self.stroke = None
+            return action
+        if st["stage"] == "push":
+            sx, sy, sh = st["pose"]
+            if st["kind"] == "shift":
+                left = st["amount"] - float((b - (sx, sy)) @ st["n"])
+            else:
+                left = abs(st["amount"]) - abs(wrap_angle(bh - sh))
+                left *= half_t  # as an arc at the pushed end [m]
+            along = float((a - b) @ n) + half_n + self.radius  # <= 0 in contact
+            gap = max(0.0, -along)
+            lateral = float((a - b) @ t) - st["offset"]
+            if left <= 0.005 or w.time - st["t"] > self.STROKE_TIME or abs(lateral) > 0.5 * half_t:
+                st["stage"] = "retreat"
+            else:
+                speed = float(np.clip(1.2 * (left + gap), 0.03, cfg.push_speed))
+                turn = wrap_angle(math.atan2(n[1], n[0]) - ah)
+                return self.drive.act(0.5 * turn, speed)
+        along = -float((a - b) @ n) - half_n - self.radius  # gap to the face
+        if along < self.GAP:
+            return self.drive.act(0.0, -0.15)
+        self.stroke = None
+        return self.drive.act(0.0, 0.0)
+
+    def _plan(self, e: np.ndarray, phi: float, bh: float, now: float) -> dict:
+        """The next stroke: turn while the angle error is out, else shift along the larger error; a
+        stroke whose start the agent cannot reach (an obstacle there, or blocked) gives way to the next."""
+        cfg = self.config
+        size = self.box.size
+        w = self.env.world
+        b = np.array(w.pose(self.env.box_name)[:2])
+        options = []  # (preference, stroke)
+        long_face = 1 if size[0] >= size[1] else 0  # pushing along the box's y axis hits a long side
+        turning = abs(phi) > cfg.finish * cfg.tolerance.angle
+        for k in range(4):
+            n, t, half_n, half_t = _face(size, bh, k)
+            if turning and k % 2 == long_face % 2:
+                offset = -math.copysign(self.STROKE_OFFSET * half_t, phi)  # the torque turns by -offset
+                stroke = {"kind": "turn", "k": k, "offset": offset, "amount": phi}
+                options.append((2.0 + float(n @ e), stroke))  # the side whose push also helps the position
+            along = float(n @ e)
+            if along > 0:
+                stroke = {"kind": "shift", "k": k, "offset": 0.0, "amount": along, "n": n}
+                options.append((along if not turning else along - 10.0, stroke))
+        usable = []
+        for pref, st in options:
+            n, t, half_n, half_t = _face(size, bh, st["k"])
+            stand = b - n * (half_n + self.radius + self.GAP) + st["offset"] * t
+            sign = math.copysign(1.0, st["offset"])
+            free = self.pusher._free(stand, self.radius) and self.blocked.get((st["k"], sign), -1.0) < now
+            usable.append((pref - (0.0 if free else 100.0), st))
+        st = max(usable, key=lambda o: o[0])[1] if usable else {"kind": "shift", "k": 0, "offset": 0.0,
+                                                                   "amount": 0.0, "n": _face(size, bh, 0)[0]}
+        return {**st, "stage": "approach", "since": now}
+
+
+class Rester:
+    """Takes the agent to its rest pose after settling: `contact` stands still where it is,
+    `step_back` backs away from the box to a gap of `step_back`, `point` walks round the box to
+    `rest_point`. `done` once there and still."""
+
+    def __init__(self, config: SettleConfig):
+        self.config = config
+        self.env = None
+        self.done = False
+
+    def bind(self, env) -> None:
+        self.env = env
+        self.drive = _Unicycle(env)
+        self.box = env.scene.box(env.box_name)
+        self.radius = env.scene.agent(env.agent_name).radius
+        self.walker = GridWalker()
+        self.walker.bind(env)
+
+    def reset(self) -> None:
+        self.done = False
+        self.walker.reset()
+
+    def __call__(self, obs) -> np.ndarray:
+        from boxpush2d.scenes.geometry import point_polygon_distance, rect_polygon
+
+        env, cfg = self.env, self.config
+        w = env.world
+        ax, ay, ah = w.pose(env.agent_name)
+        bx, by, bh = w.pose(env.box_name)
+        vx, vy, spin = w.velocity(env.agent_name)
+        still = math.hypot(vx, vy) < 0.01 and abs(spin) < 0.02 and abs(float(env.mode.speed[0])) < 0.01
+        if cfg.rest == "contact":
+            self.done = still
+            return self.drive.act(0.0, 0.0)
+        a, b = np.array([ax, ay]), np.array([bx, by])
+        if cfg.rest == "step_back":
+            gap = point_polygon_distance((ax, ay), rect_polygon((bx, by), self.box.size, bh)) - self.radius
+            if gap < cfg.step_back:
+                away = a - b
+                e = wrap_angle(math.atan2(-away[1], -away[0]) - ah)  # keep facing the box, back off
+                return self.drive.act(0.5 * e if abs(e) < 0.5 else 0.0, -min(0.4, 1.5 * (cfg.step_back - gap) + 0.05))
+            self.done = still
+            return self.drive.act(0.0, 0.0)
+        action, arrived = _walk_round(self.drive, self.walker, env, self.box, cfg.rest_point, cfg.walk_speed)
+        self.done = arrived and still
+        return action
