@@ -489,6 +489,20 @@ def animate_cmd(
     trails: Trails = None,
     names: Names = None,
     scale_bar: ScaleBar = None,
+    settle: Annotated[
+        str, typer.Option(help="on: after its last leg, bring each box to rest on its pose; off: end there.")
+    ] = "on",
+    settle_tolerance: Annotated[
+        str | None,
+        typer.Option(
+            help="POSITION[,ANGLE] [m, rad] the box settles within (default: the scene's animation_tolerance,"
+            " else 0.05,0.05)."
+        ),
+    ] = None,
+    rest: Annotated[
+        str | None,
+        typer.Option(help="Where the agent rests after settling: contact, step_back (default) or a point X,Y [m]."),
+    ] = None,
 ) -> None:
     """Walk to each box and push it to its goal pose: trajectory, MP4, glTF, viewer HTML and a one-line summary."""
     from boxpush2d.animate import animate_main
@@ -508,6 +522,9 @@ def animate_cmd(
         speed=speed,
         size=parse_size(size),
         echo=lambda line: out.print(line, highlight=False, soft_wrap=True, markup=False),
+        settle=settle,
+        settle_tolerance=settle_tolerance,
+        rest=rest,
     )
 
 

@@ -148,6 +148,7 @@ class Animator:
         self.push, self.navigate = push, navigate
         self.config = config or ControllerConfig()
         self.goals = box_goals(scene, order)
+        self.settle = self.config.settle.for_scene(scene)
         self.seed = seed
         _check_role("push", push, PUSH_ENVS)
         _check_role("navigate", navigate, NAVIGATE_ENVS)
@@ -292,7 +293,7 @@ class Animator:
     def _settle(self, goal: Goal) -> None:
         """Brings a delivered box to rest on its pose within the animation tolerance, then the agent to
         its rest pose."""
-        cfg = self.config.settle
+        cfg = self.settle
         if not cfg.enabled:
             return
         exact = goal.model_copy(update={"tolerance": cfg.tolerance})
@@ -302,7 +303,7 @@ class Animator:
     def final_errors(self) -> dict[str, dict[str, float | bool]]:
         """Per box at the end of the clip: position error [m], angle error [rad] (either end leading at
         a symmetric goal), speed [m/s], and whether it rests within the animation tolerance."""
-        cfg = self.config.settle
+        cfg = self.settle
         out = {}
         for g in self.goals:
             x, y, angle = self.poses[g.box]
@@ -336,6 +337,9 @@ class Animator:
             reason = self._deliver(goal, plans)
             if reason is None:
                 delivered.append(goal.box)
+                self._settle(goal)
+        for goal in self.goals:  # a box moved off its pose while a later one was delivered is settled again
+            if goal.box in delivered and not self.final_errors()[goal.box]["settled"]:
                 self._settle(goal)
             else:
                 reasons[goal.box] = reason

@@ -10,6 +10,7 @@ Godot or three.js; see boxpush2d.export.gltf), `viewer.html` (offline viser play
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -19,10 +20,11 @@ import numpy as np
 
 from boxpush2d.animate.controller import AnimationResult, Animator, ControllerConfig, RolePolicy
 from boxpush2d.animate.scripted import ScriptedNavigator, ScriptedPusher
+from boxpush2d.animate.settle import DEFAULT_TOLERANCE, SettleConfig
 from boxpush2d.animate.styles import SCRIPTED, default_style, get_style
 from boxpush2d.episodes import TRAJECTORY_FILE
 from boxpush2d.errors import BoxPushError
-from boxpush2d.scenes.spec import SceneSpec
+from boxpush2d.scenes.spec import SceneSpec, Tolerance
 
 VIDEO_FILE = "animation.mp4"
 HTML_FILE = "viewer.html"
@@ -73,6 +75,46 @@ def parse_switch(value: str | bool, option: str) -> bool:
     if text in ("off", "false", "no", "0"):
         return False
     raise BoxPushError(f"{option} '{value}': expected on or off")
+
+
+def parse_settle_tolerance(text: str | None) -> Tolerance | None:
+    """`--settle-tolerance POSITION[,ANGLE]` [m, rad]: the animation tolerance (None: the scene's or the
+    default). One number sets the position only (the angle keeps the default)."""
+    if text is None:
+        return None
+    form = "expected POSITION[,ANGLE], positive numbers in metres and radians, e.g. 0.05,0.05"
+    parts = [p.strip() for p in str(text).split(",")]
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise BoxPushError(f"--settle-tolerance '{text}': {form}") from None
+    if not 1 <= len(values) <= 2 or not all(math.isfinite(v) and v > 0 for v in values):
+        raise BoxPushError(f"--settle-tolerance '{text}': {form}")
+    angle = values[1] if len(values) == 2 else DEFAULT_TOLERANCE.angle
+    return Tolerance(position=values[0], angle=angle)
+
+
+def parse_rest(text: str | None, spec: SceneSpec) -> dict[str, Any]:
+    """`--rest contact|step_back|X,Y`: where the agent rests after settling a box (X,Y [m] a point in
+    the arena)."""
+    if text is None:
+        return {}
+    value = str(text).strip()
+    if value in ("contact", "step_back"):
+        return {"rest": value}
+    form = "expected contact, step_back or a point X,Y [m] in the arena"
+    try:
+        x, y = (float(v) for v in value.split(","))
+    except ValueError:
+        raise BoxPushError(f"--rest '{text}': {form}") from None
+    r = spec.agent().radius
+    w, h = spec.arena.width, spec.arena.height
+    if not (r <= x <= w - r and r <= y <= h - r):
+        raise BoxPushError(
+            f"--rest '{text}': the point must lie in the arena of scene '{spec.name}', x in [{r:g}, {w - r:g}]"
+            f" and y in [{r:g}, {h - r:g}] m (the agent's radius from the walls)"
+        )
+    return {"rest": "point", "rest_point": (x, y)}
 
 
 def parse_order(text: str | None) -> list[str] | None:
@@ -149,6 +191,9 @@ def animate_main(
     fps: float | None = None,
     speed: float = 1.0,
     size: tuple[int, int] = (640, 640),
+    settle: str | bool = "on",
+    settle_tolerance: str | None = None,
+    rest: str | None = None,
 ) -> AnimationResult:
     """`boxpush2d animate SCENE`: plan, run the controller, write trajectory, MP4, glTF, HTML and summary.
 
@@ -160,7 +205,10 @@ def animate_main(
 
     look = get_look(look)  # bad options fail before the animation runs
     check_rate(fps), check_rate(speed, "--speed", "times real speed")
+    settling = parse_switch(settle, "--settle")
+    tolerance = parse_settle_tolerance(settle_tolerance)
     spec = load_scene(scene, seed)
+    settle_config = SettleConfig(enabled=settling, tolerance=tolerance, **parse_rest(rest, spec))
     push_role, nav_role = resolve_roles(push, navigate, style, echo)
     if SCRIPTED in (push_role.label, nav_role.label):
         echo(
@@ -169,7 +217,7 @@ def animate_main(
         )
     else:
         echo(f"policies: push {push_role.label}, navigate {nav_role.label}")
-    config = ControllerConfig(waypoints=parse_switch(waypoints, "--waypoints"))
+    config = ControllerConfig(waypoints=parse_switch(waypoints, "--waypoints"), settle=settle_config)
     result = Animator(spec, push_role, nav_role, config, parse_order(order), seed).run()
     files = write_outputs(result, Path(out), video=video, html=html, size=size, fps=fps, speed=speed, look=look)
     echo(result.summary())

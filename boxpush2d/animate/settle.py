@@ -23,20 +23,22 @@ import math
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
-from boxpush2d.animate.scripted import GridWalker, ScriptedPusher
+from boxpush2d.animate.scripted import ScriptedPusher
 from boxpush2d.config import Closed
 from boxpush2d.scenes.geometry import wrap_angle
 from boxpush2d.scenes.spec import Tolerance
 
 SETTLE_ACTION_MODE = "continuous"  # the settle and rest phases' action mode (any speed, any turn rate)
 REST_MODES = ("contact", "step_back", "point")
+DEFAULT_TOLERANCE = Tolerance(position=0.05, angle=0.05)
 
 
 class SettleConfig(Closed):
     enabled: bool = True  # False: the clip ends as the last leg ends (the box may still be sliding)
-    tolerance: Tolerance = Tolerance(position=0.05, angle=0.05)  # the animation tolerance, tighter than training's
+    # the animation tolerance, tighter than training's; None: the scene's animation_tolerance, else DEFAULT_TOLERANCE
+    tolerance: Tolerance | None = None
     finish: Annotated[float, Field(gt=0, le=1)] = 0.6  # strokes stop within this fraction of the tolerance
     time: Annotated[float, Field(gt=0)] = 90.0  # [s] of simulated time per box for settling
     rest: Literal["contact", "step_back", "point"] = "step_back"
@@ -46,6 +48,17 @@ class SettleConfig(Closed):
     still_speed: Annotated[float, Field(gt=0)] = 0.02  # [m/s] below this the box counts as at rest
     push_speed: Annotated[float, Field(gt=0)] = 0.25  # [m/s] fastest push of a stroke
     walk_speed: Annotated[float, Field(gt=0)] = 1.0  # [m/s] fastest walk between strokes
+
+    @model_validator(mode="after")
+    def _point_given(self):
+        if (self.rest == "point") != (self.rest_point is not None):
+            raise ValueError("rest_point is given exactly when rest is 'point'")
+        return self
+
+    def for_scene(self, scene) -> SettleConfig:
+        """This config with its tolerance resolved: the call's, else the scene's, else DEFAULT_TOLERANCE."""
+        tolerance = self.tolerance or scene.animation_tolerance or DEFAULT_TOLERANCE
+        return self.model_copy(update={"tolerance": tolerance})
 
 
 def angle_error(goal_angle: float | None, symmetric: bool, angle: float) -> float:
@@ -79,14 +92,19 @@ class _Unicycle:
         """(action, arrived): to `target`, turning first, then to `facing` [rad] there."""
         to = np.asarray(target, dtype=float) - a
         d = float(np.linalg.norm(to))
-        if d > 0.03:
+        if d > (0.08 if facing is not None else 0.03):
             e = wrap_angle(math.atan2(to[1], to[0]) - ah)
             speed = 0.0 if abs(e) > 0.3 else min(top, 1.5 * d) * math.cos(e)
             return self.act(e, speed), False
         if facing is None:
             return self.act(0.0, 0.0), True
         e = wrap_angle(facing - ah)
-        return self.act(e, 0.0), abs(e) < 0.03
+        if abs(e) > 0.03:
+            return self.act(e, 0.0), False
+        along = float(to @ (math.cos(ah), math.sin(ah)))  # close: line up along the facing, not sideways
+        if abs(along) > 0.03:
+            return self.act(e, float(np.clip(1.5 * along, -0.2, 0.2))), False
+        return self.act(e, 0.0), True
 
 
 def _face(size, box_angle: float, k: int):
@@ -111,19 +129,70 @@ def _clear(a, target, b, bh: float, size, clearance: float) -> bool:
     return not ((np.abs(line[:, 0]) < hx - 0.05) & (np.abs(line[:, 1]) < hy - 0.05)).any()
 
 
-def _walk_round(drive, walker, env, box, target, top: float, facing: float | None = None):
-    """(action, arrived): to `target` straight when it is near and the way clears the box, else along
-    the walker's grid path round the obstacles and the boxes; then to `facing`."""
+def _round_box(a, target, b, bh: float, size, clearance: float) -> np.ndarray:
+    """The next point on the way from `a` to `target` round the box (centre `b`, angle `bh`): `target`
+    when the straight way keeps `clearance` from it, else the next corner of a rectangle `clearance`
+    outside it, going round the shorter way."""
+    if _clear(a, target, b, bh, size, clearance):
+        return np.asarray(target, dtype=float)
+    c, s = math.cos(bh), math.sin(bh)
+    d = np.asarray(a, dtype=float) - b
+    pa = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+    d = np.asarray(target, dtype=float) - b
+    pt = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+    hx, hy = 0.5 * size[0] + clearance, 0.5 * size[1] + clearance
+    at = math.atan2(pa[1] / hy, pa[0] / hx)
+    delta = (math.atan2(pt[1] / hy, pt[0] / hx) - at) % (2 * math.pi)
+    way = 1.0 if delta < math.pi else -1.0
+    span = delta if way > 0 else 2 * math.pi - delta
+    best, best_k = None, math.inf
+    for u, v in ((hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)):
+        k = (way * (math.atan2(v / hy, u / hx) - at)) % (2 * math.pi)
+        if 0.1 < k < span + 0.1 and k < best_k:
+            best, best_k = (u, v), k
+    if best is None:
+        return np.asarray(target, dtype=float)
+    u, v = best
+    return b + np.array([c * u - s * v, s * u + c * v])
+
+
+def _walk_round(mover, env, box, target, top: float, facing: float | None = None):
+    """(action, arrived): to `target` straight when it is near and the way clears the box; round the
+    box by the corners of a rectangle about it where the agent fits there (slowly: a bump moves the
+    box); else along the mover's grid path round the obstacles and the boxes. Then to `facing`."""
     w = env.world
     ax, ay, ah = w.pose(env.agent_name)
     bx, by, bh = w.pose(box.name)
-    a, target = np.array([ax, ay]), np.asarray(target, dtype=float)
-    radius = env.scene.agent(env.agent_name).radius
-    near = np.linalg.norm(target - a) < 0.8 and _clear(a, target, np.array([bx, by]), bh, box.size, radius)
-    if near:
-        return drive.walk(ah, a, target, top, facing)
-    action, _ = drive.walk(ah, a, walker.point(target), top)
-    return action, False
+    a, b, target = np.array([ax, ay]), np.array([bx, by]), np.asarray(target, dtype=float)
+    radius = mover.radius
+    if np.linalg.norm(target - a) < 0.8 and _clear(a, target, b, bh, box.size, radius):
+        return mover.drive.walk(ah, a, target, min(top, 0.5), facing)
+    corner = _round_box(a, target, b, bh, box.size, radius + 0.15)
+    if corner is not target and mover.room(corner):
+        return mover.drive.walk(ah, a, corner, min(top, 0.5))[0], False
+    return mover.drive.walk(ah, a, mover.walker.point(target), top)[0], False
+
+
+class _Mover:
+    """What both controllers move with: the drive, a grid walker, and where the agent fits."""
+
+    SLACK = 0.03  # [m] the agent stands this far from obstacles at least
+
+    def __init__(self, env):
+        self.env = env
+        self.drive = _Unicycle(env)
+        self.radius = env.scene.agent(env.agent_name).radius
+        self.pusher = ScriptedPusher()  # its clearance map tells where the agent fits; its walker walks
+        self.pusher.bind(env)
+        self.walker = self.pusher.walker
+
+    def room(self, point) -> bool:
+        """Whether the agent fits at `point` beside the obstacles, walls and other boxes, with SLACK."""
+        grid, cmap = self.pusher._grid, self.pusher._cmap
+        spec, r = self.env.scene, self.radius
+        if not (r <= point[0] <= spec.arena.width - r and r <= point[1] <= spec.arena.height - r):
+            return False
+        return bool(cmap[grid.index(point)] >= r + self.SLACK)
 
 
 class Settler:
@@ -135,6 +204,9 @@ class Settler:
     STROKE_OFFSET = 0.8  # of the half side: where a turn stroke pushes
     APPROACH_TIME = 15.0  # [s] to reach a stroke's start, else that stroke is blocked ...
     BLOCKED_TIME = 30.0  # [s] ... for this long
+    FAR = 0.2  # [m] a box farther than this from its goal is shifted before it is turned
+    MIN_SHIFT = 0.01  # [m] smaller shifts are not worth a stroke
+    TURN_DRIFT = 0.3  # [m] how far a turn stroke may move the box along its push
 
     def __init__(self, config: SettleConfig):
         self.config = config
@@ -145,11 +217,10 @@ class Settler:
 
     def bind(self, env) -> None:
         self.env = env
-        self.drive = _Unicycle(env)
+        self.mover = _Mover(env)
+        self.drive = self.mover.drive
         self.box = env.scene.box(env.box_name)
-        self.radius = env.scene.agent(env.agent_name).radius
-        self.pusher = ScriptedPusher()  # its clearance map tells where the agent can stand
-        self.pusher.bind(env)
+        self.radius = self.mover.radius
 
     def reset(self) -> None:
         self.stroke, self.done, self.strokes = None, False, 0
@@ -172,9 +243,11 @@ class Settler:
         tol = cfg.tolerance
         if self.stroke is None:
             vx, vy, spin = w.velocity(env.box_name)
-            close = np.linalg.norm(e) <= cfg.finish * tol.position and abs(phi) <= cfg.finish * tol.angle
-            if close:
-                self.done = math.hypot(vx, vy) < 0.5 * cfg.still_speed and abs(spin) < 0.05
+            still = math.hypot(vx, vy) < 0.5 * cfg.still_speed and abs(spin) < 0.05
+            if not still:  # the box still slides (from the last leg's push): plan from where it stops
+                return self.drive.act(0.0, 0.0)
+            if np.linalg.norm(e) <= cfg.finish * tol.position and abs(phi) <= cfg.finish * tol.angle:
+                self.done = True
                 return self.drive.act(0.0, 0.0)
             self.stroke = self._plan(e, phi, bh, w.time)
             self.strokes += 1
@@ -183,7 +256,7 @@ class Settler:
         stand = b - n * (half_n + self.radius + self.GAP) + st["offset"] * t
         if st["stage"] == "approach":
             facing = math.atan2(n[1], n[0])
-            action, there = _walk_round(self.drive, self.pusher.walker, env, self.box, stand, cfg.walk_speed, facing)
+            action, there = _walk_round(self.mover, env, self.box, stand, cfg.walk_speed, facing)
             if there:
                 st.update(stage="push", t=w.time, pose=(bx, by, bh))
             elif w.time - st["since"] > self.APPROACH_TIME:  # cannot get there: another stroke for a while
@@ -222,25 +295,32 @@ class Settler:
         options = []  # (preference, stroke)
         long_face = 1 if size[0] >= size[1] else 0  # pushing along the box's y axis hits a long side
         turning = abs(phi) > cfg.finish * cfg.tolerance.angle
+        far = float(np.linalg.norm(e)) > self.FAR
         for k in range(4):
             n, t, half_n, half_t = _face(size, bh, k)
-            if turning and k % 2 == long_face % 2:
+            along = float(n @ e)
+            if turning and k % 2 == long_face % 2:  # best the long side whose push also helps the position
                 offset = -math.copysign(self.STROKE_OFFSET * half_t, phi)  # the torque turns by -offset
                 stroke = {"kind": "turn", "k": k, "offset": offset, "amount": phi}
-                options.append((2.0 + float(n @ e), stroke))  # the side whose push also helps the position
-            along = float(n @ e)
-            if along > 0:
+                options.append((along + (-0.5 if far else 0.5), stroke))
+            if along > self.MIN_SHIFT:  # a shift first when the box is far off, else after the turn
                 stroke = {"kind": "shift", "k": k, "offset": 0.0, "amount": along, "n": n}
-                options.append((along if not turning else along - 10.0, stroke))
+                options.append((along - (1.0 if turning and not far else 0.0), stroke))
         usable = []
         for pref, st in options:
             n, t, half_n, half_t = _face(size, bh, st["k"])
             stand = b - n * (half_n + self.radius + self.GAP) + st["offset"] * t
             sign = math.copysign(1.0, st["offset"])
-            free = self.pusher._free(stand, self.radius) and self.blocked.get((st["k"], sign), -1.0) < now
+            free = self.mover.room(stand) and self.blocked.get((st["k"], sign), -1.0) < now
+            moved = b + n * (st["amount"] if st["kind"] == "shift" else self.TURN_DRIFT)
+            back = moved + n * (half_n + self.radius + self.GAP)  # where the agent pushes it back from
+            pref -= 0.0 if st["kind"] == "shift" or self.mover.room(back) else 1.0  # a turn must not trap the box
             usable.append((pref - (0.0 if free else 100.0), st))
-        st = max(usable, key=lambda o: o[0])[1] if usable else {"kind": "shift", "k": 0, "offset": 0.0,
-                                                                   "amount": 0.0, "n": _face(size, bh, 0)[0]}
+        st = (
+            max(usable, key=lambda o: o[0])[1]
+            if usable
+            else {"kind": "shift", "k": 0, "offset": 0.0, "amount": 0.0, "n": _face(size, bh, 0)[0]}
+        )
         return {**st, "stage": "approach", "since": now}
 
 
@@ -256,15 +336,13 @@ class Rester:
 
     def bind(self, env) -> None:
         self.env = env
-        self.drive = _Unicycle(env)
         self.box = env.scene.box(env.box_name)
-        self.radius = env.scene.agent(env.agent_name).radius
-        self.walker = GridWalker()
-        self.walker.bind(env)
+        self.mover = _Mover(env)
+        self.drive = self.mover.drive
+        self.radius = self.mover.radius
 
     def reset(self) -> None:
         self.done = False
-        self.walker.reset()
 
     def __call__(self, obs) -> np.ndarray:
         from boxpush2d.scenes.geometry import point_polygon_distance, rect_polygon
@@ -287,6 +365,6 @@ class Rester:
                 return self.drive.act(0.5 * e if abs(e) < 0.5 else 0.0, -min(0.4, 1.5 * (cfg.step_back - gap) + 0.05))
             self.done = still
             return self.drive.act(0.0, 0.0)
-        action, arrived = _walk_round(self.drive, self.walker, env, self.box, cfg.rest_point, cfg.walk_speed)
+        action, arrived = _walk_round(self.mover, env, self.box, cfg.rest_point, cfg.walk_speed)
         self.done = arrived and still
         return action

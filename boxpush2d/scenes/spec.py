@@ -243,6 +243,9 @@ class SceneSpec(Closed):
     # (the animation process delivers them in turn); `goal` stays the goal that the envs use.
     goals: tuple[Goal, ...] = ()
     """Further box_pose goals, one per box, that the animation delivers in turn after `goal`."""
+    animation_tolerance: Tolerance | None = None
+    """Where `boxpush2d animate` settles each box, tighter than the goals' training tolerance
+    (default 0.05 m / 0.05 rad; `animate --settle-tolerance` overrides it)."""
     meta: dict[str, Any] = {}  # provenance, e.g. the family, parameters and seed that made it
     """Free-form provenance, e.g. the family, parameters and seed that made the scene."""
 

@@ -8,7 +8,9 @@ seed an authored room is varied as in measure_waypoints.py (the box turned at ra
 to 0.3 m, the agent placed anywhere free). Each scene is animated by each set of policies (the
 scripted stand-ins, or a style of trained policies: default, generalist, ...) with waypoints on and
 off. A run ends with every box delivered, or with a named reason per box that was not (no path,
-jammed at (x, y), timed out at (x, y)). Writes a JSON file of every run and the aggregates;
+jammed at (x, y), timed out at (x, y)); each delivered box is then settled on its pose within the
+animation tolerance (0.05 m / 0.05 rad) and the run records, per box, the final position and angle
+errors and the speed at the end of the clip. Writes a JSON file of every run and the aggregates;
 `report.py` turns the files into the README's delivery table. Each finished run is appended to
 OUT's `.runs.jsonl` at once, so an interrupted measurement resumes where it stopped when run again.
 
@@ -94,6 +96,7 @@ def run_one(job: tuple[str, str, int, bool, str]) -> dict:
         "failures": result.failures,
         "time": result.time,
         "collisions": result.collisions,
+        "final": result.final,
         "wall_s": time.perf_counter() - t,
     }
 
@@ -114,7 +117,24 @@ def summarise(rows: list[dict]) -> dict:
         "failures": {kind: kinds.count(kind) for kind in (*REASONS, "other") if kinds.count(kind)},
         "mean_time_success": float(np.mean(ok)) if ok else None,
         "mean_collisions": float(np.mean([r["collisions"] for r in rows])),
+        **settling(rows),
     }
+
+
+def settling(rows: list[dict]) -> dict:
+    """Runs whose every box ends at rest within the animation tolerance (Wilson CI over runs), and the
+    median and 90th percentile over boxes of the final position and angle errors and the end speed.
+    Empty for runs measured before the animator settled boxes (no `final` in them)."""
+    mine = [r for r in rows if r.get("final")]
+    if not mine:
+        return {}
+    k = sum(all(f["settled"] for f in r["final"].values()) for r in mine)
+    boxes = [f for r in mine for f in r["final"].values()]
+    spread = {
+        key: [float(np.median([f[key] for f in boxes])), float(np.quantile([f[key] for f in boxes], 0.9))]
+        for key in ("position_error", "angle_error", "speed")
+    }
+    return {"settled_runs": k, "settled_of": len(mine), "settled_ci95": wilson(k, len(mine)), "final": spread}
 
 
 def aggregate(rows: list[dict]) -> dict:
@@ -174,7 +194,10 @@ def main(argv: list[str] | None = None) -> None:
     ]
     result = write_results(a.out, argv, policies, [a.first_seed, a.first_seed + a.seeds - 1], t, aggregate(rows), rows)
     for key, v in result["aggregate"].items():
-        print(f"{key:48s} {v['delivered']:4d}/{v['boxes']:<4d} delivered {v['delivery_rate']:.2f} {v['failures']}")
+        settled = f" settled {v['settled_runs']}/{v['settled_of']} runs" if "settled_runs" in v else ""
+        print(
+            f"{key:48s} {v['delivered']:4d}/{v['boxes']:<4d} delivered {v['delivery_rate']:.2f} {v['failures']}{settled}"
+        )
     print(f"wrote {a.out} in {result['wall_s']:.0f} s")
 
 

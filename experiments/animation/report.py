@@ -68,13 +68,24 @@ def _why(a: dict) -> str:
     return ", ".join(f"{kind} {n}" for kind, n in a["failures"].items()) or "-"
 
 
+def _settled(a: dict) -> str:
+    if "settled_runs" not in a:
+        return "- | - | - | -"
+    lo, hi = a["settled_ci95"]
+    k, n = a["settled_runs"], a["settled_of"]
+    f = a["final"]
+    spread = " | ".join(f"{f[key][0]:.3f} / {f[key][1]:.3f}" for key in ("position_error", "angle_error", "speed"))
+    return f"{k}/{n} = {k / n:.2f} [{lo:.2f}, {hi:.2f}] | {spread}"
+
+
 def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
     """One row per scene (or the held-out rooms pooled), policies and waypoint switch; with
     `heldout_rooms`, one row per held-out room instead."""
     lines = [
         "| group | scene | policies | waypoints | seeds | boxes delivered [95% CI] | runs with every box "
-        "| not delivered: why | time [s] | collisions |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| not delivered: why | time [s] | collisions | runs settled [95% CI] | final position error [m] "
+        "| final angle error [rad] | end speed [m/s] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     commands = []
     for f in files:
@@ -87,14 +98,18 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
             lines.append(
                 f"| {a['group']} | {scene} | {a['policies']} | {'on' if a['waypoints'] else 'off'} "
                 f"| {d['seeds'][0]}-{d['seeds'][1]} | {_boxes(a)} | {a['runs_delivered']}/{a['runs']} | {_why(a)} "
-                f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} |"
+                f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} | {_settled(a)} |"
             )
         commands.append(f"- `{f.relative_to(HERE.parent.parent)}`: `{d['command']}` ({d['wall_s']:.0f} s)")
     notes = (
         "\nDelivered: a box at its goal pose within its tolerances inside 240 s of simulated time per box. "
         "Why: the named reason of each box not delivered (no path, jammed at (x, y), timed out at (x, y)), "
         "counted. Time: mean simulated seconds of the runs with every box delivered. Collisions: agent-obstacle "
-        "and agent-wall contacts begun, mean over the runs. CI: Wilson 95% interval over boxes.\n"
+        "and agent-wall contacts begun, mean over the runs. CI: Wilson 95% interval over boxes. Settled: runs "
+        "whose every box ends the clip within the animation tolerance (0.05 m / 0.05 rad, either end leading at a "
+        "symmetric goal) and slower than 0.02 m/s (Wilson 95% interval over runs); final errors and end speed: "
+        "median / 90th percentile over boxes, delivered or not; '-' for files measured before the animator "
+        "settled boxes.\n"
     )
     return "\n".join(lines) + "\n" + notes + "\nMade by:\n\n" + "\n".join(commands) + "\n"
 
