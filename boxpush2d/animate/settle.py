@@ -92,7 +92,7 @@ class _Unicycle:
         """(action, arrived): to `target`, turning first, then to `facing` [rad] there."""
         to = np.asarray(target, dtype=float) - a
         d = float(np.linalg.norm(to))
-        if d > (0.08 if facing is not None else 0.03):
+        if d > (0.05 if facing is not None else 0.03):
             e = wrap_angle(math.atan2(to[1], to[0]) - ah)
             speed = 0.0 if abs(e) > 0.3 else min(top, 1.5 * d) * math.cos(e)
             return self.act(e, speed), False
@@ -201,7 +201,7 @@ class Settler:
 
     GAP = 0.12  # [m] between the agent and a face where a stroke starts
     STROKE_TIME = 8.0  # [s] longest stroke
-    STROKE_OFFSET = 0.8  # of the half side: where a turn stroke pushes
+    STROKE_OFFSET = 0.9  # of the half side: where a turn stroke pushes (beyond the radius of gyration)
     APPROACH_TIME = 15.0  # [s] to reach a stroke's start, else that stroke is blocked ...
     BLOCKED_TIME = 30.0  # [s] ... for this long
     FAR = 0.2  # [m] a box farther than this from its goal is shifted before it is turned
