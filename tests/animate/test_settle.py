@@ -42,7 +42,7 @@ def _assert_no_teleport(result) -> None:
     assert (step <= agent.max_speed * dt * 1.02 + 1e-6).all(), float((step / dt).max())
 
 
-def test_a_catalog_episode_ends_at_rest_on_its_pose_within_the_animation_tolerance(scripted):
+def test_a_catalog_episode_ends_at_rest_on_its_pose_within_the_animation_tolerance(scripted, tmp_path):
     spec = catalog("living_room")
     result = Animator(spec, *scripted, ControllerConfig(), seed=0).run()
     assert result.success
@@ -62,6 +62,14 @@ def test_a_catalog_episode_ends_at_rest_on_its_pose_within_the_animation_toleran
     roles = [p["role"] for p in result.phases]
     assert roles[-2:] == ["settle", "rest"] and result.phases[-2]["outcome"] == "settled"
     _assert_no_teleport(result)
+    # the glTF export's rig extras carry the new phases, keyframe by keyframe
+    import pygltflib
+
+    from boxpush2d.export.gltf import export_gltf
+
+    gltf = pygltflib.GLTF2().load(str(export_gltf({0: result.episode}, tmp_path / "a.glb")))
+    rig = gltf.animations[0].extras["rig"]
+    assert {"settle", "rest"} <= set(rig["phase"]) and rig["phase"][-1] == "rest"
     # stepped back (the default rest): the agent stands clear of the box, still
     agent = spec.agent()
     a = result.episode.pose[-1, result.episode.bodies.index(agent.name)]
