@@ -92,7 +92,7 @@ class _Unicycle:
         """(action, arrived): to `target`, turning first, then to `facing` [rad] there."""
         to = np.asarray(target, dtype=float) - a
         d = float(np.linalg.norm(to))
-        if d > (0.05 if facing is not None else 0.03):
+        if d > 0.035:
             e = wrap_angle(math.atan2(to[1], to[0]) - ah)
             speed = 0.0 if abs(e) > 0.3 else min(top, 1.5 * d) * math.cos(e)
             return self.act(e, speed), False
@@ -201,12 +201,12 @@ class Settler:
 
     GAP = 0.12  # [m] between the agent and a face where a stroke starts
     STROKE_TIME = 8.0  # [s] longest stroke
-    STROKE_OFFSET = 0.9  # of the half side: where a turn stroke pushes (beyond the radius of gyration)
+    STROKE_OFFSET = 0.95  # of the half side: where a turn stroke pushes (beyond the radius of gyration)
     APPROACH_TIME = 15.0  # [s] to reach a stroke's start, else that stroke is blocked ...
     BLOCKED_TIME = 30.0  # [s] ... for this long
     FAR = 0.2  # [m] a box farther than this from its goal is shifted before it is turned
     MIN_SHIFT = 0.01  # [m] smaller shifts are not worth a stroke
-    TURN_DRIFT = 0.3  # [m] how far a turn stroke may move the box along its push
+    TURN_DRIFT = 0.2  # [m] a turn stroke ends when it has moved the box this far
 
     def __init__(self, config: SettleConfig):
         self.config = config
@@ -273,7 +273,8 @@ class Settler:
             along = float((a - b) @ n) + half_n + self.radius  # <= 0 in contact
             gap = max(0.0, -along)
             lateral = float((a - b) @ t) - st["offset"]
-            if left <= 0.005 or w.time - st["t"] > self.STROKE_TIME or abs(lateral) > 0.5 * half_t:
+            drift = st["kind"] == "turn" and math.dist((bx, by), (sx, sy)) > self.TURN_DRIFT  # it slides, not turns
+            if left <= 0.005 or w.time - st["t"] > self.STROKE_TIME or abs(lateral) > 0.5 * half_t or drift:
                 st["stage"] = "retreat"
             else:
                 speed = float(np.clip(1.2 * (left + gap), 0.03, cfg.push_speed))

@@ -40,7 +40,8 @@ def test_two_boxes_are_delivered_in_the_given_order(scripted):
         result = Animator(spec, *scripted, order=order).run()
         assert result.success, result.summary()
         assert result.delivered == order
-        boxes = [p["box"] for p in result.phases]
+        # deliveries in order (a box moved off its pose by a later delivery is settled again at the end)
+        boxes = [p["box"] for p in result.phases if p["role"] in ("navigate", "push")]
         first_of_second = boxes.index(order[1])
         assert set(boxes[:first_of_second]) == {order[0]} and set(boxes[first_of_second:]) == {order[1]}
         for g in spec.box_goals():  # every box ends at its own pose
