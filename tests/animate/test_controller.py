@@ -37,11 +37,11 @@ def test_waypoints_take_the_box_through_the_gap_of_a_wall(scripted):
 def test_two_boxes_are_delivered_in_the_given_order(scripted):
     spec = catalog("storeroom")
     for order in (["crate_b", "crate_a"], ["crate_a", "crate_b"]):
-        result = Animator(spec, *scripted, order=order).run()
+        no_settle = ControllerConfig(settle={"enabled": False})  # the order is the point here; test_settle settles
+        result = Animator(spec, *scripted, no_settle, order=order).run()
         assert result.success, result.summary()
         assert result.delivered == order
-        # deliveries in order (a box moved off its pose by a later delivery is settled again at the end)
-        boxes = [p["box"] for p in result.phases if p["role"] in ("navigate", "push")]
+        boxes = [p["box"] for p in result.phases]
         first_of_second = boxes.index(order[1])
         assert set(boxes[:first_of_second]) == {order[0]} and set(boxes[first_of_second:]) == {order[1]}
         for g in spec.box_goals():  # every box ends at its own pose

@@ -44,7 +44,8 @@ def test_a_box_jammed_on_a_shelf_end_is_pushed_free_by_another_face_and_delivere
     assert recovery and recovery[-1]["outcome"] == "reached"
     rx, ry = box_at(result, recovery[-1])
     assert ry > 5.6  # pushed north along the shelf, past its end (from the south face, not the west one)
-    assert result.phases[-1]["leg"] == 0 and result.phases[-1]["outcome"] == "reached"  # re-planned from there
+    last = [p for p in result.phases if p["role"] in ("navigate", "push")][-1]  # settle and rest follow it
+    assert last["leg"] == 0 and last["outcome"] == "reached"  # re-planned from there
 
 
 def test_a_box_that_stays_jammed_ends_with_where_it_jammed_not_a_circle_until_the_time_is_up(scripted):
