@@ -25,7 +25,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from boxpush2d.animate.scripted import ScriptedPusher
+from boxpush2d.animate.scripted import ScriptedPusher, _face
 from boxpush2d.config import Closed
 from boxpush2d.scenes.geometry import wrap_angle
 from boxpush2d.scenes.spec import Tolerance
@@ -105,14 +105,6 @@ class _Unicycle:
         if abs(along) > 0.03:
             return self.act(e, float(np.clip(1.5 * along, -0.2, 0.2))), False
         return self.act(e, 0.0), True
-
-
-def _face(size, box_angle: float, k: int):
-    a = box_angle + (k % 4) * math.pi / 2
-    n = np.array([math.cos(a), math.sin(a)])
-    t = np.array([-n[1], n[0]])
-    half_n, half_t = (0.5 * size[0], 0.5 * size[1]) if k % 2 == 0 else (0.5 * size[1], 0.5 * size[0])
-    return n, t, half_n, half_t
 
 
 def _clear(a, target, b, bh: float, size, clearance: float) -> bool:
