@@ -338,11 +338,11 @@ class Animator:
             if reason is None:
                 delivered.append(goal.box)
                 self._settle(goal)
+            else:
+                reasons[goal.box] = reason
         for goal in self.goals:  # a box moved off its pose while a later one was delivered is settled again
             if goal.box in delivered and not self.final_errors()[goal.box]["settled"]:
                 self._settle(goal)
-            else:
-                reasons[goal.box] = reason
         if not self.recorder.time:  # nothing to do: every box already at its pose
             env, _ = self._env(self.navigate, self.goals[0].box, self.goals[0], "navigate")
             self.recorder.state(env, self.t0)
