@@ -45,7 +45,7 @@ def _assert_no_teleport(result) -> None:
 def test_a_catalog_episode_ends_at_rest_on_its_pose_within_the_animation_tolerance(scripted, tmp_path):
     spec = catalog("living_room")
     result = Animator(spec, *scripted, ControllerConfig(), seed=0).run()
-    assert result.success
+    assert result.success and result.failures == {} and result.to_dict()["failures"] == {}
     box = spec.boxes[0].name
     err, phi, speed = _end_state(result, box)
     assert err <= DEFAULT_TOLERANCE.position and phi <= DEFAULT_TOLERANCE.angle and speed < 0.02
