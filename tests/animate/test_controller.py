@@ -37,7 +37,8 @@ def test_waypoints_take_the_box_through_the_gap_of_a_wall(scripted):
 def test_two_boxes_are_delivered_in_the_given_order(scripted):
     spec = catalog("storeroom")
     for order in (["crate_b", "crate_a"], ["crate_a", "crate_b"]):
-        result = Animator(spec, *scripted, order=order).run()
+        no_settle = ControllerConfig(settle={"enabled": False})  # the order is the point here; test_settle settles
+        result = Animator(spec, *scripted, no_settle, order=order).run()
         assert result.success, result.summary()
         assert result.delivered == order
         boxes = [p["box"] for p in result.phases]
