@@ -404,7 +404,16 @@ def ablate_cmd(
     out_dir: Annotated[Path | None, typer.Option("--out", help="Study directory (default studies/<name>).")] = None,
     backend: Annotated[str, typer.Option(help="local (process pool) or ray.")] = "local",
     workers: Annotated[int | None, typer.Option(help="Parallel runs (default: the cores).")] = None,
-    address: Annotated[str | None, typer.Option(help="Ray cluster address, e.g. auto.")] = None,
+    address: Annotated[
+        str | None, typer.Option(help="Ray cluster address: auto, or the head's host:port (default: RAY_ADDRESS).")
+    ] = None,
+    storage: Annotated[
+        str, typer.Option(help="Ray: shared (every node mounts --out) or archive (runs come back packed).")
+    ] = "shared",
+    ray_resource: Annotated[
+        str | None, typer.Option(help="Ray: a custom resource each run needs one unit of (places runs on nodes).")
+    ] = None,
+    archive_limit_mb: Annotated[float, typer.Option(help="Ray, archive storage: largest packed run folder.")] = 256.0,
     dry_run: Annotated[bool, typer.Option(help="List the runs and stop.")] = False,
     progress: Annotated[bool, typer.Option(help="Show progress.")] = True,
     wait: Annotated[bool, typer.Option(help="If another ablate holds the study directory, wait for it.")] = False,
@@ -425,7 +434,8 @@ def ablate_cmd(
     from boxpush2d.ablation.store import Store
 
     directory = run_study(study, out_dir, backend, workers, address, progress, wait=wait,
-                          on_wait=lambda holder: say(f"waiting for {holder}, which holds the study directory"))  # fmt: skip
+                          on_wait=lambda holder: say(f"waiting for {holder}, which holds the study directory"),
+                          storage=storage, resource=ray_resource, archive_limit_mb=archive_limit_mb)  # fmt: skip
     with Store(directory / "results.sqlite") as store:
         counts = store.counts()
     say(f"{directory}: {counts['done']} done, {counts['failed']} failed of {sum(counts.values())} runs")  # fmt: skip

@@ -75,4 +75,3 @@ def random_run(tmp_path_factory):
             *_, term, trunc, _ = env.step(env.action_space.sample())
             done = term or trunc
     return save_trajectory(tmp_path_factory.mktemp("run") / "t.npz", env.episodes)
-

@@ -73,11 +73,13 @@ def _execute(config: dict[str, Any], run_dir: Path, evaluation: dict[str, Any]) 
 
 
 class Progress:
-    """done / running / failed and an ETA from the mean time of finished runs."""
+    """done / running / failed and an ETA from the mean time of finished runs; on Ray, done and
+    failed per node (a node's id, shortened, as Ray's own tools show it)."""
 
     def __init__(self, total: int, workers: int, show: bool):
         self.total, self.workers, self.show = total, workers, show
         self.durations: list[float] = []
+        self.per_node: dict[str, dict[str, int]] = {}
         self.live = None
 
     def __enter__(self):
@@ -93,12 +95,17 @@ class Progress:
         eta = "-"
         if self.durations and left:
             eta = f"{math.ceil(sum(self.durations) / len(self.durations) * left / self.workers)} s"
-        return (f"runs: {counts['done']} done, {counts['running']} running, {counts['failed']} failed, "
-                f"{counts['pending']} pending; ETA {eta}")  # fmt: skip
+        lines = [f"runs: {counts['done']} done, {counts['running']} running, {counts['failed']} failed, "
+                 f"{counts['pending']} pending; ETA {eta}"]  # fmt: skip
+        lines += [f"  node {node[:8]}: {c['done']} done, {c['failed']} failed" for node, c in self.per_node.items()]
+        return "\n".join(lines)
 
-    def update(self, counts: dict[str, int], seconds: float | None = None) -> None:
+    def update(self, counts: dict[str, int], seconds: float | None = None, node: str | None = None,
+               status: str | None = None) -> None:  # fmt: skip
         if seconds is not None:
             self.durations.append(seconds)
+        if node is not None and status is not None:
+            self.per_node.setdefault(node, {"done": 0, "failed": 0})[status] += 1
         if self.live is not None:
             self.live.update(self.text(counts))
 
@@ -117,22 +124,32 @@ def run_study(
     retry_failed: bool = True,
     wait: bool = False,
     on_wait=None,
+    storage: str = "shared",
+    resource: str | None = None,
+    archive_limit_mb: float = 256.0,
 ) -> Path:
     """Expand, register, run what is not done, and return the study directory. One process at a
     time owns a study directory (a second one exits 2 naming the holder, or waits with `wait`)."""
+    from boxpush2d.ablation.artifacts import STORAGE_MODES
+
+    if storage not in STORAGE_MODES:  # a user's mistake: named before anything is locked or started
+        raise BoxPushError(f"--storage '{storage}'; allowed: {', '.join(STORAGE_MODES)}")
+    if not archive_limit_mb > 0:
+        raise BoxPushError(f"--archive-limit-mb {archive_limit_mb}; must be > 0")
     spec, base, _ = load_study(study_file)
     runs = expand(spec, base)
     out_dir = Path(out or Path("studies") / spec.name).resolve()
     lock = DirectoryLock(out_dir, "study directory").acquire(wait=wait, on_wait=on_wait)
     try:
-        _run_locked(spec, runs, out_dir, backend, workers, address, progress, retry_failed)
+        ray_options = {"storage": storage, "resource": resource, "archive_limit_mb": archive_limit_mb}
+        _run_locked(spec, runs, out_dir, backend, workers, address, progress, retry_failed, ray_options)
     finally:
         lock.release()
     return out_dir
 
 
 def _run_locked(spec: StudySpec, runs: list[Run], out_dir: Path, backend: str, workers: int | None,
-                address: str | None, progress: bool, retry_failed: bool) -> None:  # fmt: skip
+                address: str | None, progress: bool, retry_failed: bool, ray_options: dict) -> None:  # fmt: skip
     workers = workers or max(1, multiprocessing.cpu_count())
     with Store(out_dir / "results.sqlite") as store:
         _register(store, spec, runs)
@@ -145,7 +162,7 @@ def _run_locked(spec: StudySpec, runs: list[Run], out_dir: Path, backend: str, w
             if backend == "local":
                 _run_local(store, todo, out_dir, evaluation, workers, bar)
             elif backend == "ray":
-                _run_ray(store, todo, out_dir, evaluation, workers, address, bar)
+                _run_ray(store, todo, out_dir, evaluation, workers, address, bar, **ray_options)
             else:
                 raise BoxPushError(f"--backend '{backend}'; allowed: local, ray")
 
@@ -167,11 +184,12 @@ def _register(store: Store, spec: StudySpec, runs: list[Run]) -> None:
 
 
 def _record(store: Store, run: Run, result: dict[str, Any], bar: Progress) -> None:
+    node = result.get("node")
     if result["ok"]:
-        store.finish(run.id, result["seconds"], result["metrics"], result["curves"])
+        store.finish(run.id, result["seconds"], result["metrics"], result["curves"], node=node)
     else:
-        store.fail(run.id, result["seconds"], result["error"])
-    bar.update(store.counts(), result["seconds"])
+        store.fail(run.id, result["seconds"], result["error"], node=node)
+    bar.update(store.counts(), result["seconds"], node=node, status="done" if result["ok"] else "failed")
 
 
 def _run_local(store, todo: list[Run], out_dir: Path, evaluation, workers: int, bar: Progress) -> None:
@@ -203,33 +221,114 @@ def _run_local(store, todo: list[Run], out_dir: Path, evaluation, workers: int, 
                 fut.cancel()
 
 
-def _run_ray(store, todo: list[Run], out_dir: Path, evaluation, workers: int, address: str | None, bar) -> None:
+MAX_ATTEMPTS = 3  # a run lost this many times (dead node or worker) is recorded as failed
+
+
+def execute_remote(run_id: str, config: dict[str, Any], run_dir: str, evaluation: dict[str, Any], token: str,
+                   storage: str, archive_limit: int) -> dict[str, Any]:  # fmt: skip
+    """A Ray task: train in a staging folder of this attempt, then commit it under the fence
+    (shared storage) or return it packed (archive). Never raises: errors come back as text."""
+    import tempfile
+
+    import ray
+
+    from boxpush2d.ablation import artifacts
+
+    node = ray.get_runtime_context().get_node_id()
+    final = Path(run_dir)
+    staging = artifacts.staging_dir(final, token) if storage == "shared" else Path(tempfile.mkdtemp()) / run_id
+    started = time.perf_counter()
+    try:
+        result = execute(run_id, config, str(staging), evaluation)
+        if result["ok"]:
+            if storage == "shared":
+                result["fenced"] = not artifacts.commit(staging, final, token)
+            else:
+                result["archive"] = artifacts.pack(staging, archive_limit, f"run {run_id}")
+    except Exception as err:  # noqa: BLE001 - a failing commit or pack is the run's error, traceback whole
+        result = {"ok": False, "error": "".join(traceback.format_exception(err)),
+                  "seconds": time.perf_counter() - started}  # fmt: skip
+    finally:
+        if storage != "shared":
+            shutil.rmtree(staging.parent, ignore_errors=True)
+    return {**result, "node": node, "token": token}
+
+
+def ray_init(address: str | None, workers: int) -> None:
+    """--address (e.g. auto, or host:port) wins, then RAY_ADDRESS; with neither, a local Ray of
+    `workers` CPUs (never a cluster that happens to be running on this machine)."""
+    import os
+
+    import ray
+
+    address = address or os.environ.get("RAY_ADDRESS")
+    if address:
+        try:
+            ray.init(address=address, include_dashboard=False, log_to_driver=False)
+        except ConnectionError as err:
+            raise BoxPushError(f"--address {address}: no Ray cluster there ({err})") from None
+    else:
+        ray.init(address="local", num_cpus=workers, include_dashboard=False, log_to_driver=False)
+
+
+def _run_ray(store, todo: list[Run], out_dir: Path, evaluation, workers: int, address: str | None, bar,
+             storage: str = "shared", resource: str | None = None, archive_limit_mb: float = 256.0) -> None:  # fmt: skip
     try:
         import ray
     except ImportError:
         raise BoxPushError("the ray backend needs Ray: pip install 'boxpush2d[ray]'") from None
+    from boxpush2d.ablation import artifacts
+
     started_here = not ray.is_initialized()
     if started_here:
-        if address:
-            ray.init(address=address, include_dashboard=False, log_to_driver=False)
-        else:
-            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
-    task = ray.remote(num_cpus=1, max_retries=0)(execute)
+        ray_init(address, workers)
+    options: dict[str, Any] = {"num_cpus": 1, "max_retries": 0}  # retries are ours: counted and explained
+    if resource:
+        options["resources"] = {resource: 1}
+    task = ray.remote(**options)(execute_remote)
+    limit = int(archive_limit_mb * 2**20)
+    pending = {}
+
+    def submit(run: Run) -> None:
+        run_dir = out_dir / "runs" / run.id  # absolute: a worker's cwd is not the study's
+        token = store.mark_running(run.id, str(run_dir))
+        artifacts.set_fence(run_dir, token)
+        ref = task.remote(run.id, run.config.model_dump(mode="json"), str(run_dir), evaluation, token, storage, limit)
+        pending[ref] = run
+
     try:
-        pending = {}
         for run in todo:
-            run_dir = out_dir / "runs" / run.id  # absolute: a worker's cwd is not the study's
-            store.mark_running(run.id, str(run_dir))
-            pending[task.remote(run.id, run.config.model_dump(mode="json"), str(run_dir), evaluation)] = run
+            submit(run)
         bar.update(store.counts())
         while pending:
-            done, _ = ray.wait(list(pending), num_returns=1)
+            done, _ = ray.wait(list(pending), num_returns=1, timeout=2.0)
+            if not done:
+                continue
             run = pending.pop(done[0])
             try:
                 result = ray.get(done[0])
-            except Exception as err:  # noqa: BLE001 - a worker that died
-                result = {"ok": False, "error": f"ray task failed: {err}", "seconds": 0.0}
+            except ray.exceptions.RayError as err:  # the node or worker died under the run
+                reason = f"{type(err).__name__}: {str(err).strip().splitlines()[0] if str(err).strip() else ''}"
+                attempts = store.lose(run.id, reason)
+                if attempts < MAX_ATTEMPTS:
+                    submit(run)
+                    bar.update(store.counts())
+                else:
+                    store.fail(run.id, 0.0, f"lost {attempts} times; last: {reason}")
+                    bar.update(store.counts(), None, node="?", status="failed")
+                continue
+            if result.get("ok") and "archive" in result:
+                try:
+                    if result["token"] != store.token(run.id):
+                        raise BoxPushError(f"run {run.id}: a stale attempt's archive")
+                    artifacts.unpack(result.pop("archive"), Path(out_dir / "runs" / run.id), result["token"])
+                except Exception as err:  # noqa: BLE001 - recorded as the run's error
+                    result = {**result, "ok": False, "error": "".join(traceback.format_exception(err))}
+            if result.get("fenced"):
+                result = {**result, "ok": False, "error": "the attempt was fenced off: a newer one holds the run"}
             _record(store, run, result, bar)
     finally:
+        if not pending:
+            artifacts.clear_staging(out_dir / "runs")
         if started_here:
             ray.shutdown()

@@ -5,7 +5,9 @@ Tables:
     runs(id TEXT PRIMARY KEY, variant TEXT, seed INT, config TEXT (JSON of the RunConfig),
          status TEXT ('pending' | 'running' | 'done' | 'failed'), attempts INT,
          started REAL, finished REAL, seconds REAL (wall time of the last attempt), error TEXT,
-         run_dir TEXT)
+         run_dir TEXT, node TEXT (the Ray node id that ran the finished attempt; NULL locally),
+         token TEXT (the attempt's fencing token: only the attempt holding it may commit the run's folder),
+         lost TEXT (one line per attempt lost to a dead node or worker: attempt number and reason))
     metrics(run_id TEXT, scene TEXT, metric TEXT, value REAL, PRIMARY KEY (run_id, scene, metric))
     curves(run_id TEXT, timesteps INT, metric TEXT, value REAL, PRIMARY KEY (run_id, timesteps, metric))
 
@@ -18,6 +20,7 @@ import json
 import math
 import sqlite3
 import time
+import uuid
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,7 +33,7 @@ CREATE TABLE IF NOT EXISTS study (key TEXT PRIMARY KEY, value TEXT);
 CREATE TABLE IF NOT EXISTS runs (
     id TEXT PRIMARY KEY, variant TEXT NOT NULL, seed INTEGER NOT NULL, config TEXT NOT NULL,
     status TEXT NOT NULL DEFAULT 'pending', attempts INTEGER NOT NULL DEFAULT 0,
-    started REAL, finished REAL, seconds REAL, error TEXT, run_dir TEXT
+    started REAL, finished REAL, seconds REAL, error TEXT, run_dir TEXT, node TEXT, token TEXT, lost TEXT
 );
 CREATE TABLE IF NOT EXISTS metrics (
     run_id TEXT NOT NULL REFERENCES runs(id), scene TEXT NOT NULL, metric TEXT NOT NULL, value REAL,
@@ -54,9 +57,12 @@ class RunRow:
     seconds: float | None
     error: str | None
     run_dir: str | None
+    node: str | None = None
+    lost: str | None = None
 
 
 TABLES = ("study", "runs", "metrics", "curves")
+ADDED_RUN_COLUMNS = ("node", "token", "lost")  # added after the first stores were written
 _SQLITE_HEADER = b"SQLite format 3\x00"
 
 
@@ -79,8 +85,13 @@ class Store:
             self.db.execute("PRAGMA synchronous=NORMAL")
             if not tables:
                 self.db.executescript(SCHEMA)
+            for column in set(ADDED_RUN_COLUMNS) - self._run_columns():
+                self.db.execute(f"ALTER TABLE runs ADD COLUMN {column} TEXT")
         else:
             self.db = sqlite3.connect(f"{self.path.resolve().as_uri()}?mode=ro", uri=True, timeout=30.0)
+
+    def _run_columns(self) -> set[str]:
+        return {r[1] for r in self.db.execute("PRAGMA table_info(runs)")}
 
     def _existing_tables(self, create: bool) -> set[str]:
         """Our tables in the file (empty for a new or empty file); StoreError for anything else."""
@@ -143,10 +154,11 @@ class Store:
         return cur.rowcount
 
     def runs(self, status: str | None = None) -> list[RunRow]:
-        q = "SELECT id, variant, seed, config, status, attempts, seconds, error, run_dir FROM runs"
+        extra = [c if c in self._run_columns() else "NULL" for c in ("node", "lost")]  # a store of before
+        q = f"SELECT id, variant, seed, config, status, attempts, seconds, error, run_dir, {', '.join(extra)} FROM runs"
         rows = self.db.execute(q + (" WHERE status = ?" if status else "") + " ORDER BY variant, seed",
                                (status,) if status else ()).fetchall()  # fmt: skip
-        return [RunRow(r[0], r[1], r[2], json.loads(r[3]), r[4], r[5], r[6], r[7], r[8]) for r in rows]
+        return [RunRow(r[0], r[1], r[2], json.loads(r[3]), *r[4:]) for r in rows]
 
     def counts(self) -> dict[str, int]:
         out = {"pending": 0, "running": 0, "done": 0, "failed": 0}
@@ -154,15 +166,32 @@ class Store:
             out[status] = n
         return out
 
-    def mark_running(self, run_id: str, run_dir: str) -> None:
+    def mark_running(self, run_id: str, run_dir: str) -> str:
+        """A new attempt: its number counted, and a fresh fencing token returned (any older attempt's
+        token is void from now on)."""
+        token = uuid.uuid4().hex
         self.db.execute(
-            "UPDATE runs SET status = 'running', attempts = attempts + 1, started = ?, error = NULL, run_dir = ? "
-            "WHERE id = ?",
-            (time.time(), run_dir, run_id),
+            "UPDATE runs SET status = 'running', attempts = attempts + 1, started = ?, error = NULL, run_dir = ?, "
+            "token = ? WHERE id = ?",
+            (time.time(), run_dir, token, run_id),
         )
+        return token
+
+    def token(self, run_id: str) -> str | None:
+        row = self.db.execute("SELECT token FROM runs WHERE id = ?", (run_id,)).fetchone()
+        return row[0] if row else None
+
+    def lose(self, run_id: str, reason: str) -> int:
+        """The running attempt was lost (its node or worker died): the reason kept, the run pending
+        again; returns the attempts made so far."""
+        attempts, lost = self.db.execute("SELECT attempts, lost FROM runs WHERE id = ?", (run_id,)).fetchone()
+        line = f"attempt {attempts}: {reason}"
+        self.db.execute("UPDATE runs SET status = 'pending', token = NULL, lost = ? WHERE id = ?",
+                        ("\n".join(filter(None, [lost, line])), run_id))  # fmt: skip
+        return attempts
 
     def finish(self, run_id: str, seconds: float, metrics: dict[str, dict[str, float]],
-               curves: list[tuple[int, str, float]]) -> None:  # fmt: skip
+               curves: list[tuple[int, str, float]], node: str | None = None) -> None:  # fmt: skip
         """Results and the 'done' status in one transaction: a kill leaves all or nothing."""
         with self.db:
             self.db.execute("DELETE FROM metrics WHERE run_id = ?", (run_id,))
@@ -174,14 +203,15 @@ class Store:
             self.db.executemany("INSERT INTO curves VALUES (?, ?, ?, ?)",
                                 [(run_id, t, k, _num(v)) for t, k, v in curves])  # fmt: skip
             self.db.execute(
-                "UPDATE runs SET status = 'done', finished = ?, seconds = ?, error = NULL WHERE id = ?",
-                (time.time(), seconds, run_id),
+                "UPDATE runs SET status = 'done', finished = ?, seconds = ?, error = NULL, node = ? WHERE id = ?",
+                (time.time(), seconds, node, run_id),
             )
 
-    def fail(self, run_id: str, seconds: float, error: str) -> None:
+    def fail(self, run_id: str, seconds: float, error: str, node: str | None = None) -> None:
+        """The error kept whole (a worker's full traceback)."""
         self.db.execute(
-            "UPDATE runs SET status = 'failed', finished = ?, seconds = ?, error = ? WHERE id = ?",
-            (time.time(), seconds, error[-4000:], run_id),
+            "UPDATE runs SET status = 'failed', finished = ?, seconds = ?, error = ?, node = ? WHERE id = ?",
+            (time.time(), seconds, error, node, run_id),
         )
 
     # --- results ----------------------------------------------------------------------------
