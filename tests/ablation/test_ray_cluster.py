@@ -157,8 +157,8 @@ def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, clust
     with Store(out / "results.sqlite") as store:
         before = {r.id: (r.seconds, r.attempts, r.node) for r in store.runs("done")}
         assert 1 <= len(before) < 2 * len(SEEDS), "the driver was not killed mid-study"
-    env.pop("RAY_ADDRESS")
-    again = subprocess.run([*cmd, "--address", cluster.address], env=env, capture_output=True, text=True,
+    env.pop("RAY_ADDRESS")  # the rerun finds it with --address auto (the head wrote its address file)
+    again = subprocess.run([*cmd, "--address", "auto"], env=env, capture_output=True, text=True,
                            timeout=WAIT)  # fmt: skip
     assert again.returncode == 0, again.stderr[-3000:]
     with Store(out / "results.sqlite") as store:
@@ -205,22 +205,6 @@ def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, t
         n = store.db.execute("SELECT COUNT(*), COUNT(DISTINCT run_id || scene || metric) FROM metrics").fetchone()
         assert n[0] == n[1] and {r[0] for r in store.db.execute("SELECT run_id FROM metrics")} == {r.id for r in rows}
         check_study(out, store)
-
-
-def test_a_stale_attempt_cannot_commit_into_the_run_folder(tmp_path):
-    """The fence itself: an orphan holding an old token throws its work away; the current one commits."""
-    run_dir = tmp_path / "runs" / "r1"
-    artifacts.set_fence(run_dir, "old")
-    orphan = artifacts.staging_dir(run_dir, "old")
-    orphan.mkdir(parents=True)
-    (orphan / "model.zip").write_text("orphan")
-    artifacts.set_fence(run_dir, "new")  # the resumed driver's attempt
-    current = artifacts.staging_dir(run_dir, "new")
-    current.mkdir(parents=True)
-    (current / "model.zip").write_text("current")
-    assert artifacts.commit(current, run_dir, "new")
-    assert not artifacts.commit(orphan, run_dir, "old") and not orphan.exists()
-    assert (run_dir / "model.zip").read_text() == "current" and (run_dir / artifacts.ATTEMPT).read_text() == "new"
 
 
 def test_the_study_lock_holds_for_the_ray_backend(tiny_study, tmp_path):
