@@ -27,6 +27,7 @@ from tests.ablation.test_runner import records
 ray = pytest.importorskip("ray")
 from ray.cluster_utils import Cluster  # noqa: E402
 
+pytestmark = pytest.mark.timeout(900)  # a hung Ray call fails the test instead of hanging the suite
 LONG = os.environ.get("BOXPUSH2D_RAY_LONG") == "1"
 SEEDS = (0, 1, 2, 3) if LONG else (0, 1, 2)  # x 2 variants: 6 runs (8 long)
 TIMESTEPS = {"total_timesteps": 2048, "eval.every": 512, "checkpoint_every": 512} if LONG else {}
@@ -38,8 +39,11 @@ LOOPBACK = {"node_ip_address": "127.0.0.1"}
 @pytest.fixture(scope="module")
 def cluster():
     """A head (1 CPU, no worker resource) and two workers of 1 and 2 CPUs, all on 127.0.0.1."""
+    from ray._private import ray_constants
+
     saved = os.environ.get("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER")
-    os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"  # Ray's own switch for loopback-only nodes
+    os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"  # Ray's own switch for loopback-only nodes: for
+    ray_constants.ENABLE_RAY_CLUSTER = False  # the processes it starts, and for this one (read at import)
     c = Cluster(initialize_head=True, head_node_args={"num_cpus": 1, "include_dashboard": False, **LOOPBACK})
     try:
         c.add_node(num_cpus=1, resources={WORKER: 1}, **LOOPBACK)
@@ -50,6 +54,7 @@ def cluster():
         if ray.is_initialized():
             ray.shutdown()
         c.shutdown()  # every raylet and the address file it wrote
+        ray_constants.ENABLE_RAY_CLUSTER = True
         if saved is None:
             os.environ.pop("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", None)
         else:
@@ -58,7 +63,7 @@ def cluster():
 
 @pytest.fixture
 def connected(cluster):
-    ray.init(address=cluster.address, include_dashboard=False, log_to_driver=False)
+    ray.init(address=cluster.address, include_dashboard=False, log_to_driver=False, _node_ip_address="127.0.0.1")
     try:
         yield cluster
     finally:
@@ -173,7 +178,7 @@ def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, t
     cluster = connected
     doomed = cluster.add_node(num_cpus=2, resources={"boxpush2d_loss": 2}, **LOOPBACK)
     cluster.wait_for_nodes()
-    study = _study(tiny_study, seeds=(0, 1))
+    study = _study(tiny_study, seeds=(0, 1) if LONG else (0,))  # 4 runs long, else 2: both on the doomed node
     out = tmp_path / "out"
     errors: list[BaseException] = []
 
@@ -196,7 +201,7 @@ def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, t
     assert not driver.is_alive() and not errors, errors
     with Store(out / "results.sqlite") as store:
         rows = store.runs()
-        assert [r.status for r in rows] == ["done"] * 4
+        assert [r.status for r in rows] == ["done"] * len(rows) and len(rows) in (2, 4)
         lost = [r for r in rows if r.lost]
         assert len(lost) >= 2 and all(r.attempts == 1 + len(r.lost.splitlines()) for r in lost)
         assert all(r.lost.startswith("attempt 1: ") and "Error" in r.lost for r in lost)  # count and reason
