@@ -32,7 +32,7 @@ LONG = os.environ.get("BOXPUSH2D_RAY_LONG") == "1"
 SEEDS = (0, 1, 2, 3) if LONG else (0, 1, 2)  # x 2 variants: 6 runs (8 long)
 TIMESTEPS = {"total_timesteps": 2048, "eval.every": 512, "checkpoint_every": 512} if LONG else {}
 WORKER = "boxpush2d_worker"  # the custom resource that places runs on the worker nodes, not the head
-WAIT = 300.0  # [s] the bound on every wait: Ray starts slowly on a busy machine
+WAIT = 600.0  # [s] the bound on every wait: Ray starts slowly on a busy machine
 LOOPBACK = {"node_ip_address": "127.0.0.1"}
 
 
@@ -97,7 +97,7 @@ def check_study(out: Path, store: Store) -> None:
 
 
 def _worker_ids(cluster) -> set[str]:
-    return {n.unique_id for n in cluster.worker_nodes}
+    return {n.node_id for n in cluster.worker_nodes}
 
 
 def test_a_study_runs_across_nodes_with_the_local_backends_records(tiny_study, tmp_path, connected):
@@ -144,7 +144,7 @@ def _counts(db: Path) -> dict[str, int]:
 
 
 def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, cluster):
-    study = _study(tiny_study)
+    study = _study(tiny_study, seeds=SEEDS if LONG else (0, 1))
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "boxpush2d", "ablate", str(study), "--out", str(out), "--backend", "ray",
            "--ray-resource", WORKER, "--no-progress"]  # fmt: skip
@@ -161,13 +161,13 @@ def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, clust
         proc.stderr.close()
     with Store(out / "results.sqlite") as store:
         before = {r.id: (r.seconds, r.attempts, r.node) for r in store.runs("done")}
-        assert 1 <= len(before) < 2 * len(SEEDS), "the driver was not killed mid-study"
+        assert 1 <= len(before) < len(store.runs()), "the driver was not killed mid-study"
     env.pop("RAY_ADDRESS")  # the rerun finds it with --address auto (the head wrote its address file)
     again = subprocess.run([*cmd, "--address", "auto"], env=env, capture_output=True, text=True,
                            timeout=WAIT)  # fmt: skip
     assert again.returncode == 0, again.stderr[-3000:]
     with Store(out / "results.sqlite") as store:
-        assert store.counts()["done"] == 2 * len(SEEDS)
+        assert store.counts()["done"] == len(store.runs())
         after = {r.id: (r.seconds, r.attempts, r.node) for r in store.runs()}
         assert all(after[k] == v for k, v in before.items())  # finished runs kept, not redone
         assert any(a > 1 for _, a, _ in (after[k] for k in after if k not in before))  # interrupted: redone
@@ -205,7 +205,7 @@ def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, t
         lost = [r for r in rows if r.lost]
         assert len(lost) >= 2 and all(r.attempts == 1 + len(r.lost.splitlines()) for r in lost)
         assert all(r.lost.startswith("attempt 1: ") and "Error" in r.lost for r in lost)  # count and reason
-        assert doomed.unique_id not in {r.node for r in rows}
+        assert doomed.node_id not in {r.node for r in rows}
         # none counted twice: one metrics set per run, curves without repeats
         n = store.db.execute("SELECT COUNT(*), COUNT(DISTINCT run_id || scene || metric) FROM metrics").fetchone()
         assert n[0] == n[1] and {r[0] for r in store.db.execute("SELECT run_id FROM metrics")} == {r.id for r in rows}

@@ -94,7 +94,7 @@ def test_the_ray_backend_gives_the_same_records(tiny_study, tmp_path):
     ray = pytest.importorskip("ray")
     study = tiny_study(seeds=(0,))
     local = run_study(study, tmp_path / "local", workers=2, progress=False)
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)  # never a cluster running here
     try:
         remote = run_study(study, tmp_path / "ray", backend="ray", progress=False)
     finally:
