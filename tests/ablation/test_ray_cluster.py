@@ -1,7 +1,8 @@
 """Studies on a multi-node Ray cluster (a head and worker raylets on this machine, `ray.cluster_utils`):
 placement across nodes and equality with the local backend, both storage modes, a worker node lost
-mid-study, the driver SIGKILLed and the same command rerun. `make test` runs short studies; set
-BOXPUSH2D_RAY_LONG=1 for more seeds and longer runs."""
+mid-study, the driver SIGKILLed and the same command rerun. The cluster tests run short studies with
+BOXPUSH2D_RAY_CLUSTER=1, and more seeds and longer runs with BOXPUSH2D_RAY_LONG=1; plain `make test`
+skips them (the study-lock test always runs)."""
 
 from __future__ import annotations
 
@@ -29,6 +30,12 @@ from ray.cluster_utils import Cluster  # noqa: E402
 
 pytestmark = pytest.mark.timeout(900)  # a hung Ray call fails the test instead of hanging the suite
 LONG = os.environ.get("BOXPUSH2D_RAY_LONG") == "1"
+# Three raylets on two cores take minutes to start and to import torch in their workers; `make test` runs
+# them only when asked (BOXPUSH2D_RAY_CLUSTER=1, or the long version), so a loaded CI machine is not stalled.
+needs_cluster = pytest.mark.skipif(
+    not (LONG or os.environ.get("BOXPUSH2D_RAY_CLUSTER") == "1"),
+    reason="multi-node Ray tests run with BOXPUSH2D_RAY_CLUSTER=1 (or BOXPUSH2D_RAY_LONG=1)",
+)
 SEEDS = (0, 1, 2, 3) if LONG else (0, 1, 2)  # x 2 variants: 6 runs (8 long)
 TIMESTEPS = {"total_timesteps": 2048, "eval.every": 512, "checkpoint_every": 512} if LONG else {}
 WORKER = "boxpush2d_worker"  # the custom resource that places runs on the worker nodes, not the head
@@ -100,6 +107,7 @@ def _worker_ids(cluster) -> set[str]:
     return {n.node_id for n in cluster.worker_nodes}
 
 
+@needs_cluster
 def test_a_study_runs_across_nodes_with_the_local_backends_records(tiny_study, tmp_path, connected):
     study = _study(tiny_study)
     remote = run_study(study, tmp_path / "ray", backend="ray", progress=False, resource=WORKER)
@@ -113,6 +121,7 @@ def test_a_study_runs_across_nodes_with_the_local_backends_records(tiny_study, t
         check_study(remote, b)
 
 
+@needs_cluster
 def test_archive_storage_brings_the_run_folders_back_through_the_object_store(tiny_study, tmp_path, connected):
     study = _study(tiny_study, seeds=(0,))
     out = run_study(study, tmp_path / "ray", backend="ray", progress=False, resource=WORKER, storage="archive")
@@ -143,6 +152,7 @@ def _counts(db: Path) -> dict[str, int]:
         return {}
 
 
+@needs_cluster
 def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, cluster):
     study = _study(tiny_study, seeds=SEEDS if LONG else (0, 1))
     out = tmp_path / "out"
@@ -174,6 +184,7 @@ def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, clust
         check_study(out, store)
 
 
+@needs_cluster
 def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, tmp_path, connected):
     cluster = connected
     doomed = cluster.add_node(num_cpus=2, resources={"boxpush2d_loss": 2}, **LOOPBACK)
