@@ -26,7 +26,7 @@ EXPECTED: dict[str, tuple[str, ...]] = {
     "unknown_top_level_key.yaml": (
         "unknown key 'obstacels'",
         "did you mean 'obstacles'?",
-        "allowed: agents, arena, boxes, floor, goal, goals, meta, name, obstacles",
+        "allowed: agents, animation_tolerance, arena, boxes, floor, goal, goals, meta, name, obstacles",
     ),
     "unknown_box_key.yaml": (
         "boxes[0] (crate)",
