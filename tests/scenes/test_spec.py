@@ -27,7 +27,7 @@ from boxpush2d.scenes.spec import GOAL_KINDS, Goal, Obstacle
 
 runner = CliRunner()
 
-SCENE_KEYS = "agents, arena, boxes, floor, goal, goals, meta, name, obstacles"
+SCENE_KEYS = "agents, animation_tolerance, arena, boxes, floor, goal, goals, meta, name, obstacles"
 AGENT_KEYS = "angle, color, friction, mass, max_angular_speed, max_force, max_speed, name, position, radius, tag"
 
 
