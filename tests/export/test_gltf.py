@@ -60,7 +60,8 @@ def test_gltf_round_trip_keyframes_equal_the_trajectory(animation, tmp_path):
         x, y, theta = ep.pose[:, k].T
         np.testing.assert_allclose(xyz, np.c_[x, np.zeros_like(x), -y], atol=1e-5)  # y-up: world y is -Z
         np.testing.assert_allclose(quat[:, [0, 2]], 0.0, atol=1e-7)  # a heading turns about +Y only
-        np.testing.assert_allclose(2 * np.arctan2(quat[:, 1], quat[:, 3]), theta, atol=1e-5)
+        turned = 2 * np.arctan2(quat[:, 1], quat[:, 3]) - theta  # the same heading, up to whole turns
+        np.testing.assert_allclose(np.angle(np.exp(1j * turned)), 0.0, atol=1e-5)
     moved = np.linalg.norm(ep.path("crate")[-1, :2] - ep.path("crate")[0, :2])
     assert moved > 2.0  # the crate was pushed: the channels carry motion, not a constant pose
     extras = gl.animations[0].extras
