@@ -9,6 +9,8 @@
 # (`network.normalize_observations`), the `approach` term at 0.5, gamma 0.995 and a goal-distance and
 # orientation curriculum (push_generalist_curriculum.yaml); evaluation on the family's full ranges.
 # Without them it did not learn: rollout success 0.01-0.06 up to 620k steps (boxpush2d's choices).
+# The goal is also given in the agent's frame (`goal_in_agent`): without it the recipe stalled in its
+# first lesson by 1.5M steps; with it the run left both lessons by 1M steps (experiments/animation/probes/).
 env:
   id: boxpush2d/Push-v0
   kwargs:
@@ -16,7 +18,7 @@ env:
     scene_params:
       agent_spawn_radius: [1.0, 2.5]
       agent_spawn_arc: 1.2
-    observation: [goal_in_box, orientation, box_in_agent, agent_velocity, agent_rays, box_rays, box_size]
+    observation: [goal_in_box, goal_in_agent, orientation, box_in_agent, agent_velocity, agent_rays, box_rays, box_size]
     max_steps: 400
 rewards: {preset: box_manipulation, approach: 0.5}
 algo: ppo
