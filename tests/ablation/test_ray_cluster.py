@@ -9,7 +9,6 @@ from __future__ import annotations
 import csv
 import os
 import signal
-import sqlite3
 import subprocess
 import sys
 import threading
@@ -23,7 +22,7 @@ from boxpush2d.ablation import artifacts
 from boxpush2d.ablation.runner import run_study
 from boxpush2d.ablation.store import Store
 from boxpush2d.files import RunDir
-from tests.ablation.test_runner import records
+from tests.ablation.test_runner import records, status_counts
 
 ray = pytest.importorskip("ray")
 from ray.cluster_utils import Cluster  # noqa: E402
@@ -141,17 +140,6 @@ def test_archive_storage_brings_the_run_folders_back_through_the_object_store(ti
         check_study(small, store)
 
 
-def _counts(db: Path) -> dict[str, int]:
-    try:
-        con = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5)
-        try:
-            return dict(con.execute("SELECT status, COUNT(*) FROM runs GROUP BY status").fetchall())
-        finally:
-            con.close()
-    except sqlite3.Error:
-        return {}
-
-
 @needs_cluster
 def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, cluster):
     study = _study(tiny_study, seeds=SEEDS if LONG else (0, 1))
@@ -162,7 +150,7 @@ def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, clust
     proc = subprocess.Popen(cmd, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = time.monotonic() + WAIT
     try:
-        while time.monotonic() < deadline and _counts(out / "results.sqlite").get("done", 0) < 1:
+        while time.monotonic() < deadline and status_counts(out / "results.sqlite").get("done", 0) < 1:
             assert proc.poll() is None, proc.stderr.read().decode()[-3000:]
             time.sleep(0.5)
     finally:

@@ -44,7 +44,8 @@ def test_a_failing_run_is_recorded_and_the_study_goes_on(tiny_study, tmp_path):
         assert rows["broken"].status == "failed" and "is a file, not a folder" in rows["broken"].error
 
 
-def _counts(db_path):
+def status_counts(db_path):
+    """Runs per status in a study's store, read-only; {} while it cannot be read (being created)."""
     try:
         con = sqlite3.connect(f"file:{db_path}?mode=ro", uri=True, timeout=5)
         try:
@@ -73,9 +74,9 @@ def test_resume_after_sigkill_loses_and_reruns_nothing_finished(tiny_study, tmp_
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 180
     try:
-        while time.time() < deadline and _counts(out / "results.sqlite").get("done", 0) < 2:
+        while time.time() < deadline and status_counts(out / "results.sqlite").get("done", 0) < 2:
             time.sleep(0.3)
-        assert _counts(out / "results.sqlite").get("done", 0) >= 2, "the study did not get going"
+        assert status_counts(out / "results.sqlite").get("done", 0) >= 2, "the study did not get going"
     finally:
         os.killpg(proc.pid, signal.SIGKILL)  # the study process and its workers, mid-run
         proc.wait(timeout=30)
