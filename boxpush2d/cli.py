@@ -283,7 +283,7 @@ def eval_cmd(
         if is_multi(env_id):  # the shared policy acts for every agent; group and per-agent metrics
             from boxpush2d.multi.evaluate import evaluate_multi
 
-            rows, agg = evaluate_multi(env_id, kwargs, policy, episodes, seed)
+            rows, agg, _ = evaluate_multi(env_id, kwargs, policy, episodes, seed)
         else:
             rows, agg, _ = evaluate(env_id, kwargs, policy, episodes, seed, wall)
         results[str(path)] = {"env": env_id, "aggregate": agg, "episodes": rows}

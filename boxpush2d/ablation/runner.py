@@ -62,7 +62,7 @@ def _execute(config: dict[str, Any], run_dir: Path, evaluation: dict[str, Any]) 
         if is_multi(cfg.env.id):  # the shared policy acts for every agent
             from boxpush2d.multi.evaluate import evaluate_multi
 
-            _, agg = evaluate_multi(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"],
+            _, agg, _ = evaluate_multi(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"],
                                     evaluation["seed"])  # fmt: skip
         else:
             _, agg, _ = evaluate(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"], evaluation["seed"],

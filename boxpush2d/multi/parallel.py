@@ -248,6 +248,8 @@ class MultiPushEnv(ParallelEnv):
         collided, pushing = np.zeros(k, dtype=bool), np.zeros(k, dtype=bool)
         began, impact = np.zeros(k, dtype=np.int64), np.zeros(k)
         touched = np.zeros((k, len(self.box_names)), dtype=bool)
+        kinds_began: list[list[str]] = [[] for _ in names]  # per agent, for the episode recorder
+        kinds_touching: list[set[str]] = [set() for _ in names]
         row = {a: i for i, a in enumerate(names)}
         box_row = {b: j for j, b in enumerate(self.box_names)}
         energy, box_collided, box_began = 0.0, False, 0
@@ -264,6 +266,9 @@ class MultiPushEnv(ParallelEnv):
                         box_collided = True
                         box_began += int(contact.began)
                     continue
+                kinds_touching[i].add(contact.kind)
+                if contact.began:
+                    kinds_began[i].append(contact.kind)
                 if contact.kind in OBSTACLE_KINDS:
                     collided[i] = True
                     if contact.began:
@@ -313,7 +318,8 @@ class MultiPushEnv(ParallelEnv):
             info.update({f"reward/agent/{t}": float(v[i]) for t, v in own_parts.items()})
             info.update(delivered=int(self.delivered.sum()), boxes=len(self.box_names), pushing=bool(pushing[i]),
                         collisions=int(self.episode_collisions[i]), episode_return=float(self.returns[i]),
-                        is_success=all_done)  # fmt: skip
+                        is_success=all_done, energy=energy, contacts_began=kinds_began[i],
+                        touching=sorted(kinds_touching[i]))  # fmt: skip
             infos[a] = info
         if retired.any():
             for i in np.flatnonzero(retired):

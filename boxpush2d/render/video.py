@@ -62,7 +62,8 @@ def episode_frames(
     one per recorded state (T + 1: the start, then after each decision); with `fps` resampled in time
     (see `frame_times`), poses interpolated on SE(2), rays and HUD of the last state before the frame."""
     renderer = FrameRenderer(ep.scene, size, get_look(look).but(rays=rays, trails=trails, hud=hud))
-    tracked = [n for n in (ep.meta.get("agent"), ep.meta.get("box")) if n]
+    # a multi-agent episode names its agents: every body leaves a trail
+    tracked = list(ep.bodies) if ep.meta.get("agents") else [n for n in (ep.meta.get("agent"), ep.meta.get("box")) if n]
     times = frame_times(ep, fps, speed)
     exact = fps is None
     poses_at = ep.pose if exact else interpolate_poses(ep.time, ep.pose, times)

@@ -130,10 +130,9 @@ class TaskEval(BaseCallback):
 
         ev = self.cfg.eval
         model = self.model
-        self.last_episodes, agg = evaluate_multi(self.cfg.env.id, self.cfg.env_kwargs(),
-                                                 lambda obs: model.predict(obs, deterministic=ev.deterministic)[0],
-                                                 ev.episodes, ev.seed)  # fmt: skip
-        self.last_trajectories = None  # not recorded for several agents yet
+        self.last_episodes, agg, self.last_trajectories = evaluate_multi(
+            self.cfg.env.id, self.cfg.env_kwargs(), lambda obs: model.predict(obs, deterministic=ev.deterministic)[0],
+            ev.episodes, ev.seed)  # fmt: skip
         row = {"timesteps": int(self.num_timesteps), **agg}
         if self.rows and int(self.rows[-1]["timesteps"]) == row["timesteps"]:
             self.rows[-1] = row

@@ -172,3 +172,36 @@ def test_group_terms_are_the_groups_progress_and_the_same_for_every_agent():
         assert infos["agent_0"]["reward/group/forward"] == infos["agent_1"]["reward/group/forward"]
     assert moved > 1.0
     assert all(infos[a]["pushing"] and infos[a]["reward/agent/approach"] == 0.0 for a in env.possible_agents)
+
+
+def test_evaluation_records_every_agent_and_box_as_the_env_moved_them(tmp_path):
+    """The recorded episode is the env's own: replaying its actions in a fresh env from the same seed
+    gives the recorded pose of every agent and box at every state; its reward terms add up to its reward
+    (the live agents' mean); the trajectory file, the video frames and the viewer read it back."""
+    from boxpush2d.episodes import load_trajectory, save_trajectory
+    from boxpush2d.multi.evaluate import evaluate_multi
+    from boxpush2d.render.video import episode_frames
+    from boxpush2d.render.viewer import export_html, paths
+
+    rng = np.random.default_rng(0)
+    rows, _, [ep] = evaluate_multi("boxpush2d/PushCollab-v0", SHORT, lambda obs: rng.integers(0, 6, len(obs)),
+                                   1, seed=5)  # fmt: skip
+    env = multi.parallel_env(**SHORT)
+    env.reset(seed=5)
+    assert ep.bodies == env.possible_agents + env.box_names and ep.steps == rows[0]["steps"] == 40
+    k = len(env.possible_agents)
+    for t in range(ep.steps):
+        np.testing.assert_allclose(ep.pose[t], [env.world.pose(b) for b in ep.bodies], atol=1e-9)
+        env.step({a: int(ep.action[t][i]) for i, a in enumerate(env.agents)})  # one column per agent
+    np.testing.assert_allclose(ep.pose[-1], [env.world.pose(b) for b in ep.bodies], atol=1e-9)
+    np.testing.assert_allclose(ep.term_values.sum(axis=1), ep.reward, atol=1e-9)
+    assert ep.reward.sum() == pytest.approx(rows[0]["return"])
+    path = save_trajectory(tmp_path / "t.npz", [ep])
+    [back], _ = load_trajectory(path)
+    np.testing.assert_array_equal(back.pose, ep.pose)
+    frames = list(episode_frames(back, size=(160, 120)))
+    assert len(frames) == ep.steps + 1 and not np.array_equal(frames[0], frames[-1])
+    starts = paths(back, "agent")[:, 0, :2]  # the viewer draws every agent's path, from its start
+    for i in range(k):
+        assert np.isclose(starts, ep.pose[0, i, :2], atol=1e-5).all(axis=1).any()
+    assert export_html(path, tmp_path / "v.html").stat().st_size > 10_000

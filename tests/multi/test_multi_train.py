@@ -95,6 +95,14 @@ def test_push_collab_trains_a_shared_policy_that_saves_and_loads(tmp_path):
     assert ev.exit_code == 0, ev.output
     row = next(csv.DictReader(out.open()))
     assert {"delivered_fraction", "return/agent_0", "collisions/agent_1"} <= set(row) and "success_rate" in ev.output
+    # the final evaluation's episodes, every agent and box in them, as the video shows them
+    from boxpush2d.episodes import load_trajectory
+
+    episodes, _ = load_trajectory(run)
+    assert len(episodes) == 2 and episodes[0].bodies == ["agent_0", "agent_1", "box_0"]
+    video = runner.invoke(app, ["video", str(run), "--out", str(tmp_path / "collab.gif"), "--size", "96x64"])
+    assert video.exit_code == 0, video.output
+    assert (tmp_path / "collab.gif").stat().st_size > 0
 
 
 def test_multi_agent_run_config_names_what_it_does_not_support(tmp_path):
