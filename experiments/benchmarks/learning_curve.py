@@ -55,6 +55,9 @@ def main() -> None:
     ap.add_argument("--target", type=float, default=0.9)
     ap.add_argument("--json", type=Path, required=True)
     ap.add_argument("--png", type=Path)
+    ap.add_argument(
+        "--metric", default="success_rate", help="the eval.csv column (e.g. delivered_fraction of a multi-agent run)"
+    )
     args = ap.parse_args()
 
     seeds = {}
@@ -70,31 +73,33 @@ def main() -> None:
             for part in run.glob("progress.until_*.csv"):
                 shutil.copy2(part, dest / part.name)
         run_dirs[run.name] = run
-        evals = [r for r in _rows(run / "eval.csv") if r["success_rate"] not in ("", "nan")]
+        metric = args.metric
+        evals = [r for r in _rows(run / "eval.csv") if r.get(metric) not in (None, "", "nan")]
         steps = [int(r["timesteps"]) for r in evals]
-        success = [float(r["success_rate"]) for r in evals]
+        success = [float(r[metric]) for r in evals]
         t_steps, t_secs = _train_seconds(run)
         reached = next((s for s, v in zip(steps, success, strict=True) if v >= args.target), None)
         seeds[run.name] = {
             "timesteps": steps,
-            "success_rate": success,
+            metric: success,
             "timesteps_to_target": reached,
             "train_seconds_to_target": float(np.interp(reached, t_steps, t_secs)) if reached and t_steps.size else None,
             "train_seconds": float(t_secs[-1]) if t_secs.size else None,
         }
-        curve_rows += [("all", run.name, s, "success_rate", v) for s, v in zip(steps, success, strict=True)]
-    band = aggregate_curves(curve_rows)["all"]["success_rate"]
+        curve_rows += [("all", run.name, s, metric, v) for s, v in zip(steps, success, strict=True)]
+    band = aggregate_curves(curve_rows)["all"][metric]
     grid = band["timesteps"]
     # IQM over the seeds at each evaluation step they share (the aggregate)
-    by_step = {int(t): [seeds[k]["success_rate"][seeds[k]["timesteps"].index(int(t))]
+    by_step = {int(t): [seeds[k][metric][seeds[k]["timesteps"].index(int(t))]
                         for k in seeds if int(t) in seeds[k]["timesteps"]] for t in grid}  # fmt: skip
     iqms = {t: iqm(v) for t, v in by_step.items() if len(v) == len(seeds)}
     first = next((t for t in sorted(iqms) if iqms[t] >= args.target), None)
     # the same over the seeds that finished their budget (a summary.json), while others still run
     done = [k for k in seeds if (run_dirs[k] / "summary.json").exists()]
-    done_iqms = {int(t): iqm([seeds[k]["success_rate"][seeds[k]["timesteps"].index(int(t))] for k in done])
+    done_iqms = {int(t): iqm([seeds[k][metric][seeds[k]["timesteps"].index(int(t))] for k in done])
                  for t in grid if done and all(int(t) in seeds[k]["timesteps"] for k in done)}  # fmt: skip
     result = {
+        "metric": args.metric,
         "target": args.target,
         "n_seeds": len(seeds),
         "iqm_by_timesteps": iqms,
@@ -117,7 +122,7 @@ def main() -> None:
 
         fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
         for s in seeds.values():
-            ax.plot(s["timesteps"], s["success_rate"], color="0.75", lw=0.8)
+            ax.plot(s["timesteps"], s[metric], color="0.75", lw=0.8)
         ax.fill_between(grid, band["ci_low"], band["ci_high"], alpha=0.3, label="mean, 95% bootstrap CI")
         ax.plot(grid, band["mean"], lw=1.5)
         if iqms:
@@ -126,7 +131,7 @@ def main() -> None:
             ax.plot(sorted(done_iqms), [done_iqms[t] for t in sorted(done_iqms)], "k:", lw=1.2,
                     label=f"IQM over the {len(done)} finished seeds")  # fmt: skip
         ax.axhline(args.target, color="r", lw=0.8, ls=":")
-        ax.set(xlabel="timesteps", ylabel="success rate (full task)", ylim=(-0.02, 1.02),
+        ax.set(xlabel="timesteps", ylabel=f"{metric.replace('_', ' ')} (full task)", ylim=(-0.02, 1.02),
                title=f"{len(seeds)} seeds ({len(done)} finished); thin lines: each seed")  # fmt: skip
         ax.legend(loc="upper left", fontsize=8)
         fig.tight_layout()
