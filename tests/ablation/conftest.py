@@ -15,21 +15,25 @@ TINY_OVERRIDES = {
 }
 
 
+def write_tiny_study(path: Path, variants=None, seeds=(0, 1), **extra) -> Path:
+    """A study file of tiny runs of push_easy: `variants` (default full and rays_4) x `seeds`."""
+    study = {
+        "name": "tiny",
+        "base": str(ROOT / "configs" / "push_easy.yaml"),
+        "seeds": list(seeds),
+        "baseline": "full",
+        "variants": variants or {"full": {}, "rays_4": {"env.kwargs.sensors.agent.n_rays": 4}},
+        "overrides": TINY_OVERRIDES,
+        "eval": {"episodes": 3},
+        **extra,
+    }
+    path.write_text(yaml.safe_dump(study))
+    return path
+
+
 @pytest.fixture
 def tiny_study(tmp_path):
     def make(variants=None, seeds=(0, 1), **extra):
-        study = {
-            "name": "tiny",
-            "base": str(ROOT / "configs" / "push_easy.yaml"),
-            "seeds": list(seeds),
-            "baseline": "full",
-            "variants": variants or {"full": {}, "rays_4": {"env.kwargs.sensors.agent.n_rays": 4}},
-            "overrides": TINY_OVERRIDES,
-            "eval": {"episodes": 3},
-            **extra,
-        }
-        path = tmp_path / "study.yaml"
-        path.write_text(yaml.safe_dump(study))
-        return path
+        return write_tiny_study(tmp_path / "study.yaml", variants, seeds, **extra)
 
     return make

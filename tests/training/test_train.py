@@ -2,6 +2,7 @@
 
 import csv
 import json
+import shutil
 from pathlib import Path
 
 import pytest
@@ -32,6 +33,16 @@ def tiny_config(tmp_path, **changes) -> Path:
     return path
 
 
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory) -> Path:
+    """One training of `tiny_config` as it is, shared by the tests that read it or copy it (never change it)."""
+    tmp = tmp_path_factory.mktemp("tiny")
+    run = tmp / "run"
+    result = runner.invoke(app, ["train", str(tiny_config(tmp)), "--run-dir", str(run), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    return run
+
+
 def test_ppo_through_train_reaches_080_success_on_an_easy_push(tmp_path):
     """Budget: 60k timesteps (about a minute here); the test reads the run's own eval.csv."""
     result = runner.invoke(app, ["train", str(EASY), "--run-dir", str(tmp_path / "run"), "--no-progress"])
@@ -52,21 +63,20 @@ def test_ppo_through_train_reaches_080_success_on_an_easy_push(tmp_path):
     assert yaml.safe_load((run / "config.yaml").read_text())["seed"] == 0
 
 
-def test_same_config_and_seed_give_the_same_run(tmp_path):
+def test_same_config_and_seed_give_the_same_run(tmp_path, tiny_run):
     cfg = tiny_config(tmp_path)
-    for name in ("a", "b"):
-        result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(tmp_path / name), "--no-progress"])
-        assert result.exit_code == 0, result.output
-    assert (tmp_path / "a" / "eval.csv").read_text() == (tmp_path / "b" / "eval.csv").read_text()
-    pa, pb = read_csv(tmp_path / "a" / "progress.csv"), read_csv(tmp_path / "b" / "progress.csv")
+    result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(tmp_path / "b"), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    assert (tiny_run / "eval.csv").read_text() == (tmp_path / "b" / "eval.csv").read_text()
+    pa, pb = read_csv(tiny_run / "progress.csv"), read_csv(tmp_path / "b" / "progress.csv")
     for key in ("train/loss", "rollout/ep_rew_mean", "reward/forward"):
         assert [r[key] for r in pa] == [r[key] for r in pb]
 
 
-def test_resume_continues_from_the_last_checkpoint(tmp_path):
+def test_resume_continues_from_the_last_checkpoint(tmp_path, tiny_run):
     cfg = tiny_config(tmp_path)
     run = tmp_path / "run"
-    assert runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code == 0
+    shutil.copytree(tiny_run, run)  # a finished 1024-step run of this config
     again = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
     assert again.exit_code == 2 and "--resume" in again.output
     result = runner.invoke(
@@ -90,10 +100,8 @@ def test_resume_continues_from_the_last_checkpoint(tmp_path):
     assert (run / "progress.until_1024.csv").exists()
 
 
-def test_eval_compares_models_on_the_same_scenes(tmp_path):
-    cfg = tiny_config(tmp_path)
-    run = tmp_path / "run"
-    assert runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code == 0
+def test_eval_compares_models_on_the_same_scenes(tmp_path, tiny_run):
+    run = tiny_run
     out = tmp_path / "eval.json"
     result = runner.invoke(app, ["eval", str(run), str(run / "model.zip"), "--env", "boxpush2d/Push-v0",
                                  "--episodes", "3", "--json", str(out)])  # fmt: skip
@@ -145,12 +153,10 @@ def test_curiosity_is_logged_apart_from_the_extrinsic_terms(tmp_path):
     assert any((run / "checkpoints").glob("*.curiosity.pt"))
 
 
-def test_record_writes_a_trajectory_file_and_train_saves_the_final_one(tmp_path):
+def test_record_writes_a_trajectory_file_and_train_saves_the_final_one(tmp_path, tiny_run):
     from boxpush2d.episodes import load_trajectory
 
-    cfg = tiny_config(tmp_path)
-    run = tmp_path / "run"
-    assert runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"]).exit_code == 0
+    run = tiny_run
     final, _ = load_trajectory(run / "trajectories.npz")
     assert len(final) == 3 and final[0].rays is not None
     out = tmp_path / "rec.npz"
@@ -187,14 +193,13 @@ def test_the_exploration_curriculum_example_runs_and_resumes_with_its_lessons(tm
     assert resumed.exit_code == 0, resumed.output
 
 
-def test_batched_vec_env_trains_like_the_reference(tmp_path):
-    runs = {}
-    for mode in ("dummy", "batched"):
-        cfg = tiny_config(tmp_path, vec_env=mode)
-        run = tmp_path / mode
-        result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--no-progress"])
-        assert result.exit_code == 0, result.output
-        runs[mode] = read_csv(run / "progress.csv")
+def test_batched_vec_env_trains_like_the_reference(tmp_path, tiny_run):
+    assert yaml.safe_load((tiny_run / "config.yaml").read_text())["vec_env"] == "dummy"  # the reference
+    runs = {"dummy": read_csv(tiny_run / "progress.csv")}
+    cfg = tiny_config(tmp_path, vec_env="batched")
+    result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(tmp_path / "batched"), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    runs["batched"] = read_csv(tmp_path / "batched" / "progress.csv")
     # same seeds, same scenes, same observations: the learning curves agree
     for key in ("rollout/ep_rew_mean", "reward/forward", "train/loss"):
         a = [float(r[key]) for r in runs["dummy"] if r[key]]
