@@ -14,19 +14,30 @@ from boxpush2d.ablation.store import Store
 from boxpush2d.ablation.study import expand, load_study
 
 
-def records(store: Store):
-    return sorted((v, s, sc, m, val) for v, s, sc, m, val in store.metrics() if m in ("success_rate", "return"))
+def records(store: Store, seeds=None):
+    """The success rates and returns of a study's runs (of `seeds` only, if given), sorted."""
+    return sorted((v, s, sc, m, val) for v, s, sc, m, val in store.metrics()
+                  if m in ("success_rate", "return") and (seeds is None or s in seeds))  # fmt: skip
 
 
-def test_a_study_runs_and_rerunning_skips_what_is_done(tiny_study, tmp_path):
-    study = tiny_study()
-    out = run_study(study, tmp_path / "out", workers=2, progress=False)
+@pytest.fixture(scope="module")
+def local_study(tmp_path_factory):
+    """(study file, its output) of the tiny study (2 variants x seeds 0, 1) run by the local backend, 2 workers."""
+    from tests.ablation.conftest import write_tiny_study
+
+    tmp = tmp_path_factory.mktemp("local")
+    study = write_tiny_study(tmp / "study.yaml")
+    return study, run_study(study, tmp / "out", workers=2, progress=False)
+
+
+def test_a_study_runs_and_rerunning_skips_what_is_done(local_study):
+    study, out = local_study
     with Store(out / "results.sqlite") as store:
         assert store.counts()["done"] == 4
         first = {r.id: r.seconds for r in store.runs()}
         assert {m for *_, m, _ in store.metrics()} >= {"success_rate", "path_optimality", "collisions_per_minute"}
         assert {m for *_, m, _ in store.curves()} >= {"success_rate"}
-    run_study(study, tmp_path / "out", workers=2, progress=False)
+    run_study(study, out, workers=2, progress=False)
     with Store(out / "results.sqlite") as store:
         assert {r.id: r.seconds for r in store.runs()} == first and all(r.attempts == 1 for r in store.runs())
 
@@ -57,7 +68,7 @@ def status_counts(db_path):
 
 
 def test_resume_after_sigkill_loses_and_reruns_nothing_finished(tiny_study, tmp_path):
-    study = tiny_study(seeds=(0, 1, 2))
+    study = tiny_study(seeds=(0, 1))  # 4 runs, one after another: killed in the third
     out = tmp_path / "out"
     cmd = [
         sys.executable,
@@ -83,18 +94,18 @@ def test_resume_after_sigkill_loses_and_reruns_nothing_finished(tiny_study, tmp_
     with Store(out / "results.sqlite") as store:
         assert store.integrity() == "ok"
         before = {r.id: (r.seconds, r.attempts) for r in store.runs("done")}
-        assert 2 <= len(before) < 6
+        assert 2 <= len(before) < 4
     run_study(study, out, workers=2, progress=False)
     with Store(out / "results.sqlite") as store:
-        assert store.counts()["done"] == 6 and store.integrity() == "ok"
+        assert store.counts()["done"] == 4 and store.integrity() == "ok"
         after = {r.id: (r.seconds, r.attempts) for r in store.runs()}
         assert all(after[k] == v for k, v in before.items())  # finished runs kept, not rerun
 
 
-def test_the_ray_backend_gives_the_same_records(tiny_study, tmp_path):
+def test_the_ray_backend_gives_the_same_records(tiny_study, tmp_path, local_study):
     ray = pytest.importorskip("ray")
     study = tiny_study(seeds=(0,))
-    local = run_study(study, tmp_path / "local", workers=2, progress=False)
+    local = local_study[1]  # its seed-0 runs are this study's runs
     ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)  # never a cluster running here
     try:
         remote = run_study(study, tmp_path / "ray", backend="ray", progress=False)
@@ -102,5 +113,5 @@ def test_the_ray_backend_gives_the_same_records(tiny_study, tmp_path):
         ray.shutdown()
     with Store(local / "results.sqlite") as a, Store(remote / "results.sqlite") as b:
         assert b.counts()["done"] == 2
-        assert records(a) == records(b)
-        assert [r.id for r in a.runs()] == [r.id for r in b.runs()]
+        assert records(b) and records(a, seeds={0}) == records(b)
+        assert [r.id for r in a.runs() if r.seed == 0] == [r.id for r in b.runs()]

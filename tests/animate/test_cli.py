@@ -91,26 +91,6 @@ def test_an_unknown_scene_bad_switch_or_order_is_a_clear_error(tmp_path):
         animate_main(open_scene(), order="cart", out=tmp_path)
 
 
-def _wired() -> bool:
-    from boxpush2d.cli import app
-
-    return any(c.name == "animate" for c in app.registered_commands)
-
-
-@pytest.mark.skipif(not _wired(), reason="`boxpush2d animate` is not wired into cli.py yet")
-def test_the_animate_command_exits_0_and_2_on_a_user_error(tmp_path):
-    from typer.testing import CliRunner
-
-    from boxpush2d.cli import app
-
-    scene = save(open_scene(), tmp_path / "room.yaml")
-    ok = CliRunner().invoke(app, ["animate", str(scene), "--style", "scripted", "--out", str(tmp_path / "o")])
-    assert ok.exit_code == 0, ok.output
-    assert "1/1 boxes delivered" in ok.output and (tmp_path / "o" / "animation.mp4").exists()
-    bad = CliRunner().invoke(app, ["animate", str(scene), "--style", "sloppy", "--out", str(tmp_path / "o")])
-    assert bad.exit_code == 2 and "unknown style 'sloppy'" in bad.output
-
-
 def test_the_command_line_runs_a_scene_and_names_a_bad_style(tmp_path):
     from typer.testing import CliRunner
 
