@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 
 import gymnasium as gym
@@ -50,13 +51,20 @@ def three_js(request, tmp_path_factory) -> Path:
     npm = shutil.which("npm")
     if npm is None:
         pytest.skip("npm is missing: .ci/run installs Debian's nodejs and npm")
-    cmd = [npm, "install", "--no-audit", "--no-fund", "--no-save", "--prefix", str(root), f"three@{THREE_VERSION}"]
+    # installed beside the cache and renamed into it: a second pytest process (xdist) finds it whole or not at all
+    staging = Path(tempfile.mkdtemp(prefix=f"{name}-", dir=root.parent))
+    cmd = [npm, "install", "--no-audit", "--no-fund", "--no-save", "--prefix", str(staging), f"three@{THREE_VERSION}"]
     try:
         done = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+        if done.returncode != 0 or not (staging / "node_modules" / "three" / "build" / "three.module.js").is_file():
+            pytest.skip(f"npm install three failed: {done.stderr.strip()[-300:]}")
+        if not (pkg / "build" / "three.module.js").is_file():  # else another process got there first
+            shutil.rmtree(root / "node_modules", ignore_errors=True)  # what an interrupted install left
+            (staging / "node_modules").rename(root / "node_modules")
     except subprocess.TimeoutExpired:
         pytest.skip("npm install three timed out (no registry?)")
-    if done.returncode != 0 or not (pkg / "build" / "three.module.js").is_file():
-        pytest.skip(f"npm install three failed: {done.stderr.strip()[-300:]}")
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
     return pkg
 
 
