@@ -33,6 +33,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--config", type=Path, required=True, help="the run's config.yaml")
     p.add_argument("--episodes", type=int, default=60, help="family evaluation episodes per mode")
     p.add_argument("--seeds", type=int, default=5, help="varied seeds per catalog room")
+    p.add_argument("--modes", default="mean,sampled", help="mean and/or sampled")
     p.add_argument("--out", type=Path, required=True)
     args = p.parse_args(argv)
 
@@ -55,6 +56,8 @@ def main(argv: list[str] | None = None) -> None:
     out: dict = {"command": " ".join(["python", "experiments/animation/probes/sampled_push.py", *sys.argv[1:]]),
                  "checkpoint": args.checkpoint.name, "modes": {}}  # fmt: skip
     for mode, deterministic in (("mean", True), ("sampled", False)):
+        if mode not in args.modes.split(","):
+            continue
         torch.manual_seed(cfg.eval.seed)
         _, agg, _ = evaluate(cfg.env.id, cfg.env_kwargs(), model_policy(model, deterministic), args.episodes,
                              cfg.eval.seed)  # fmt: skip
