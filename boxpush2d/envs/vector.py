@@ -240,6 +240,16 @@ class BatchedVectorEnv(VectorEnv):
 # --------------------------------------------------------------------------------------------
 # stable-baselines3
 # --------------------------------------------------------------------------------------------
+# The keys the task's info may hold besides `reward/<name>` (Core.info_of): a key outside them (SB3
+# asks every info for "episode" every step) is answered without building the info.
+TASK_INFO_KEYS = frozenset(("is_success", "contacts_began", "touching", "energy", "episode_energy", "goal_distance",
+                            "orientation_error", "collisions", "targets", "time", "zone", "box_outside"))  # fmt: skip
+
+
+def _may_be_lazy(key) -> bool:
+    return key in TASK_INFO_KEYS or (isinstance(key, str) and key.startswith("reward/"))
+
+
 class StepInfo(dict):
     """One env's info: the keys SB3 reads now, the rest of the task's info when first asked for."""
 
@@ -263,17 +273,17 @@ class StepInfo(dict):
         return [(k, v) for k, v in dict.items(self) if k not in self._lazy]
 
     def __getitem__(self, key):
-        if not dict.__contains__(self, key):
+        if not dict.__contains__(self, key) and _may_be_lazy(key):
             self._full()
         return dict.__getitem__(self, key)
 
     def get(self, key, default=None):
-        if not dict.__contains__(self, key):
+        if not dict.__contains__(self, key) and _may_be_lazy(key):
             self._full()
         return dict.get(self, key, default)
 
     def __contains__(self, key):
-        return dict.__contains__(self, key) or dict.__contains__(self._full(), key)
+        return dict.__contains__(self, key) or (_may_be_lazy(key) and dict.__contains__(self._full(), key))
 
     def __iter__(self):
         return dict.__iter__(self._full())

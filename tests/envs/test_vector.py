@@ -281,3 +281,25 @@ def test_bench_runs_end_to_end_on_a_tiny_config():
     assert result["eval_episodes_per_s"]["4+4"] > 0
     met = [a["met"] for a in result["aims"].values() if a["met"] is not None]
     assert len(met) == 3 and all(isinstance(m, bool) for m in met)
+
+
+def test_sb3_infos_answer_keys_outside_the_task_info_without_building_it(monkeypatch):
+    """SB3 asks every info for "episode" every step: that must not build the task's info (its cost
+    grows with terms x envs); asking for a task key builds it, and every key it holds is one that
+    vector.TASK_INFO_KEYS (or `reward/`) names."""
+    from boxpush2d.envs import vector
+
+    bat = make_batched_vec_env("boxpush2d/Push-v0", N, seed=5, env_kwargs=SHORT)
+    built = []
+    info_of = bat.core.info_of
+    monkeypatch.setattr(bat.core, "info_of", lambda cap, i: built.append(i) or info_of(cap, i))
+    bat.reset()
+    _, _, dones, infos = bat.step(np.zeros(N, dtype=np.int64))
+    assert not dones.any()
+    for info in infos:
+        assert info.get("episode") is None and "terminal_observation" not in info
+        assert info["is_success"] is False and info["TimeLimit.truncated"] is False
+    assert built == []
+    assert infos[1]["goal_distance"] > 0 and built == [1]
+    extra = [k for k in infos[1] if not k.startswith("reward/") and k not in ("is_success", "TimeLimit.truncated")]
+    assert extra and set(extra) <= vector.TASK_INFO_KEYS
