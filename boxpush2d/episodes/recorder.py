@@ -154,6 +154,30 @@ class EpisodeRecorder:
         )
 
 
+def start_recording(env, rays: bool = True) -> EpisodeRecorder:
+    """A recorder for the episode a boxpush2d env (wrapped or not) has just been reset into."""
+    u = env.unwrapped
+    recorder = EpisodeRecorder(list(u.world.names), list(u.weights), rays=rays)
+    recorder.state(u)
+    return recorder
+
+
+def finish_recording(
+    recorder: EpisodeRecorder, env, seed: int | None, info: dict[str, Any], env_id: str, env_kwargs: dict | None
+) -> Episode:
+    """The finished episode of `env`, its last step's `info` giving the final measures."""
+    u = env.unwrapped
+    meta = {
+        "goal_distance": info["goal_distance"],
+        "orientation_error": info["orientation_error"],
+        "box_outside": info.get("box_outside"),
+        "agent": u.agent_name,
+        "box": u.box_name,
+        "return": recorder.total_reward,
+    }
+    return recorder.episode(u.scene, seed, meta, env_id, env_kwargs)
+
+
 class RecordEpisodes(gym.Wrapper):
     """Records every finished episode of a boxpush2d env into `self.episodes` (Episode objects)."""
 
@@ -169,9 +193,7 @@ class RecordEpisodes(gym.Wrapper):
     def reset(self, *, seed=None, options=None):
         obs, info = self.env.reset(seed=seed, options=options)
         self._seed = seed
-        u = self.env.unwrapped
-        self._recorder = EpisodeRecorder(list(u.world.names), list(u.weights), rays=self.record_rays)
-        self._recorder.state(u)
+        self._recorder = start_recording(self.env, self.record_rays)
         return obs, info
 
     def step(self, action):
@@ -183,13 +205,4 @@ class RecordEpisodes(gym.Wrapper):
         return obs, reward, terminated, truncated, info
 
     def _finish(self, info) -> Episode:
-        u = self.env.unwrapped
-        meta = {
-            "goal_distance": info["goal_distance"],
-            "orientation_error": info["orientation_error"],
-            "box_outside": info.get("box_outside"),
-            "agent": u.agent_name,
-            "box": u.box_name,
-            "return": self._recorder.total_reward,
-        }
-        return self._recorder.episode(u.scene, self._seed, meta, self.env_id, self.env_kwargs)
+        return finish_recording(self._recorder, self.env, self._seed, info, self.env_id, self.env_kwargs)

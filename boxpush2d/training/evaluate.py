@@ -1,4 +1,10 @@
-"""Run a policy on a shared evaluation environment and measure the task, episode by episode."""
+"""Run a policy on the shared evaluation scenes and measure the task, episode by episode.
+
+A policy that can act on a batch (`model_policy`'s `batched`) plays its episodes many at once on
+the batched core (boxpush2d.envs.core), each world reset with its episode's own seed; any other
+policy plays them one by one in a single env. Both record each episode with the one recorder
+(boxpush2d.episodes) and give the same rows, metrics and episodes for the same seeds.
+"""
 
 from __future__ import annotations
 
@@ -11,9 +17,11 @@ import gymnasium as gym
 import numpy as np
 
 from boxpush2d.episodes import Episode, RecordEpisodes
+from boxpush2d.episodes.recorder import finish_recording, start_recording
 from boxpush2d.training.metrics import EpisodeRecord, aggregate, episode_metrics
 
 Policy = Callable[[np.ndarray], Any]
+EVAL_BATCH = 32  # worlds on the core at once (episodes beyond it wait for a world to finish)
 
 
 def play(env: RecordEpisodes, policy: Policy, seed: int | None) -> Episode:
@@ -42,8 +50,16 @@ def model_policy(model, deterministic: bool = True) -> Policy:
 
     def reset():
         state["h"], state["start"] = None, True
+        state["hb"] = None
+
+    def batched(obs, starts: np.ndarray):
+        """Actions for a batch of observations; `starts` marks the worlds whose episode just began."""
+        action, state["hb"] = model.predict(obs, state=state.get("hb"), episode_start=starts,
+                                            deterministic=deterministic)  # fmt: skip
+        return action
 
     act.reset = reset  # type: ignore[attr-defined]
+    act.batched = batched  # type: ignore[attr-defined]
     act.model = model  # type: ignore[attr-defined]
     return act
 
@@ -69,6 +85,14 @@ def evaluate(
         from boxpush2d.errors import BoxPushError
 
         raise BoxPushError(f"episodes: need at least 1 evaluation episode, got {episodes!r}")
+    if getattr(policy, "batched", None) is not None and _batchable(env_id):
+        if hasattr(policy, "reset"):
+            policy.reset()
+        episodes_played = play_batched(env_id, env_kwargs, policy, [seed + i for i in range(episodes)], rays,
+                                       parameters)  # fmt: skip
+        records = [EpisodeRecord.from_episode(ep) for ep in episodes_played]
+        rows = [{"episode": i, "seed": seed + i, **episode_metrics(rec)} for i, rec in enumerate(records)]
+        return rows, aggregate(rows, records, wall), episodes_played
     env = RecordEpisodes(gym.make(env_id, **env_kwargs), rays=rays, env_id=env_id, env_kwargs=env_kwargs)
     if parameters:
         env.unwrapped.set_parameters(parameters)
@@ -84,6 +108,77 @@ def evaluate(
     finally:
         env.close()
     return rows, aggregate(rows, records, wall), env.episodes
+
+
+def _batchable(env_id: str) -> bool:
+    from boxpush2d.envs.core import task_class
+
+    try:
+        task_class(env_id)
+    except (ValueError, gym.error.Error):  # not a boxpush2d task (e.g. a multi-agent or foreign id)
+        return False
+    return True
+
+
+def play_batched(
+    env_id: str,
+    env_kwargs: dict[str, Any],
+    policy: Policy,
+    seeds: list[int],
+    rays: bool = False,
+    parameters: dict[str, Any] | None = None,
+    batch: int = EVAL_BATCH,
+) -> list[Episode]:
+    """One episode per seed, up to `batch` at once on the batched core: world k is reset with the
+    seed of the next episode waiting whenever its episode ends, so each episode is the one a single
+    env reset with that seed plays (`policy.batched(obs, starts)` acts for all worlds at once).
+    Returns the episodes in the order of `seeds`, as RecordEpisodes records them."""
+    from boxpush2d.envs.core import Core
+
+    n = max(1, min(batch, len(seeds)))
+    core = Core(env_id, n, env_kwargs)
+    try:
+        if parameters:
+            for slot in core.slots:
+                slot.set_parameters(parameters)
+        _check_spaces(core, policy)
+        played: list[Episode | None] = [None] * len(seeds)
+        episode_of = np.arange(n)  # the episode each world plays (-1: none left for it)
+        core.reset(episode_of, [seeds[i] for i in episode_of])
+        core.sync()
+        recorders = [start_recording(slot, rays) for slot in core.slots]
+        waiting = n
+        starts = np.ones(n, dtype=bool)
+        while (active := episode_of >= 0).any():
+            actions = policy.batched(core.observations(copy=False), starts)
+            out = core.step(actions, active)
+            cap = core.capture()
+            done = np.flatnonzero(active & (out["terminated"] | out["truncated"]))
+            core.sync(np.flatnonzero(active))
+            for k in np.flatnonzero(active):
+                info = core.info_of(cap, k)
+                recorders[k].step(actions[k], float(out["reward"][k]), info)
+                recorders[k].state(core.slots[k])
+                if k in done:
+                    played[episode_of[k]] = finish_recording(recorders[k], core.slots[k], seeds[episode_of[k]],
+                                                             info, env_id, env_kwargs)  # fmt: skip
+            starts[:] = False
+            if len(done):
+                nxt = np.full(len(done), -1)
+                fresh = min(len(done), len(seeds) - waiting)
+                nxt[:fresh] = np.arange(waiting, waiting + fresh)
+                waiting += fresh
+                episode_of[done] = nxt
+                again = done[:fresh]
+                if len(again):
+                    core.reset(again, [seeds[i] for i in episode_of[again]])
+                    core.sync(again)
+                    for k in again:
+                        recorders[k] = start_recording(core.slots[k], rays)
+                    starts[again] = True
+    finally:
+        core.close()
+    return played  # type: ignore[return-value]
 
 
 def format_value(v: Any) -> str:
