@@ -11,10 +11,11 @@ and each batch size N, on the same scenes, seeds, actions and substeps:
   env alone;
 - reset share: the part of the core's rollout spent resetting worlds (scene drawing, validation,
   world building), with the task's own episode length;
-- PPO training throughput (env steps/s of a short `PPO.learn`, model built beforehand) on the core
-  (`vec_env: batched`) and on a free VecEnv with the same spaces that does no work (the learner's
-  own ceiling);
-- evaluation: episodes per second of `boxpush2d.training.evaluate.evaluate` with a random policy;
+- PPO training throughput (env steps/s of a short `PPO.learn`, model built beforehand, timed from
+  after learn's first reset, a one-off in a long run) on the core (`vec_env: batched`) and on a free
+  VecEnv with the same spaces that does no work (the learner's own ceiling);
+- evaluation: episodes per second of `boxpush2d.training.evaluate.evaluate` with a fresh PPO
+  policy, batched on the core and one by one in a single env;
 - memory per env: Python heap after a reset (tracemalloc) and, in the full run, the resident
   memory that a fresh process gains by holding `memory_envs` envs through a 200-step rollout
   (pymunk's own allocations are invisible to tracemalloc).
@@ -29,6 +30,7 @@ from __future__ import annotations
 import contextlib
 import gc
 import json
+import math
 import os
 import platform
 import shlex
@@ -212,13 +214,31 @@ class FreeVecEnv:
         return Free()
 
 
-def eval_episodes_per_s(cfg: BenchConfig, kw: dict[str, Any]) -> float:
-    from boxpush2d.training.evaluate import evaluate, random_policy
+def eval_episodes_per_s(cfg: BenchConfig, kw: dict[str, Any]) -> dict[str, float]:
+    """Episodes/s of `evaluate` with a fresh PPO policy (deterministic, as the trainer evaluates):
+    on the batched core (its batched form) and one by one in a single env (the same policy without it)."""
+    import torch
+    from stable_baselines3 import PPO
 
-    space = gym.make(cfg.env_id, **kw).action_space
-    start = time.perf_counter()
-    evaluate(cfg.env_id, kw, random_policy(space, cfg.seed), cfg.eval_episodes, seed=10_000)
-    return cfg.eval_episodes / (time.perf_counter() - start)
+    from boxpush2d.envs.vector import make_batched_vec_env
+    from boxpush2d.training.evaluate import evaluate, model_policy
+
+    torch.set_num_threads(1)
+    venv = make_batched_vec_env(cfg.env_id, 1, seed=cfg.seed, env_kwargs=kw)
+    model = PPO("MlpPolicy", venv, seed=cfg.seed, device="cpu", policy_kwargs={"net_arch": list(cfg.ppo_net)})
+    venv.close()
+    batched = model_policy(model)
+
+    def one_by_one(obs):
+        return batched(obs)
+
+    one_by_one.reset, one_by_one.model = batched.reset, model  # type: ignore[attr-defined]
+    out = {}
+    for name, policy in (("batched", batched), ("one_by_one", one_by_one)):
+        start = time.perf_counter()
+        evaluate(cfg.env_id, kw, policy, cfg.eval_episodes, seed=10_000)
+        out[name] = cfg.eval_episodes / (time.perf_counter() - start)
+    return out
 
 
 def ppo_throughput(make_venv, cfg: BenchConfig) -> float:
@@ -236,9 +256,18 @@ def ppo_throughput(make_venv, cfg: BenchConfig) -> float:
         policy_kwargs={"net_arch": list(cfg.ppo_net), "activation_fn": torch.nn.SiLU},
         **cfg.ppo,
     )
-    start = time.perf_counter()
-    model.learn(cfg.ppo_timesteps)
-    rate = model.num_timesteps / (time.perf_counter() - start)
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Clock(BaseCallback):  # starts after learn's first reset: the steady state of a long run
+        def _on_training_start(self) -> None:
+            self.start = time.perf_counter()
+
+        def _on_step(self) -> bool:
+            return True
+
+    clock = Clock()
+    model.learn(cfg.ppo_timesteps, callback=clock)
+    rate = model.num_timesteps / (time.perf_counter() - clock.start)
     venv.close()
     return rate
 
@@ -386,7 +415,9 @@ def run_bench(cfg: BenchConfig, progress=None) -> dict[str, Any]:
             row["core_vs_single_envs"] = row["core_steps_per_s"] / row["single_envs_steps_per_s"]
             result["rows"].append(row)
         say(f"{rays}+{rays} rays: evaluation")
-        result.setdefault("eval_episodes_per_s", {})[f"{rays}+{rays}"] = eval_episodes_per_s(cfg, kw)
+        ev = eval_episodes_per_s(cfg, kw)
+        result.setdefault("eval_episodes_per_s", {})[f"{rays}+{rays}"] = ev["batched"]
+        result.setdefault("eval_episodes_per_s_one_by_one", {})[f"{rays}+{rays}"] = ev["one_by_one"]
     kw = env_kwargs(cfg.rays[0])
     for n in cfg.ppo_envs:
         probe = BatchedVectorEnv(cfg.env_id, 1, **kw)
@@ -485,7 +516,9 @@ def print_table(result: dict[str, Any], console=None) -> None:
                   f"{r['ppo_ceiling_steps_per_s']:,.0f}", f"{r['ppo_vs_ceiling']:.2f}")  # fmt: skip
     console.print(p)
     for rays, v in result.get("eval_episodes_per_s", {}).items():
-        console.print(f"evaluation ({rays} rays, random policy): {v:.2f} episodes/s")
+        single = result.get("eval_episodes_per_s_one_by_one", {}).get(rays, math.nan)
+        console.print(f"evaluation ({rays} rays, PPO policy, {cfg['eval_episodes']} episodes): {v:.2f} episodes/s "
+                      f"batched, {single:.2f} one by one ({v / single:.2f}x)")  # fmt: skip
     console.print(f"ray kernels ready in {result['kernel_ready_s']:.2f} s (compiled on a first run, cached after)")
     for name, aim in result["aims"].items():
         if aim["met"] is None:

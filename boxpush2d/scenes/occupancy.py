@@ -71,8 +71,15 @@ class OccupancyGrid:
 
     def near(self, point, radius: float) -> np.ndarray:
         """Mask of cells whose centre is within `radius` of `point` (at least its own cell)."""
-        c = self.centres()
-        mask = np.hypot(c[..., 0] - point[0], c[..., 1] - point[1]) <= radius
+        rows, cols = self.shape
+        mask = np.zeros((rows, cols), dtype=bool)
+        # only the disc's bounding window, a cell wider each side (no cell beyond it is within radius)
+        j0, j1 = (int(np.clip(np.floor((point[0] + s * radius) / self.cell) + s, 0, cols - 1)) for s in (-1, 1))
+        i0, i1 = (int(np.clip(np.floor((point[1] + s * radius) / self.cell) + s, 0, rows - 1)) for s in (-1, 1))
+        ii, jj = np.ix_(np.arange(i0, i1 + 1), np.arange(j0, j1 + 1))
+        mask[i0 : i1 + 1, j0 : j1 + 1] = (
+            np.hypot((jj + 0.5) * self.cell - point[0], (ii + 0.5) * self.cell - point[1]) <= radius
+        )
         mask[self.index(point)] = True
         return mask
 

@@ -3,8 +3,8 @@
     PYTHONPATH=. python experiments/benchmarks/bench_core.py --out experiments/benchmarks/bench.json
 
 The measurements of `boxpush2d bench --json FILE` (boxpush2d/bench.py) with the batch sizes 8 and
-64, the 12+12 ray budget only, one round per method, shorter blocks and PPO runs, one evaluation
-episode and no subprocess memory probe; the JSON records this config and command.
+64, the 12+12 ray budget only, one round per method, shorter blocks and PPO runs, eight evaluation
+episodes and no subprocess memory probe; the JSON records this config and command.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ REDUCED = BenchConfig(
     ppo_envs=(8, 64),
     ppo_timesteps=4096,
     ppo={"n_steps": 64, "batch_size": 512, "n_epochs": 5, "learning_rate": 3e-4},
-    eval_episodes=1,
+    eval_episodes=8,
     memory_subprocess=False,
 )
 

@@ -105,7 +105,17 @@ def bench_lines(path: Path) -> list[str]:
         ]
     evals = r.get("eval_episodes_per_s", {})
     if evals:
-        out += ["", "Evaluation, random policy: " + ", ".join(f"{k} rays {v:.2f} episodes/s" for k, v in evals.items())]
+        single = r.get("eval_episodes_per_s_one_by_one", {})
+        if single:
+            n_eval = r["config"]["eval_episodes"]
+            out += ["", f"Evaluation, a fresh PPO policy, {n_eval} episodes: " + ", ".join(
+                f"{k} rays {v:.2f} episodes/s batched on the core, {single[k]:.2f} one by one in a single env"
+                for k, v in evals.items())]  # fmt: skip
+        else:  # files from before the batched evaluation
+            out += [
+                "",
+                "Evaluation, random policy: " + ", ".join(f"{k} rays {v:.2f} episodes/s" for k, v in evals.items()),
+            ]
     out += ["", "| aim | value | met |", "|---|---|---|"]
     for name, aim in r["aims"].items():
         value = "-" if aim["value"] is None else f"{aim['value']:.3g}"
