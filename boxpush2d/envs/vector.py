@@ -14,8 +14,9 @@ Infos:
     `TimeLimit.truncated`, and at an episode's end `terminal_observation` and (with `monitor=True`,
     the default) `episode` as SB3's Monitor writes it, are in each dict; the other keys of the
     task's info (every `reward/<name>`, contacts, energy, ...) are filled in when a dict is first
-    read beyond those, and the list's `reward_terms` holds every term as (values, mask) arrays for
-    readers of all envs at once (the trainer's per-term means).
+    asked for one of them (a key the task's info cannot hold, such as the "episode" SB3 looks up
+    in every info every step, is answered without filling), and the list's `reward_terms` holds
+    every term as (values, mask) arrays for readers of all envs at once (the trainer's per-term means).
 Autoreset and seeding:
     `BatchedVectorEnv` follows gymnasium 1.x: next-step autoreset by default (`autoreset_mode`
     may also be "same_step", which adds `final_obs` / `final_info` to infos, or "disabled", with
