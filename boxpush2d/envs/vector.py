@@ -14,8 +14,9 @@ Infos:
     `TimeLimit.truncated`, and at an episode's end `terminal_observation` and (with `monitor=True`,
     the default) `episode` as SB3's Monitor writes it, are in each dict; the other keys of the
     task's info (every `reward/<name>`, contacts, energy, ...) are filled in when a dict is first
-    read beyond those, and the list's `reward_terms` holds every term as (values, mask) arrays for
-    readers of all envs at once (the trainer's per-term means).
+    asked for one of them (a key the task's info cannot hold, such as the "episode" SB3 looks up
+    in every info every step, is answered without filling), and the list's `reward_terms` holds
+    every term as (values, mask) arrays for readers of all envs at once (the trainer's per-term means).
 Autoreset and seeding:
     `BatchedVectorEnv` follows gymnasium 1.x: next-step autoreset by default (`autoreset_mode`
     may also be "same_step", which adds `final_obs` / `final_info` to infos, or "disabled", with
@@ -240,6 +241,16 @@ class BatchedVectorEnv(VectorEnv):
 # --------------------------------------------------------------------------------------------
 # stable-baselines3
 # --------------------------------------------------------------------------------------------
+# The keys the task's info may hold besides `reward/<name>` (Core.info_of): a key outside them (SB3
+# asks every info for "episode" every step) is answered without building the info.
+TASK_INFO_KEYS = frozenset(("is_success", "contacts_began", "touching", "energy", "episode_energy", "goal_distance",
+                            "orientation_error", "collisions", "targets", "time", "zone", "box_outside"))  # fmt: skip
+
+
+def _may_be_lazy(key) -> bool:
+    return key in TASK_INFO_KEYS or (isinstance(key, str) and key.startswith("reward/"))
+
+
 class StepInfo(dict):
     """One env's info: the keys SB3 reads now, the rest of the task's info when first asked for."""
 
@@ -263,17 +274,17 @@ class StepInfo(dict):
         return [(k, v) for k, v in dict.items(self) if k not in self._lazy]
 
     def __getitem__(self, key):
-        if not dict.__contains__(self, key):
+        if not dict.__contains__(self, key) and _may_be_lazy(key):
             self._full()
         return dict.__getitem__(self, key)
 
     def get(self, key, default=None):
-        if not dict.__contains__(self, key):
+        if not dict.__contains__(self, key) and _may_be_lazy(key):
             self._full()
         return dict.get(self, key, default)
 
     def __contains__(self, key):
-        return dict.__contains__(self, key) or dict.__contains__(self._full(), key)
+        return dict.__contains__(self, key) or (_may_be_lazy(key) and dict.__contains__(self._full(), key))
 
     def __iter__(self):
         return dict.__iter__(self._full())
