@@ -544,6 +544,41 @@ def animate_cmd(
     )
 
 
+@app.command("fit")
+@user_errors
+def fit_cmd(
+    scene: Annotated[str, typer.Argument(help="The authored scene: a YAML file or a catalog name.")],
+    budget: Annotated[
+        int, typer.Option(min=1, help="Training timesteps, all roles together (spent in whole rollouts).")
+    ] = 200_000,
+    out_dir: Annotated[Path, typer.Option("--out", help="Writes OUT/push and OUT/navigate (and OUT/fit.json).")] = Path(
+        "out/fit"
+    ),
+    push_from: Annotated[
+        Path | None, typer.Option(help="Push policy folder to start from (default: the shipped generalist).")
+    ] = None,
+    navigate_from: Annotated[
+        Path | None, typer.Option(help="Navigation policy folder to start from (default: the shipped generalist).")
+    ] = None,
+    episodes: Annotated[int, typer.Option(min=1, max=1000, help="Jittered animations per evaluation.")] = 10,
+    eval_every: Annotated[int, typer.Option(min=1, help="Training timesteps between evaluations.")] = 20_000,
+    target: Annotated[
+        float, typer.Option(min=0.01, max=1.0, help="Success rate of the animation that ends the fit.")
+    ] = 0.9,
+    seed: Annotated[int, typer.Option(help="Seed of the first evaluation variant.")] = 0,
+    progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+) -> None:
+    """Fine-tune the generalist push and navigate policies on jittered variants of one authored scene
+    (agent spawn and box start pose drawn round the authored ones, goal kept) until its animation succeeds
+    in TARGET of the evaluated variants or the budget is spent; then `animate SCENE --push OUT/push
+    --navigate OUT/navigate`."""
+    from boxpush2d.animate.fit import FitConfig, describe, fit
+
+    cfg = FitConfig(budget=budget, episodes=episodes, eval_every=eval_every, target=target, seed=seed)
+    report = fit(scene, out_dir, cfg, push_from, navigate_from, progress=progress, echo=say)
+    say(describe(report, out_dir))
+
+
 @app.command("export")
 @user_errors
 def export_cmd(

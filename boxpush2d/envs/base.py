@@ -24,6 +24,7 @@ from boxpush2d.rewards.context import stack_params
 from boxpush2d.scenes import FAMILIES, resolve
 from boxpush2d.scenes.generators import family_params
 from boxpush2d.scenes.geometry import wrap_angle
+from boxpush2d.scenes.jitter import Jitter, jitter_scene
 from boxpush2d.scenes.spec import SceneSpec
 
 OBSTACLE_KINDS = ("agent-obstacle", "agent-wall", "box-obstacle", "box-wall")
@@ -43,6 +44,7 @@ class RandomizeConfig(Closed):
     box_angle: bool = False
     goal_angle: bool = False
     agent_angle: bool = False
+    jitter: Jitter | None = None  # the boxes' start poses and the agent's spawn drawn round the scene's (fit)
 
 
 class EnvConfig(Closed):
@@ -129,6 +131,8 @@ class BoxPushEnv(gym.Env):
 
     def _randomize(self, spec: SceneSpec, rng: np.random.Generator) -> SceneSpec:
         r = self.config.randomize
+        if r.jitter is not None:
+            spec = jitter_scene(spec, rng, r.jitter)
         if r.box_angle and spec.boxes:
             boxes = tuple(b.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))}) for b in spec.boxes)
             spec = spec.replace(boxes=boxes)

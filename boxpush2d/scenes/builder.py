@@ -120,6 +120,39 @@ class SceneBuilder:
                 return p
         return None
 
+    def spawn_point(
+        self,
+        rng: np.random.Generator,
+        box_at,
+        goal_at,
+        radius: float,
+        spawn_radius: tuple[float, float],
+        arc: float,
+        tries: int = 200,
+    ) -> tuple[float, float] | None:
+        """A free place (to the millimetre) for an agent of `radius` at spawn_radius [m] from the box,
+        within `arc` [rad] of the side of the box away from its goal; None when none is found."""
+        lo, hi = spawn_radius
+        back = math.atan2(box_at[1] - goal_at[1], box_at[0] - goal_at[0])
+        w, h = self.arena.width, self.arena.height
+        for _ in range(tries):
+            r, a = float(rng.uniform(lo, hi)), back + float(rng.uniform(-arc, arc))
+            pos = (round(box_at[0] + r * math.cos(a), 3), round(box_at[1] + r * math.sin(a), 3))
+            if radius <= pos[0] <= w - radius and radius <= pos[1] <= h - radius and self.circle_free(pos, radius, 0.1):
+                return pos
+        return None
+
+    @classmethod
+    def around(cls, spec: SceneSpec, keep_boxes=()) -> SceneBuilder:
+        """A builder holding `spec`'s arena, floor and obstacles and the boxes named in `keep_boxes`
+        (to place the others, and the agents, again)."""
+        b = cls(spec.name, spec.arena.width, spec.arena.height, friction=spec.floor.friction)
+        b.arena = spec.arena
+        b.zones = list(spec.floor.zones)
+        b.obstacles = list(spec.obstacles)
+        b.boxes = [x for x in spec.boxes if x.name in keep_boxes]
+        return b
+
     def build(self, meta: dict[str, Any] | None = None) -> SceneSpec:
         return SceneSpec(
             name=self.name,

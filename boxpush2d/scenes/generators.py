@@ -590,17 +590,9 @@ def furnished_room(rng: np.random.Generator, p: FurnishedRoomParams) -> SceneSpe
     mass = _draw(rng, p.box_mass)
     force = max(_draw(rng, p.agent_max_force), round(p.push_force_margin * floor_mu * mass * G, 1))
     b.box(box_at, size, box_angle, mass=mass, name="box")
-    lo, hi = p.agent_spawn_radius
-    back = math.atan2(box_at[1] - goal_at[1], box_at[0] - goal_at[0])
     agent = {"radius": radius, "mass": _draw(rng, p.agent_mass), "max_force": force,
              "max_speed": _draw(rng, p.agent_max_speed)}  # fmt: skip
-    placed = None
-    for _ in range(200):
-        r, a = float(rng.uniform(lo, hi)), back + float(rng.uniform(-p.agent_spawn_arc, p.agent_spawn_arc))
-        pos = (round(box_at[0] + r * math.cos(a), 3), round(box_at[1] + r * math.sin(a), 3))
-        if radius <= pos[0] <= w - radius and radius <= pos[1] <= h - radius and b.circle_free(pos, radius, 0.1):
-            placed = pos
-            break
+    placed = b.spawn_point(rng, box_at, goal_at, radius, p.agent_spawn_radius, p.agent_spawn_arc)
     if placed is None:  # a corner fallback could put the agent inside a piece of furniture
         raise _Redraw("no free place for the agent round the box")
     b.agent(placed, _angle(rng), **agent)

@@ -496,6 +496,49 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
     return run.root
 
 
+class Learner:
+    """A run config's env and learner in memory, starting from the weights of a model file, trained
+    a chunk at a time (`boxpush2d fit` evaluates between chunks). It writes nothing until `save`."""
+
+    def __init__(self, cfg: RunConfig, weights: str | Path):
+        from stable_baselines3.common.logger import Logger
+
+        self.cfg = cfg
+        torch.set_num_threads(cfg.torch_threads)
+        set_random_seed(cfg.seed)
+        self.venv = make_env(cfg)
+        try:
+            check_algo_action_space(cfg.algo, self.venv.action_space, cfg.env.id)
+            self.model = load_model(weights, cfg.algo, env=self.venv, hyperparameters=cfg.hyperparameters)
+        except BaseException:
+            self.venv.close()
+            raise
+        self.model.set_logger(Logger(None, []))  # no files, no stdout: the caller reports
+        # one NormStats for every chunk: a rollout's statistics are applied at the next chunk's start
+        self._norm = NormStats() if cfg.network.normalize_observations else None
+        self.steps = 0  # [timesteps] trained here
+
+    def learn(self, steps: int, callback: BaseCallback | None = None) -> int:
+        """Train for at least `steps` timesteps (whole rollouts); returns the timesteps trained."""
+        before = self.model.num_timesteps
+        callbacks = [c for c in (self._norm, callback) if c is not None]
+        self.model.learn(steps, callback=CallbackList(callbacks), reset_num_timesteps=False)
+        done = int(self.model.num_timesteps - before)
+        self.steps += done
+        return done
+
+    def save(self, run_dir: str | Path) -> Path:
+        """config.yaml and model.zip, each written atomically, as `boxpush2d train` lays them out."""
+        run = RunDir(run_dir)
+        _write_config(self.cfg, run)
+        with atomic_path(run.model) as tmp:
+            self.model.save(tmp)
+        return run.root
+
+    def close(self) -> None:
+        self.venv.close()
+
+
 def load_run_curriculum(cfg: RunConfig):
     """The run's curriculum (from its file or inline), or None."""
     if cfg.curriculum is None:
