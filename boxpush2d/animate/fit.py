@@ -125,7 +125,8 @@ def role_config(kind: str, source: Path, spec: SceneSpec, cfg: FitConfig):
     kwargs = {**src.env.kwargs, "scene": spec.model_dump(mode="json"), "scene_params": {},
               "randomize": {"jitter": spawn.model_dump(mode="json")}}  # fmt: skip
     raw = src.model_dump(mode="json")
-    raw.update(env={"id": src.env.id, "kwargs": kwargs}, n_envs=cfg.n_envs, seed=cfg.train_seed,
+    # the batched core: the same env, N worlds stepped in one process (several times faster than dummy)
+    raw.update(env={"id": src.env.id, "kwargs": kwargs}, n_envs=cfg.n_envs, vec_env="batched", seed=cfg.train_seed,
                total_timesteps=cfg.budget, curriculum=None, eval={**raw["eval"], "every": cfg.budget})  # fmt: skip
     return parse_model(RunConfig, raw, f"the fine-tuning config of {source}")
 
