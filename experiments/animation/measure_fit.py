@@ -45,13 +45,21 @@ def table(result: dict) -> str:
             f" | {r['episodes']} | {r['success_before']:.2f} | {r['success_after']:.2f} | {'yes' if r['reached'] else 'no'}"
             f" | {r['steps_at_best']:,} | {r['steps_used']:,} | {r['budget']:,} | {r['wall_seconds']:.0f} |"
         )
+    j = {(json.dumps(r["config"]["jitter"], sort_keys=True), r["config"]["box_time"]) for r in result["runs"]}
+    notes = []
+    for text, box_time in sorted(j):
+        jit = json.loads(text)
+        notes.append(
+            f"boxes moved by up to {jit['box_shift']:g} m along x and y and turned by up to {jit['box_turn']:g} rad,"
+            f" the agent moved by up to {jit['agent_shift']:g} m; {box_time:g} s of simulated time per box"
+        )
     return (
         "\n".join(rows)
-        + "\n\nSuccess: every box delivered (at its goal pose within its tolerances inside 240 s of simulated time"
-        " per box) in the jittered variants of the room (boxes moved by up to 0.3 m and turned by up to 0.5 rad,"
-        " the agent moved by up to 1 m; seeds 0 to episodes - 1, the same before and after). After: the best"
+        + "\n\nSuccess: every box delivered (at its goal pose within its tolerances) in the jittered variants of the"
+        f" room ({'; '.join(notes)}), on seeds 0 to episodes - 1, the same before and after. After: the best"
         " evaluation during the fit (the policies written). Steps: training timesteps, all fitted roles together.\n"
-        f"\nMade by `{result['command']}` ({result['wall_s']:.0f} s, {result['machine']}).\n"
+        f"\nMade by `{result['command']}` (the fits took {sum(r['wall_seconds'] for r in result['runs']):.0f} s in all"
+        f" on {result['machine']}; a rerun resumes from the rooms in its .runs.jsonl).\n"
     )
 
 

@@ -4,7 +4,8 @@ measure_delivery.py wrote.
     python experiments/animation/report.py
 
 Replaces what lies between the `results:begin` / `results:end` and `policies:begin` / `policies:end`
-markers of README.md; every number comes from results/*.json (each names the command that made it)
+markers of README.md (and `fit:begin` / `fit:end`, from the tables measure_fit.py writes); every number comes
+from results/*.json or results/fit_*.md (each names the command that made it)
 or from the summary.json that `boxpush2d train` wrote beside each committed policy.
 """
 
@@ -20,6 +21,7 @@ DELIVERY_BEGIN, DELIVERY_END = "<!-- delivery:begin -->", "<!-- delivery:end -->
 HELDOUT_BEGIN, HELDOUT_END = "<!-- heldout:begin -->", "<!-- heldout:end -->"
 GEN_BEGIN, GEN_END = "<!-- generation:begin -->", "<!-- generation:end -->"
 ROOMS_BEGIN, ROOMS_END = "<!-- heldout-rooms:begin -->", "<!-- heldout-rooms:end -->"
+FIT_BEGIN, FIT_END = "<!-- fit:begin -->", "<!-- fit:end -->"
 
 
 def _rate(a: dict) -> str:
@@ -189,6 +191,9 @@ def main() -> None:
         text = _replace(text, GEN_BEGIN, GEN_END, generation_line())
     if ROOMS_BEGIN in text:
         text = _replace(text, ROOMS_BEGIN, ROOMS_END, heldout_rooms())
+    fits = sorted((HERE / "results").glob("fit_*.md"))  # measure_fit.py's tables, each naming its command
+    if FIT_BEGIN in text and fits:
+        text = _replace(text, FIT_BEGIN, FIT_END, "\n".join(f.read_text() for f in fits))
     text = _replace(text, POLICIES_BEGIN, POLICIES_END, policies_table())
     readme.write_text(text)
     print(f"wrote {readme} from {len(files)} result files")
