@@ -5,8 +5,9 @@ experiments/animation/policies/generalist_{push,navigate}/, or `--push-from` / `
 trains on its own task (Push-v0, Navigate-v0, with its run config's observations, rewards and
 hyperparameters) in the scene, with the boxes' start poses and the agent's spawn drawn round the
 authored ones at every reset (:mod:`boxpush2d.scenes.jitter`; the agent placed round the box as the
-policy's family placed it in training) and the goal kept. A role without a policy is played by the
-scripted stand-in and not trained.
+policy's family placed it in training) and the goal kept (the tasks train on the scene's `goal`; the
+evaluation animates every box). A role without a policy is played by the scripted stand-in and not
+trained.
 
 Between chunks of training, the whole animation (planner, controller, both roles) runs on
 `episodes` jittered variants of the scene (the boxes moved and turned, the agent moved round its
