@@ -41,7 +41,7 @@ def table(result: dict) -> str:
     ]
     for r in result["runs"]:
         rows.append(
-            f"| {r['scene']} | {', '.join(r['fitted'])} (push: {'scripted' if 'push' not in r['fitted'] else 'fitted'})"
+            f"| {r['scene']} | {', '.join(r['fitted'])}{'' if 'push' in r['fitted'] else ' (push: scripted stand-in)'}"
             f" | {r['episodes']} | {r['success_before']:.2f} | {r['success_after']:.2f} | {'yes' if r['reached'] else 'no'}"
             f" | {r['steps_at_best']:,} | {r['steps_used']:,} | {r['budget']:,} | {r['wall_seconds']:.0f} |"
         )
@@ -57,7 +57,8 @@ def table(result: dict) -> str:
         "\n".join(rows)
         + "\n\nSuccess: every box delivered (at its goal pose within its tolerances) in the jittered variants of the"
         f" room ({'; '.join(notes)}), on seeds 0 to episodes - 1, the same before and after. After: the best"
-        " evaluation during the fit (the policies written). Steps: training timesteps, all fitted roles together.\n"
+        " evaluation during the fit (the policies written). Steps: training timesteps, all fitted roles together, spent"
+        " in whole rollouts (so the last chunk can pass the budget by less than a rollout per role).\n"
         f"\nMade by `{result['command']}` (the fits took {sum(r['wall_seconds'] for r in result['runs']):.0f} s in all"
         f" on {result['machine']}; a rerun resumes from the rooms in its .runs.jsonl).\n"
     )
