@@ -76,6 +76,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--navigate-from", default=None)
     p.add_argument("--work", type=Path, default=Path("out/measure_fit"), help="scratch folder for the fitted policies")
     p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--no-run", action="store_true", help="only tabulate the rooms already in OUT's .runs.jsonl")
     a = p.parse_args(argv)
     t = time.perf_counter()
     log = a.out.with_suffix(".runs.jsonl")
@@ -85,7 +86,7 @@ def main(argv: list[str] | None = None) -> None:
     cfg = FitConfig(budget=a.budget, eval_every=a.eval_every, episodes=a.episodes)
     log.parent.mkdir(parents=True, exist_ok=True)
     for room in rooms:
-        if room in have:
+        if room in have or a.no_run:
             continue
         work = a.work / Path(room).stem
         if work.exists():
@@ -99,6 +100,8 @@ def main(argv: list[str] | None = None) -> None:
             f.write(json.dumps(report) + "\n")
         done.append(report)
     runs = [r for r in done if r["scene_source"] in rooms]
+    if len(runs) < len(rooms):
+        print(f"{len(rooms) - len(runs)} of {len(rooms)} rooms not measured yet (the table lists the others)")
     result = write_results(a.out, argv, "generalist", [0, a.episodes - 1], t, {"rooms": len(runs)}, runs)
     from boxpush2d.files import write_text_atomic
 
