@@ -53,12 +53,14 @@ def table(result: dict) -> str:
             f"boxes moved by up to {jit['box_shift']:g} m along x and y and turned by up to {jit['box_turn']:g} rad,"
             f" the agent moved by up to {jit['agent_shift']:g} m; {box_time:g} s of simulated time per box"
         )
+    missing = result["aggregate"].get("not_measured") or []
+    stopped = f" Not measured (the measurement stopped before them): {', '.join(missing)}." if missing else ""
     return (
         "\n".join(rows)
         + "\n\nSuccess: every box delivered (at its goal pose within its tolerances) in the jittered variants of the"
         f" room ({'; '.join(notes)}), on seeds 0 to episodes - 1, the same before and after. After: the best"
         " evaluation during the fit (the policies written). Steps: training timesteps, all fitted roles together, spent"
-        " in whole rollouts (so the last chunk can pass the budget by less than a rollout per role).\n"
+        " in whole rollouts (so the last chunk can pass the budget by less than a rollout per role)." + stopped + "\n"
         f"\nMade by `{result['command']}` (the fits took {sum(r['wall_seconds'] for r in result['runs']):.0f} s in all"
         f" on {result['machine']}; a rerun resumes from the rooms in its .runs.jsonl).\n"
     )
@@ -102,7 +104,9 @@ def main(argv: list[str] | None = None) -> None:
     runs = [r for r in done if r["scene_source"] in rooms]
     if len(runs) < len(rooms):
         print(f"{len(rooms) - len(runs)} of {len(rooms)} rooms not measured yet (the table lists the others)")
-    result = write_results(a.out, argv, "generalist", [0, a.episodes - 1], t, {"rooms": len(runs)}, runs)
+    missing = [Path(r).stem for r in rooms if r not in {x["scene_source"] for x in runs}]
+    agg = {"rooms": len(runs), "not_measured": missing}
+    result = write_results(a.out, argv, "generalist", [0, a.episodes - 1], t, agg, runs)
     from boxpush2d.files import write_text_atomic
 
     md = write_text_atomic(a.out.with_suffix(".md"), table(result))
