@@ -233,8 +233,10 @@ def fit(
         if sources[k] is None and str({"push": push_from, "navigate": navigate_from}[k]) != SCRIPTED:
             echo(f"{k}: no generalist {k} policy shipped yet ({POLICY_DIR / f'generalist_{k}'}); the scripted "
                  f"stand-in plays it and is not trained (pass --{k}-from to fit one)")  # fmt: skip
+    made_out = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
     staging = out / f".fit-{os.getpid()}.tmp"
+    report = None
     learners: dict[str, Any] = {}
     bar = _Bar(cfg.budget, cfg.target, progress)
     started = time.perf_counter()
@@ -251,9 +253,8 @@ def fit(
 
         def evaluate() -> list[dict[str, Any]]:
             bar.update(doing=f"evaluating 0/{cfg.episodes}")
-            rows = evaluate_animation(spec, roles["push"], roles["navigate"], cfg,
+            return evaluate_animation(spec, roles["push"], roles["navigate"], cfg,
                                       lambda n: bar.update(doing=f"evaluating {n}/{cfg.episodes}"))  # fmt: skip
-            return rows
 
         rows = evaluate()
         history = [{"steps": 0, "success_rate": success_rate(rows), "episodes": rows}]
@@ -287,6 +288,8 @@ def fit(
         for learner in learners.values():
             learner.close()
         shutil.rmtree(staging, ignore_errors=True)
+        if report is None and made_out and not any(out.iterdir()):
+            out.rmdir()  # a failed fit leaves no folder it made
     return report
 
 

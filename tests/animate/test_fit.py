@@ -64,7 +64,7 @@ def test_an_interrupted_fit_leaves_no_results(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         fit(side_push_room(tmp_path), tmp_path / "fit", FitConfig(budget=1024, eval_every=1024),
             push_from=POLICIES / "default_push", navigate_from="scripted", progress=False)  # fmt: skip
-    assert list((tmp_path / "fit").iterdir()) == []
+    assert not (tmp_path / "fit").exists()  # nor the folder it made
 
 
 def scene_without(tmp_path: Path, *fields: str) -> Path:
