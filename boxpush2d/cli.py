@@ -555,10 +555,16 @@ def fit_cmd(
         "out/fit"
     ),
     push_from: Annotated[
-        Path | None, typer.Option(help="Push policy folder to start from (default: the shipped generalist).")
+        Path | None,
+        typer.Option(
+            help="Push policy folder to start from (default: the shipped generalist; scripted: the stand-in, untrained)."
+        ),
     ] = None,
     navigate_from: Annotated[
-        Path | None, typer.Option(help="Navigation policy folder to start from (default: the shipped generalist).")
+        Path | None,
+        typer.Option(
+            help="Navigation policy folder to start from (default: the shipped generalist; scripted: untrained stand-in)."
+        ),
     ] = None,
     episodes: Annotated[int, typer.Option(min=1, max=1000, help="Jittered animations per evaluation.")] = 10,
     eval_every: Annotated[int, typer.Option(min=1, help="Training timesteps between evaluations.")] = 20_000,
