@@ -85,29 +85,41 @@ def evaluate(
         from boxpush2d.errors import BoxPushError
 
         raise BoxPushError(f"episodes: need at least 1 evaluation episode, got {episodes!r}")
+    seeds = [seed + i for i in range(episodes)]
     if getattr(policy, "batched", None) is not None and _batchable(env_id):
         if hasattr(policy, "reset"):
             policy.reset()
-        episodes_played = play_batched(env_id, env_kwargs, policy, [seed + i for i in range(episodes)], rays,
-                                       parameters)  # fmt: skip
-        records = [EpisodeRecord.from_episode(ep) for ep in episodes_played]
-        rows = [{"episode": i, "seed": seed + i, **episode_metrics(rec)} for i, rec in enumerate(records)]
-        return rows, aggregate(rows, records, wall), episodes_played
+        played = play_batched(env_id, env_kwargs, policy, seeds, rays, parameters)
+    else:
+        played = play_one_by_one(env_id, env_kwargs, policy, seeds, rays, parameters)
+    records = [EpisodeRecord.from_episode(ep) for ep in played]
+    rows = [
+        {"episode": i, "seed": s, **episode_metrics(rec)} for i, (s, rec) in enumerate(zip(seeds, records, strict=True))
+    ]
+    return rows, aggregate(rows, records, wall), played
+
+
+def play_one_by_one(
+    env_id: str,
+    env_kwargs: dict[str, Any],
+    policy: Policy,
+    seeds: list[int],
+    rays: bool = False,
+    parameters: dict[str, Any] | None = None,
+) -> list[Episode]:
+    """One episode per seed in a single env, one after the other (a policy without a batched form)."""
     env = RecordEpisodes(gym.make(env_id, **env_kwargs), rays=rays, env_id=env_id, env_kwargs=env_kwargs)
     if parameters:
         env.unwrapped.set_parameters(parameters)
     _check_spaces(env, policy)
-    records, rows = [], []
     try:
-        for i in range(episodes):
+        for s in seeds:
             if hasattr(policy, "reset"):
                 policy.reset()
-            rec = EpisodeRecord.from_episode(play(env, policy, seed + i))
-            records.append(rec)
-            rows.append({"episode": i, "seed": seed + i, **episode_metrics(rec)})
+            play(env, policy, s)
     finally:
         env.close()
-    return rows, aggregate(rows, records, wall), env.episodes
+    return env.episodes
 
 
 def _batchable(env_id: str) -> bool:

@@ -397,11 +397,8 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
                 str(run.root),
             )
     fresh_dir = not run.root.exists()
-    torch.set_num_threads(cfg.torch_threads)
-    set_random_seed(cfg.seed)
-    venv = make_env(cfg)
+    venv = _open_env(cfg)
     try:
-        check_algo_action_space(cfg.algo, venv.action_space, cfg.env.id)
         run.root.mkdir(parents=True, exist_ok=True)
         if checkpoint is None:  # a resumed run's config.yaml is rewritten only once its checkpoint loads
             _write_config(cfg, run)
@@ -414,6 +411,25 @@ def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: b
         if checkpoint is None and run.latest_checkpoint() is None:
             _forget_failed_start(run, fresh_dir)
         raise
+
+
+def _open_env(cfg: RunConfig):
+    """The run's threads and seeds set, its vec env made and checked against the algorithm's action
+    space (closed again when that check fails)."""
+    torch.set_num_threads(cfg.torch_threads)
+    set_random_seed(cfg.seed)
+    venv = make_env(cfg)
+    try:
+        check_algo_action_space(cfg.algo, venv.action_space, cfg.env.id)
+    except BaseException:
+        venv.close()
+        raise
+    return venv
+
+
+def _save_model(model, run: RunDir) -> None:
+    with atomic_path(run.model) as tmp:
+        model.save(tmp)
 
 
 def _write_config(cfg: RunConfig, run: RunDir) -> None:
@@ -480,8 +496,7 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
     finally:
         venv.close()
     saver.save()
-    with atomic_path(run.model) as tmp:
-        model.save(tmp)
+    _save_model(model, run)
     final = evaluator.run(rays=True)
     write_csv(run.final_episodes, evaluator.last_episodes)
     if evaluator.last_trajectories is not None:
@@ -503,11 +518,8 @@ class Learner:
         from stable_baselines3.common.logger import Logger
 
         self.cfg = cfg
-        torch.set_num_threads(cfg.torch_threads)
-        set_random_seed(cfg.seed)
-        self.venv = make_env(cfg)
+        self.venv = _open_env(cfg)
         try:
-            check_algo_action_space(cfg.algo, self.venv.action_space, cfg.env.id)
             self.model = load_model(weights, cfg.algo, env=self.venv, hyperparameters=cfg.hyperparameters)
         except BaseException:
             self.venv.close()
@@ -530,8 +542,7 @@ class Learner:
         """config.yaml and model.zip, each written atomically, as `boxpush2d train` lays them out."""
         run = RunDir(run_dir)
         _write_config(self.cfg, run)
-        with atomic_path(run.model) as tmp:
-            self.model.save(tmp)
+        _save_model(self.model, run)
         return run.root
 
     def close(self) -> None:
