@@ -298,7 +298,8 @@ def render_scene(
 
 
 def _tolerance_circle(img, view: View, goal, thickness: int) -> None:
-    radius = max(2, round(goal.tolerance.position * view.scale))
+    # a tolerance wider than the frame is drawn as a circle just past it (cv2 takes C ints only)
+    radius = max(2, min(round(goal.tolerance.position * view.scale), 4 * max(img.shape[:2])))
     cv2.circle(img, view.pt(goal.position), radius, GOAL, thickness, cv2.LINE_AA)
 
 
