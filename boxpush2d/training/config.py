@@ -255,6 +255,9 @@ class RunConfig(Closed):
     curriculum: str | dict[str, Any] | None = None  # ML-Agents environment_parameters file or inline
     intrinsic: IntrinsicConfig | None = None
     torch_threads: Annotated[int, Field(ge=1)] = 1  # per run, so parallel runs share the cores
+    # a model.zip (or a run folder holding one) whose weights a new run starts from: fine-tuning with
+    # this config's hyperparameters; its network must be this config's
+    init_from: str | None = None
 
     @model_validator(mode="after")
     def _known_hyperparameters(self) -> RunConfig:

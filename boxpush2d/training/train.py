@@ -369,6 +369,34 @@ def _new_model(cfg: RunConfig, venv):
     )
 
 
+def init_model_path(cfg: RunConfig) -> Path:
+    """The model file a run's `init_from` names (a model.zip, or a run folder holding one)."""
+    path = Path(cfg.init_from)
+    if path.is_dir():
+        path = RunDir(path).model
+    if not path.is_file():
+        raise ConfigError([f"init_from: {cfg.init_from}: no such model file (a model.zip or a run folder holding one)"])
+    return path
+
+
+def _initial_model(cfg: RunConfig, venv):
+    """The weights (and observation statistics) of `init_from`, to be trained on with this config's
+    hyperparameters; a network other than the config's is refused, naming both."""
+    path = init_model_path(cfg)
+    model = load_model(path, cfg.algo, env=venv, hyperparameters=cfg.hyperparameters)
+    want = policy_kwargs(cfg)
+    have = model.policy_kwargs
+    mismatched = [k for k in ("net_arch", "activation_fn", "features_extractor_class") if have.get(k) != want.get(k)]
+    if mismatched:
+        raise ConfigError(
+            [
+                f"init_from: {path}: its network ({', '.join(f'{k} {have.get(k)}' for k in mismatched)}) is not this "
+                f"config's ({', '.join(f'{k} {want.get(k)}' for k in mismatched)}); set `network` to match it"
+            ]  # fmt: skip
+        )
+    return model
+
+
 def train(cfg: RunConfig, run_dir: str | Path, resume: bool = False, progress: bool = True) -> Path:
     """Train, evaluate and save; returns the run directory.
 
@@ -470,6 +498,8 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
                 venv.load(state["curiosity"])
             if run.progress_csv.exists():  # SB3's CSV writer truncates; keep the earlier part beside it
                 run.progress_csv.replace(run.root / f"progress.until_{state['timesteps']}.csv")
+        elif cfg.init_from is not None:
+            model = _initial_model(cfg, venv)
         else:
             model = _new_model(cfg, venv)
         model.set_logger(configure(str(run.root), ["csv", "tensorboard"]))
