@@ -287,7 +287,9 @@ def load_model(
         raise ValueError("load_model needs env or spaces")
     objects = safe_custom_objects(path, algo, spaces[0], spaces[1], hyperparameters)
     try:
-        return algo_class(algo).load(path, env=env, device="cpu", custom_objects=objects)
+        # the config's hyperparameters replace the file's plain values too (learning rate, entropy
+        # coefficient, batch size, ...): SB3 sets them before it rebuilds the schedules and buffers
+        return algo_class(algo).load(path, env=env, device="cpu", custom_objects=objects, **(hyperparameters or {}))
     except ModelFileError:
         raise
     except Exception as err:  # noqa: BLE001 - anything a damaged or foreign file raises inside SB3 or torch

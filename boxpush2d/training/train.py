@@ -394,6 +394,7 @@ def _initial_model(cfg: RunConfig, venv):
                 f"config's ({', '.join(f'{k} {want.get(k)}' for k in mismatched)}); set `network` to match it"
             ]  # fmt: skip
         )
+    model.num_timesteps = 0  # this run's budget counts its own steps, not the source's
     return model
 
 

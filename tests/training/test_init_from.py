@@ -1,5 +1,6 @@
 """`init_from`: a new run starts from another run's weights (fine-tuning with its own hyperparameters)."""
 
+import json
 from pathlib import Path
 
 import pytest
@@ -44,6 +45,8 @@ def test_a_run_starts_from_the_weights_it_names(tmp_path, source):
     cfg.write_text(yaml.safe_dump(raw))
     result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(tmp_path / "tuned"), "--no-progress"])
     assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "tuned" / "summary.json").read_text())
+    assert summary["timesteps"] == 1024  # its own budget, trained in full
     (tmp_path / "f").mkdir()
     fresh = runner.invoke(app, ["train", str(tiny_config(tmp_path / "f", seed=1)), "--run-dir",
                                 str(tmp_path / "fresh"), "--no-progress"])  # fmt: skip
