@@ -199,6 +199,7 @@ class Settler:
     FAR = 0.2  # [m] a box farther than this from its goal is shifted before it is turned
     MIN_SHIFT = 0.01  # [m] smaller shifts are not worth a stroke
     TURN_DRIFT = 0.2  # [m] a turn stroke ends when it has moved the box this far
+    TURN_SPEED = 0.08  # [m/s] fastest push of a turn stroke: a slow push turns the box rather than sliding it
 
     def __init__(self, config: SettleConfig):
         self.config = config
@@ -269,8 +270,14 @@ class Settler:
             if left <= 0.005 or w.time - st["t"] > self.STROKE_TIME or abs(lateral) > 0.5 * half_t or drift:
                 st["stage"] = "retreat"
             else:
-                speed = float(np.clip(1.2 * (left + gap), 0.03, cfg.push_speed))
-                turn = wrap_angle(math.atan2(n[1], n[0]) - ah)
+                top, way = cfg.push_speed, n
+                if st["kind"] == "turn":
+                    top = min(top, self.TURN_SPEED)
+                    if gap < 0.01:  # in contact: orbit the box's centre, turning with it (see ORBIT)
+                        way = np.array([-(a - b)[1], (a - b)[0]])
+                        way = way if way @ n > 0 else -way
+                speed = float(np.clip(1.2 * (left + gap), 0.03, top))
+                turn = wrap_angle(math.atan2(way[1], way[0]) - ah)
                 return self.drive.act(0.5 * turn, speed)
         along = -float((a - b) @ n) - half_n - self.radius  # gap to the face
         if along < self.GAP:
