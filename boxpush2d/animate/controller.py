@@ -80,6 +80,16 @@ class ControllerConfig(Closed):
     settle: SettleConfig = SettleConfig()
 
 
+# Why a box does not end the clip at rest on its pose, by how its last settle phase ended (else
+# "moved after settling": by the agent's rest step or another box's delivery).
+NOT_SETTLED = {
+    None: "not delivered",
+    "budget": "settle time spent",
+    "blocked": "no face in reach",
+    "lost": "moved off its pose, not delivered again",
+}
+
+
 @dataclass
 class AnimationResult:
     scene: SceneSpec
@@ -276,7 +286,8 @@ class Animator:
 
     def _hold(self, kind: str, controller, goal: Goal, time_limit: float) -> str:
         """Runs the settle or rest controller (continuous actions through the push env's drive) until
-        it is done ("settled" / "rested") or `time_limit` [s] has passed ("budget")."""
+        it is done ("settled" / "rested"), finds no stroke it can make ("blocked": every face that
+        would help is out of the agent's reach) or `time_limit` [s] has passed ("budget")."""
         role = RolePolicy(controller, self.push.env_id, {**self.push.env_kwargs, "action_mode": SETTLE_ACTION_MODE})
         env, obs = self._env(role, goal.box, goal, kind)
         start_step, start = self._begin(env)
@@ -286,6 +297,9 @@ class Animator:
             first = False
             if controller.done:
                 outcome = "settled" if kind == "settle" else "rested"
+                break
+            if getattr(controller, "stuck", False):
+                outcome = "blocked"
                 break
         self._end(env, kind, goal.box, -2, start_step, start, outcome)
         return outcome
@@ -297,12 +311,13 @@ class Animator:
         if not cfg.enabled:
             return
         exact = goal.model_copy(update={"tolerance": cfg.tolerance})
-        self._hold("settle", Settler(cfg), exact, cfg.time)
+        self.settled[goal.box] = self._hold("settle", Settler(cfg), exact, cfg.time)
         self._hold("rest", Rester(cfg), exact, cfg.rest_time)
 
     def final_errors(self) -> dict[str, dict[str, float | bool]]:
         """Per box at the end of the clip: position error [m], angle error [rad] (either end leading at
-        a symmetric goal), speed [m/s], and whether it rests within the animation tolerance."""
+        a symmetric goal), speed [m/s], whether it rests within the animation tolerance, and why not
+        (`why`, one of NOT_SETTLED; None when it does)."""
         cfg = self.settle
         out = {}
         for g in self.goals:
@@ -312,8 +327,10 @@ class Animator:
             ang = abs(angle_error(g.angle, g.symmetric, angle))
             speed = math.hypot(vx, vy)
             within = pos <= cfg.tolerance.position and ang <= cfg.tolerance.angle
-            out[g.box] = {"position_error": pos, "angle_error": ang, "speed": speed,
-                          "settled": within and speed < cfg.still_speed}  # fmt: skip
+            settled = within and speed < cfg.still_speed
+            outcome = self.settled.get(g.box)
+            why = None if settled else NOT_SETTLED.get(outcome, "moved after settling")
+            out[g.box] = {"position_error": pos, "angle_error": ang, "speed": speed, "settled": settled, "why": why}
         return out
 
     def _leg_done(self, box: str, goal: Goal, line=None) -> bool:
@@ -332,6 +349,7 @@ class Animator:
 
     def run(self) -> AnimationResult:
         self._start()
+        self.settled: dict[str, str] = {}  # box -> how its last settle phase ended
         delivered, plans, reasons = [], [], {}
         for goal in self.goals:
             reason = self._deliver(goal, plans)
@@ -342,6 +360,10 @@ class Animator:
                 reasons[goal.box] = reason
         for goal in self.goals:  # a box moved off its pose while a later one was delivered is settled again
             if goal.box in delivered and not self.final_errors()[goal.box]["settled"]:
+                # pushed out of its tolerance (by a later box's delivery): delivered again first
+                if not self._leg_done(goal.box, goal) and self._deliver(goal, plans) is not None:
+                    self.settled[goal.box] = "lost"
+                    continue
                 self._settle(goal)
         if not self.recorder.time:  # nothing to do: every box already at its pose
             env, _ = self._env(self.navigate, self.goals[0].box, self.goals[0], "navigate")

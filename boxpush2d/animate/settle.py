@@ -40,7 +40,7 @@ class SettleConfig(Closed):
     # the animation tolerance, tighter than training's; None: the scene's animation_tolerance, else DEFAULT_TOLERANCE
     tolerance: Tolerance | None = None
     finish: Annotated[float, Field(gt=0, le=1)] = 0.6  # strokes stop within this fraction of the tolerance
-    time: Annotated[float, Field(gt=0)] = 90.0  # [s] of simulated time per box for settling
+    time: Annotated[float, Field(gt=0)] = 120.0  # [s] of simulated time per box for settling
     rest: Literal["contact", "step_back", "point"] = "step_back"
     rest_point: tuple[float, float] | None = None  # [m] where the agent rests (rest: point)
     step_back: Annotated[float, Field(gt=0)] = 0.6  # [m] gap between the agent and the box at rest
@@ -157,11 +157,13 @@ def _walk_round(mover, env, box, target, top: float, facing: float | None = None
     bx, by, bh = w.pose(box.name)
     a, b, target = np.array([ax, ay]), np.array([bx, by]), np.asarray(target, dtype=float)
     radius = mover.radius
-    if np.linalg.norm(target - a) < 0.8 and _clear(a, target, b, bh, box.size, radius):
+    if np.linalg.norm(target - a) < 0.8 and _clear(a, target, b, bh, box.size, radius) and mover.way(a, target):
         return mover.drive.walk(ah, a, target, min(top, 0.5), facing)
+    gridded = mover.gridded is not None and np.linalg.norm(target - mover.gridded) < 0.3
     corner = _round_box(a, target, b, bh, box.size, radius + 0.15)
-    if corner is not target and mover.room(corner):
+    if not gridded and corner is not target and mover.room(corner) and mover.way(a, corner):
         return mover.drive.walk(ah, a, corner, min(top, 0.5))[0], False
+    mover.gridded = target  # the grid path from here on to this target: a corner now might lead back
     return mover.drive.walk(ah, a, mover.walker.point(target), top)[0], False
 
 
@@ -177,6 +179,7 @@ class _Mover:
         self.pusher = ScriptedPusher()  # its clearance map tells where the agent fits; its walker walks
         self.pusher.bind(env)
         self.walker = self.pusher.walker
+        self.gridded: np.ndarray | None = None  # the target the agent walks to along the grid path
 
     def room(self, point) -> bool:
         """Whether the agent fits at `point` beside the obstacles, walls and other boxes, with SLACK."""
@@ -186,6 +189,34 @@ class _Mover:
             return False
         return bool(cmap[grid.index(point)] >= r + self.SLACK)
 
+    def way(self, a, target) -> bool:
+        """Whether the agent walks straight from `a` to `target` clear of the obstacles, walls and other
+        boxes (a straight walk through one pushes another box off its pose)."""
+        grid, cmap = self.pusher._grid, self.pusher._cmap
+        a, target = np.asarray(a, dtype=float), np.asarray(target, dtype=float)
+        n = max(2, int(math.dist(a, target) / (0.5 * grid.cell)) + 1)
+        spec, r = self.env.scene, self.radius
+        for p in a + np.linspace(0.0, 1.0, n)[1:, None] * (target - a):
+            inside = r <= p[0] <= spec.arena.width - r and r <= p[1] <= spec.arena.height - r
+            if not inside or cmap[grid.index(p)] < r:
+                return False
+        return True
+
+    def box_fits(self, centre, angle: float, size) -> bool:
+        """Whether the box at `centre`, `angle` keeps clear of the obstacles, walls and other boxes."""
+        grid, cmap = self.pusher._grid, self.pusher._cmap
+        c, s = math.cos(angle), math.sin(angle)
+        spec = self.env.scene
+        for u in np.linspace(-0.5, 0.5, 5):
+            for v in np.linspace(-0.5, 0.5, 5):
+                x, y = u * size[0], v * size[1]
+                p = np.asarray(centre) + (c * x - s * y, s * x + c * y)
+                if not (0.0 < p[0] < spec.arena.width and 0.0 < p[1] < spec.arena.height):
+                    return False
+                if cmap[grid.index(p)] < 0.05:
+                    return False
+        return True
+
 
 class Settler:
     """The fine-alignment controller (continuous actions) for the box of its bound env, whose goal is
@@ -194,11 +225,12 @@ class Settler:
     GAP = 0.12  # [m] between the agent and a face where a stroke starts
     STROKE_TIME = 8.0  # [s] longest stroke
     STROKE_OFFSET = 0.95  # of the half side: where a turn stroke pushes (beyond the radius of gyration)
-    APPROACH_TIME = 15.0  # [s] to reach a stroke's start, else that stroke is blocked ...
+    APPROACH_TIME = 25.0  # [s] to reach a stroke's start, else that stroke is blocked ...
     BLOCKED_TIME = 30.0  # [s] ... for this long
     FAR = 0.2  # [m] a box farther than this from its goal is shifted before it is turned
     MIN_SHIFT = 0.01  # [m] smaller shifts are not worth a stroke
     TURN_DRIFT = 0.2  # [m] a turn stroke ends when it has moved the box this far
+    DETOURS = np.arange(0.3, 4.01, 0.3)  # [m] sideways shifts tried to bring a blocked face into reach
     TURN_SPEED = 0.08  # [m/s] fastest push of a turn stroke: a slow push turns the box rather than sliding it
 
     def __init__(self, config: SettleConfig):
@@ -206,6 +238,7 @@ class Settler:
         self.env = None
         self.stroke: dict | None = None
         self.done = False
+        self.stuck = False  # no stroke the agent can reach would bring the box nearer its pose
         self.strokes = 0
 
     def bind(self, env) -> None:
@@ -216,8 +249,9 @@ class Settler:
         self.radius = self.mover.radius
 
     def reset(self) -> None:
-        self.stroke, self.done, self.strokes = None, False, 0
+        self.stroke, self.done, self.stuck, self.strokes = None, False, False, 0
         self.blocked: dict[tuple[int, float], float] = {}  # (face, offset sign) -> until when
+        self.then: int | None = None  # after a detour: the face it brought into reach, pushed next
 
     def errors(self) -> tuple[np.ndarray, float]:
         """(position error [m] as a world vector from the box to the goal, angle error [rad])."""
@@ -243,6 +277,9 @@ class Settler:
                 self.done = True
                 return self.drive.act(0.0, 0.0)
             self.stroke = self._plan(e, phi, bh, w.time)
+            if self.stroke is None:
+                self.stuck = True
+                return self.drive.act(0.0, 0.0)
             self.strokes += 1
         st = self.stroke
         n, t, half_n, half_t = _face(self.box.size, bh, st["k"])
@@ -267,13 +304,14 @@ class Settler:
             gap = max(0.0, -along)
             lateral = float((a - b) @ t) - st["offset"]
             drift = st["kind"] == "turn" and math.dist((bx, by), (sx, sy)) > self.TURN_DRIFT  # it slides, not turns
-            if left <= 0.005 or w.time - st["t"] > self.STROKE_TIME or abs(lateral) > 0.5 * half_t or drift:
+            longest = self.STROKE_TIME + (abs(st["amount"]) / cfg.push_speed if st["kind"] == "shift" else 0.0)
+            if left <= 0.005 or w.time - st["t"] > longest or abs(lateral) > 0.5 * half_t or drift:
                 st["stage"] = "retreat"
             else:
                 top, way = cfg.push_speed, n
                 if st["kind"] == "turn":
                     top = min(top, self.TURN_SPEED)
-                    if gap < 0.01:  # in contact: orbit the box's centre, turning with it (see ORBIT)
+                    if gap < 0.01:  # in contact: orbit the box's centre, turning with it (no slip at the contact)
                         way = np.array([-(a - b)[1], (a - b)[0]])
                         way = way if way @ n > 0 else -way
                 speed = float(np.clip(1.2 * (left + gap), 0.03, top))
@@ -306,22 +344,69 @@ class Settler:
             if along > self.MIN_SHIFT:  # a shift first when the box is far off, else after the turn
                 stroke = {"kind": "shift", "k": k, "offset": 0.0, "amount": along, "n": n}
                 options.append((along - (1.0 if turning and not far else 0.0), stroke))
-        usable = []
+        then, self.then = self.then, None
+        usable, out_of_reach = [], []
         for pref, st in options:
+            if not self._reachable(st, b, bh, now):
+                out_of_reach.append((pref, st))
+                continue
             n, t, half_n, half_t = _face(size, bh, st["k"])
-            stand = b - n * (half_n + self.radius + self.GAP) + st["offset"] * t
-            sign = math.copysign(1.0, st["offset"])
-            free = self.mover.room(stand) and self.blocked.get((st["k"], sign), -1.0) < now
             moved = b + n * (st["amount"] if st["kind"] == "shift" else self.TURN_DRIFT)
             back = moved + n * (half_n + self.radius + self.GAP)  # where the agent pushes it back from
             pref -= 0.0 if st["kind"] == "shift" or self.mover.room(back) else 1.0  # a turn must not trap the box
-            usable.append((pref - (0.0 if free else 100.0), st))
-        st = (
-            max(usable, key=lambda o: o[0])[1]
-            if usable
-            else {"kind": "shift", "k": 0, "offset": 0.0, "amount": 0.0, "n": _face(size, bh, 0)[0]}
-        )
-        return {**st, "stage": "approach", "since": now}
+            pref += 10.0 if st["kind"] == "shift" and st["k"] == then else 0.0  # what the detour was for
+            usable.append((pref, st))
+        best = max(usable, key=lambda o: o[0]) if usable else None
+        wanted = max((o for o in out_of_reach if o[1]["kind"] == "shift"), key=lambda o: o[0], default=None)
+        if wanted is not None and (best is None or wanted[0] > best[0] + 0.05) and then is None:
+            detour = self._detour(wanted[1], b, bh, now)  # the shift that would help most is out of reach
+            if detour is not None:
+                return {**detour, "stage": "approach", "since": now}
+        if best is None:  # only strokes blocked for a while after failed approaches: try them again
+            waiting = [o for o in out_of_reach if self.mover.room(self._stand(o[1], b, bh))]
+            if not waiting:
+                return None
+            self.blocked.clear()
+            best = max(waiting, key=lambda o: o[0])
+        return {**best[1], "stage": "approach", "since": now}
+
+    def _stand(self, st: dict, b, bh: float) -> np.ndarray:
+        n, t, half_n, _ = _face(self.box.size, bh, st["k"])
+        return b - n * (half_n + self.radius + self.GAP) + st["offset"] * t
+
+    def _reachable(self, st: dict, b, bh: float, now: float) -> bool:
+        """Whether the agent fits where stroke `st` starts, and the stroke is not blocked for a while."""
+        sign = math.copysign(1.0, st["offset"])
+        return self.mover.room(self._stand(st, b, bh)) and self.blocked.get((st["k"], sign), -1.0) < now
+
+    def _detour(self, wanted: dict, b, bh: float, now: float) -> dict | None:
+        """A sideways shift (along face `wanted`'s tangent, the shortest of DETOURS either way) after
+        which the agent fits behind that face, the box fits all the way, and the agent can push it
+        back: the box against a wall or furniture is first moved to where its far face is in reach.
+        None if there is none."""
+        size = self.box.size
+        k = wanted["k"]
+        for s in self.DETOURS:
+            for side in (1, 3):  # faces k + 1 (push along +t) and k + 3 (along -t)
+                kk = (k + side) % 4
+                n2 = _face(size, bh, kk)[0]
+                sideways = {"kind": "shift", "k": kk, "offset": 0.0, "amount": float(s), "n": n2}
+                there = b + s * n2
+                fits = all(self.mover.box_fits(b + f * s * n2, bh, size) for f in np.linspace(0.25, 1.0, 4))
+                if not (fits and self._reachable(sideways, b, bh, now)):
+                    continue
+                if not self._reachable(wanted, there, bh, now):
+                    continue
+                # the agent, behind the box after the sideways push, walks round one of its ends to the face
+                h2, hk = 0.5 * size[kk % 2] + self.radius + 0.15, 0.5 * size[k % 2] + self.radius + 0.15
+                if not any(self.mover.room(there + f * h2 * n2 - hk * wanted["n"]) for f in (-1.0, 1.0)):
+                    continue
+                pushed = there + wanted["n"] * wanted["amount"]
+                back = {"kind": "shift", "k": (kk + 2) % 4, "offset": 0.0, "amount": float(s), "n": -n2}
+                if self._reachable(back, pushed, bh, now):
+                    self.then = k
+                    return sideways
+        return None
 
 
 class Rester:

@@ -12,7 +12,8 @@ from boxpush2d.animate.settle import DEFAULT_TOLERANCE, SettleConfig, angle_erro
 from boxpush2d.episodes.labels import PHASES
 from boxpush2d.scenes import catalog, save
 from boxpush2d.scenes.geometry import point_polygon_distance, rect_polygon
-from tests.animate.conftest import open_scene
+from boxpush2d.scenes.spec import SceneSpec
+from tests.animate.conftest import AGENT, open_scene
 
 
 def _end_state(result, box: str):
@@ -139,3 +140,75 @@ def test_a_bad_scene_tolerance_names_the_field():
 
     with pytest.raises(ConfigError, match="animation_tolerance"):
         parse_scene({**open_scene().model_dump(mode="json"), "animation_tolerance": {"position": -1.0}})
+
+
+def _room(box: dict, goal: dict, obstacles=(), agent=(2.0, 2.0), size=(8.0, 6.0)) -> SceneSpec:
+    """A small room with one box already within its training tolerance of its goal: the clip is
+    the settle and rest phases alone."""
+    return SceneSpec.model_validate(
+        {
+            "name": "pocket",
+            "arena": {"width": size[0], "height": size[1]},
+            "agents": [{**AGENT, "position": agent}],
+            "boxes": [{"name": "crate", "mass": 15.0, **box}],
+            "obstacles": list(obstacles),
+            "goal": {"kind": "box_pose", "box": "crate", "tolerance": {"position": 0.5}, **goal},
+        }
+    )
+
+
+def _settle_phase(result) -> dict:
+    return next(p for p in result.phases if p["role"] == "settle")
+
+
+def test_a_square_crate_is_turned_in_place_by_strokes_that_orbit_its_centre(scripted):
+    # a 1 x 1 crate's radius of gyration (0.41 m) is close to the farthest a push can land from its
+    # middle (0.5 m): pushed straight there, the contact's friction cancels the torque and it slides
+    spec = _room({"position": (4.0, 3.0), "angle": 0.15, "size": (1.0, 1.0)}, {"position": (4.0, 3.0), "angle": 0.0})
+    result = Animator(spec, *scripted, ControllerConfig(), seed=0).run()
+    err, phi, speed = _end_state(result, "crate")
+    assert err <= DEFAULT_TOLERANCE.position and phi <= DEFAULT_TOLERANCE.angle and speed < 0.02
+    settle = _settle_phase(result)
+    assert settle["outcome"] == "settled" and settle["end_time"] - settle["start_time"] < 45.0
+    _assert_no_teleport(result)
+
+
+def test_a_box_past_its_goal_under_a_shelf_is_slid_out_pushed_and_slid_back(scripted):
+    # the box overshot towards a shelf: the 0.75 m gap left behind it is too narrow for the agent
+    # (0.9 m across), so it is shifted sideways beyond the shelf's end, pushed, and shifted back
+    shelf = {"name": "shelf", "polygon": [(3.2, 5.2), (4.8, 5.2), (4.8, 6.0), (3.2, 6.0)]}
+    spec = _room({"position": (4.0, 4.05), "size": (1.2, 0.8)}, {"position": (4.0, 3.7)}, [shelf])
+    result = Animator(spec, *scripted, ControllerConfig(), seed=0).run()
+    err, _, speed = _end_state(result, "crate")
+    assert err <= DEFAULT_TOLERANCE.position and speed < 0.02 and result.final["crate"]["why"] is None
+    box = result.episode.pose[:, result.episode.bodies.index("crate")]
+    assert np.abs(box[:, 0] - 4.0).max() > 1.0  # it went round: the shelf's face was out of reach
+    _assert_no_teleport(result)
+
+
+def test_a_box_with_no_face_in_reach_ends_blocked_with_its_reason_and_is_not_bumped(scripted):
+    # past its goal towards the wall along the whole room: nothing the agent can reach pushes it back
+    spec = _room({"position": (4.0, 5.35), "size": (1.2, 0.8)}, {"position": (4.0, 5.05)})
+    result = Animator(spec, *scripted, ControllerConfig(), seed=0).run()
+    assert _settle_phase(result)["outcome"] == "blocked"
+    final = result.final["crate"]
+    assert final["settled"] is False and final["why"] == "no face in reach"
+    assert final["position_error"] == pytest.approx(0.3, abs=0.02)  # left where it was, not pushed about
+    assert "(not settled)" in result.summary()
+
+
+def test_the_agent_walks_round_other_boxes_not_through_them():
+    import gymnasium as gym
+
+    from boxpush2d.animate.settle import _Mover
+
+    other = {"name": "other", "position": (4.0, 3.0), "size": (1.0, 1.0), "mass": 15.0}
+    spec = _room({"position": (6.5, 3.0), "size": (1.0, 0.8)}, {"position": (6.5, 3.0)}, agent=(2.0, 3.0))
+    spec = SceneSpec.model_validate({**spec.model_dump(mode="json"), "boxes": [*spec.model_dump()["boxes"], other]})
+    env = gym.make("boxpush2d/Push-v0", scene=spec, action_mode="continuous").unwrapped
+    env.reset(seed=0)
+    mover = _Mover(env)
+    assert not mover.way((2.0, 3.0), (6.0, 3.0))  # straight through the other box
+    assert mover.way((2.0, 3.0), (2.0, 5.0)) and mover.way((2.0, 5.0), (6.0, 5.0))
+    assert not mover.way((2.0, 3.0), (2.0, 5.9))  # into the wall
+    env.close()
