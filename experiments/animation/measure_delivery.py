@@ -134,7 +134,16 @@ def settling(rows: list[dict]) -> dict:
         key: [float(np.median([f[key] for f in boxes])), float(np.quantile([f[key] for f in boxes], 0.9))]
         for key in ("position_error", "angle_error", "speed")
     }
-    return {"settled_runs": k, "settled_of": len(mine), "settled_ci95": wilson(k, len(mine)), "final": spread}
+    return {"settled_runs": k, "settled_of": len(mine), "settled_ci95": wilson(k, len(mine)), "final": spread,
+            "unsettled": unsettled(mine)}  # fmt: skip
+
+
+def unsettled(rows: list[dict]) -> dict[str, int]:
+    """The boxes of `rows` that do not end at rest on their poses, counted by why (the animator's
+    `why`: not delivered, settle time spent, no face in reach, ...; 'unknown' in runs measured before
+    it named one), most frequent first."""
+    whys = [f.get("why") or "unknown" for r in rows for f in r.get("final", {}).values() if not f["settled"]]
+    return {w: whys.count(w) for w in sorted(set(whys), key=lambda w: (-whys.count(w), w))}
 
 
 def aggregate(rows: list[dict]) -> dict:

@@ -12,9 +12,13 @@ or from the summary.json that `boxpush2d train` wrote beside each committed poli
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 HERE = Path(__file__).parent
+sys.path.insert(0, str(HERE))
+from measure_delivery import unsettled  # noqa: E402  (one implementation)
+
 BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 POLICIES_BEGIN, POLICIES_END = "<!-- policies:begin -->", "<!-- policies:end -->"
 DELIVERY_BEGIN, DELIVERY_END = "<!-- delivery:begin -->", "<!-- delivery:end -->"
@@ -70,14 +74,18 @@ def _why(a: dict) -> str:
     return ", ".join(f"{kind} {n}" for kind, n in a["failures"].items()) or "-"
 
 
-def _settled(a: dict) -> str:
+def _settled(a: dict, runs: list[dict]) -> str:
     if "settled_runs" not in a:
-        return "- | - | - | -"
+        return "- | - | - | - | -"
     lo, hi = a["settled_ci95"]
     k, n = a["settled_runs"], a["settled_of"]
     f = a["final"]
     spread = " | ".join(f"{f[key][0]:.3f} / {f[key][1]:.3f}" for key in ("position_error", "angle_error", "speed"))
-    return f"{k}/{n} = {k / n:.2f} [{lo:.2f}, {hi:.2f}] | {spread}"
+    pooled = a["group"] == "heldout" and a["scene"] == "heldout"
+    mine = [r for r in runs if (r["policies"], r["waypoints"], r["group"]) == (a["policies"], a["waypoints"], a["group"])
+            and (pooled or r["scene"] == a["scene"])]  # fmt: skip
+    why = ", ".join(f"{w} {c}" for w, c in a.get("unsettled", unsettled(mine)).items()) or "-"
+    return f"{k}/{n} = {k / n:.2f} [{lo:.2f}, {hi:.2f}] | {why} | {spread}"
 
 
 def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
@@ -85,9 +93,9 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
     `heldout_rooms`, one row per held-out room instead."""
     lines = [
         "| group | scene | policies | waypoints | seeds | boxes delivered [95% CI] | runs with every box "
-        "| not delivered: why | time [s] | collisions | runs settled [95% CI] | final position error [m] "
-        "| final angle error [rad] | end speed [m/s] |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| not delivered: why | time [s] | collisions | runs settled [95% CI] | not settled: why "
+        "| final position error [m] | final angle error [rad] | end speed [m/s] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     commands = []
     for f in files:
@@ -100,7 +108,7 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
             lines.append(
                 f"| {a['group']} | {scene} | {a['policies']} | {'on' if a['waypoints'] else 'off'} "
                 f"| {d['seeds'][0]}-{d['seeds'][1]} | {_boxes(a)} | {a['runs_delivered']}/{a['runs']} | {_why(a)} "
-                f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} | {_settled(a)} |"
+                f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} | {_settled(a, d['runs'])} |"
             )
         commands.append(f"- `{f.relative_to(HERE.parent.parent)}`: `{d['command']}` ({d['wall_s']:.0f} s)")
     notes = (
@@ -109,7 +117,10 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
         "counted. Time: mean simulated seconds of the runs with every box delivered. Collisions: agent-obstacle "
         "and agent-wall contacts begun, mean over the runs. CI: Wilson 95% interval over boxes. Settled: runs "
         "whose every box ends the clip within the animation tolerance (0.05 m / 0.05 rad, either end leading at a "
-        "symmetric goal) and slower than 0.02 m/s (Wilson 95% interval over runs); final errors and end speed: "
+        "symmetric goal) and slower than 0.02 m/s (Wilson 95% interval over runs); not settled, why: the boxes "
+        "that do not, counted by the animator's reason (not delivered; settle time spent; no face in reach: "
+        "every face whose push would help is out of the agent's reach; moved after settling; moved off its "
+        "pose, not delivered again; unknown: measured before reasons were kept); final errors and end speed: "
         "median / 90th percentile over boxes, delivered or not; '-' for files measured before the animator "
         "settled boxes.\n"
     )
