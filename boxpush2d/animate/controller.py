@@ -120,7 +120,7 @@ class AnimationResult:
             f" navigate: {self.policies['navigate']}"
             + "".join(
                 f"; {box} at the end: {f['position_error']:.3f} m, {f['angle_error']:.3f} rad, {f['speed']:.3f} m/s"
-                + ("" if f["settled"] else " (not settled)")
+                + ("" if f["settled"] else f" (not settled: {f['why']})")
                 for box, f in self.final.items()
             )
         )

@@ -194,7 +194,7 @@ def test_a_box_with_no_face_in_reach_ends_blocked_with_its_reason_and_is_not_bum
     final = result.final["crate"]
     assert final["settled"] is False and final["why"] == "no face in reach"
     assert final["position_error"] == pytest.approx(0.3, abs=0.02)  # left where it was, not pushed about
-    assert "(not settled)" in result.summary()
+    assert "crate at the end: 0.3" in result.summary() and "(not settled: no face in reach)" in result.summary()
 
 
 def test_the_agent_walks_round_other_boxes_not_through_them():
