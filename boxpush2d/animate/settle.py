@@ -7,13 +7,19 @@ poses), acting through the same force-limited drive as every policy: it gives `c
 and never sets a pose or a velocity. The box is corrected by slow strokes, one at a time:
 
 - a *turn* stroke pushes a long side near one end (the torque turns the box) until the box has
-  turned by its angle error;
+  turned by its angle error; once in contact the agent orbits the box's centre, turning with it, so
+  the contact does not slip (a straight push there lets the contact's friction cancel the torque of
+  a box whose radius of gyration is close to the push's offset, such as a square crate);
 - a *shift* stroke pushes the face whose normal lies along the larger of the position error's two
   components in the box's frame, through its middle, by that component.
 
-Between strokes the agent walks round the box (by the corners of a rectangle about it) to the next
-face. When both errors are within `SettleConfig.finish` of the tolerance and the box has stopped,
-the box is settled. :class:`Rester` then takes the agent to its rest pose: in contact (it stands
+A stroke starts only where the agent fits. When the face whose push would help most is out of reach
+(the box against a wall or furniture), a *detour* first shifts the box sideways to where that face is
+in reach; with no stroke and no detour left the settle gives up (`stuck`, the phase's "blocked")
+rather than bump the box about. Between strokes the agent walks round the box (by the corners of a
+rectangle about it, where the straight way there is clear) or along a grid path to the next face.
+When both errors are within `SettleConfig.finish` of the tolerance and the box has stopped, the box
+is settled. :class:`Rester` then takes the agent to its rest pose: in contact (it stands
 still), a step back from the box, or a given point.
 """
 
