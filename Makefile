@@ -18,8 +18,11 @@ lint: setup
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
+# One pytest worker per core of the 2-core machines CI runs on (`make test WORKERS=4` elsewhere); loadgroup
+# keeps the tests of a shared module fixture in one worker (tests/conftest.py marks them).
+WORKERS ?= 2
 test: lint
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n $(WORKERS) --dist loadgroup
 
 demo: setup
 	$(BIN)/boxpush2d demo --out out --study experiments/demo/study.yaml

@@ -257,6 +257,7 @@ def ppo_throughput(make_venv, cfg: BenchConfig) -> float:
         **cfg.ppo,
     )
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.logger import Logger
 
     class Clock(BaseCallback):  # starts after learn's first reset: the steady state of a long run
         def _on_training_start(self) -> None:
@@ -266,6 +267,7 @@ def ppo_throughput(make_venv, cfg: BenchConfig) -> float:
             return True
 
     clock = Clock()
+    model.set_logger(Logger(None, []))  # else SB3 makes a /tmp/SB3-<date> folder per run
     model.learn(cfg.ppo_timesteps, callback=clock)
     rate = model.num_timesteps / (time.perf_counter() - clock.start)
     venv.close()

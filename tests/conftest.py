@@ -3,13 +3,67 @@ the npm registry (installed once into pytest's cache, as CI installs chromium), 
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import tempfile
 from pathlib import Path
 
-import gymnasium as gym
-import pytest
+# One torch/OpenMP thread per test process (set before torch loads, inherited by the CLI subprocesses):
+# `make test` runs one pytest worker per core, and threads on top of them only fight over the cores.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("MKL_NUM_THREADS", "1")
+
+import gymnasium as gym  # noqa: E402
+import pytest  # noqa: E402
+
+# Test files holding the longest tests, started first: under pytest-xdist (`make test`), a long test
+# drawn last keeps one worker busy while the others idle. Whole files move (a file's tests keep their
+# order), so no module-scoped fixture is built twice; a renamed file just loses its place.
+LONG_FIRST = (
+    "tests/training/test_train.py",  # the 60k-step learning run
+    "tests/envs/test_learners.py",  # PPO learns to push
+    "tests/scenes/test_properties.py",  # hypothesis over every scene family
+    "tests/envs/test_fixtures.py",  # 64 worlds against the fixture
+    "tests/ablation/test_runner.py",
+    "tests/envs/test_vector.py",
+)
+# Module-scoped fixtures that cost next to nothing, in files of long tests: their tests may spread over
+# the workers (every other module-scoped fixture keeps its tests in one worker, built once).
+SPREAD = {"scene_file", "fixture"}
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under xdist (`--dist loadgroup`): the tests of a module that share a module-scoped fixture (a
+    tiny training, a study, a browser) run in one worker, so that fixture is built once; and the
+    files of the longest tests go first. Every worker collects the same order, as xdist requires."""
+    for item in items:
+        info = getattr(item, "_fixtureinfo", None)
+        if info is None:
+            continue
+        shared = [n for n in info.names_closure if n not in SPREAD and n in info.name2fixturedefs]
+        if any(info.name2fixturedefs[n][-1].scope in ("module", "class") for n in shared):
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
+
+    def rank(item) -> int:
+        path = item.nodeid.split("::")[0]
+        return LONG_FIRST.index(path) if path in LONG_FIRST else len(LONG_FIRST)
+
+    items.sort(key=rank)  # stable: every file keeps its tests' order
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _sb3_logs_in_tmp(tmp_path_factory):
+    """SB3 gives a model without a logger of its own a fresh /tmp/SB3-<date> folder per learn(): here
+    they go under pytest's temporary folder instead."""
+    old = os.environ.get("SB3_LOGDIR")
+    os.environ["SB3_LOGDIR"] = str(tmp_path_factory.mktemp("sb3-logs"))
+    yield
+    if old is None:
+        os.environ.pop("SB3_LOGDIR", None)
+    else:
+        os.environ["SB3_LOGDIR"] = old
+
 
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",

@@ -449,6 +449,7 @@ def _forget_failed_start(run: RunDir, fresh_dir: bool) -> None:
 
 def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress: bool) -> Path:
     state: dict[str, Any] = {}
+    logger = None
     try:
         if checkpoint is not None:
             state_file = run.checkpoint_state(checkpoint)
@@ -472,7 +473,8 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
                 run.progress_csv.replace(run.root / f"progress.until_{state['timesteps']}.csv")
         else:
             model = _new_model(cfg, venv)
-        model.set_logger(configure(str(run.root), ["csv", "tensorboard"]))
+        logger = configure(str(run.root), ["csv", "tensorboard"])
+        model.set_logger(logger)
 
         stats = TermStats()
         evaluator = TaskEval(cfg, run.root)
@@ -495,6 +497,8 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
         model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=checkpoint is None)
     finally:
         venv.close()
+        if logger is not None:  # progress.csv and the event file closed here, not whenever the GC gets to them
+            logger.close()
     saver.save()
     _save_model(model, run)
     final = evaluator.run(rays=True)
