@@ -1,5 +1,8 @@
-"""Fixtures shared by the render and export tests: Debian's chromium through playwright, three.js from
-the npm registry (installed once into pytest's cache, as CI installs chromium), and recorded episodes."""
+"""How the suite runs in parallel (`make test`: pytest-xdist, one worker per core): one torch thread per
+worker, tests that share a module fixture kept together, the longest files first, SB3's default log
+folders under pytest's tmp. And the fixtures shared by the render and export tests: Debian's chromium
+through playwright, three.js from the npm registry (installed once into pytest's cache, as CI installs
+chromium), and recorded episodes."""
 
 from __future__ import annotations
 
