@@ -177,7 +177,7 @@ def policies_table() -> str:
         env = next((ln.split(":", 1)[1].strip() for ln in (d / "config.yaml").read_text().splitlines()
                     if ln.strip().startswith("id:")), "?")  # fmt: skip
         lines.append(
-            f"| `{d.relative_to(HERE)}` | {env} | {s['timesteps']:,} | {s['wall_seconds']:.0f} | "
+            f"| `{d.relative_to(HERE)}` | {env} | {s['timesteps']:,} | {_num(s.get('wall_seconds'), '{:.0f}')} | "
             f"{f['success_rate']:.2f} | {_num(f.get('time_to_goal'))} | {_num(f.get('collisions'), '{:.2f}')} |"
         )
     return "\n".join(lines) + "\n"

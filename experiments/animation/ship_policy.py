@@ -2,7 +2,7 @@
 summary.json), as `boxpush2d animate` and `fit` read it.
 
 The summary holds the checkpoint's step count, the run it came from, the run's evaluation row at that
-step (eval.csv) and this command, so the shipped figures are the run's own:
+step (eval.csv, as `final_eval`) and this command, so the shipped figures are the run's own:
 
     python experiments/animation/ship_policy.py RUN_DIR 1000000 experiments/animation/policies/generalist_push
 """
@@ -41,7 +41,9 @@ def main(argv: list[str] | None = None) -> None:
         "command": " ".join(["python", "experiments/animation/ship_policy.py", *sys.argv[1:]]),
         "timesteps": args.timesteps,
         "run": str(run.root),
-        "eval_at_checkpoint": {k: float(v) for k, v in rows[-1].items()},
+        "wall_seconds": None,  # the run's clock covers its whole budget, not this checkpoint's
+        # the shape of `boxpush2d train`'s summary: this checkpoint's evaluation is the policy's
+        "final_eval": {k: float(v) for k, v in rows[-1].items()},
     }
     write_text_atomic(args.dest / "summary.json", json.dumps(summary, indent=2))
     print(f"{args.dest}: checkpoint {args.timesteps} of {run.root}")
