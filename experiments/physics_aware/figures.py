@@ -2,10 +2,13 @@
 
 python experiments/physics_aware/figures.py
 
-Reads friction/episodes.json (per-episode success, energy and alpha) and mass/configurations.json
-(per-configuration success and heavy-box rate), both written by experiments/eval_grid.py with the
-commands in friction_study.yaml and mass_study.yaml; writes alpha_histogram.png, heavy_by_configuration.png
-and findings.json / findings.md here. Intervals are 95% bootstrap CIs over seeds.
+Reads friction/episodes.json (per-episode success, energy and alpha), mass/configurations.json
+(per-configuration success and heavy-box rate) and mass_per_configuration/episodes.json (per-episode
+success, energy and box pushed of the one-trial-per-configuration study), all written by
+experiments/eval_grid.py with the commands in friction_study.yaml, mass_study.yaml and
+mass_per_configuration_study.yaml; writes alpha_histogram.png, heavy_by_configuration.png,
+heavy_per_trial.png and findings.json / findings.md here. Intervals are 95% bootstrap CIs over seeds
+(over trials for the per-configuration study: one trial per configuration).
 """
 
 from __future__ import annotations
@@ -124,6 +127,88 @@ def mass(findings: dict, lines: list[str]) -> None:
     lines += ["", "![heavy box by configuration](heavy_by_configuration.png)", ""]
 
 
+def trial(variant: str, episodes: list[dict]) -> dict:
+    """One per-configuration trial (variant `<reward>_c<K>`): its configuration and, over its evaluation
+    episodes, the success rate, the heavy boxes pushed among the successful ones, and the mean energy of
+    the successful ones (None without a success)."""
+    reward, _, k = variant.rpartition("_c")
+    won = [e for e in episodes if e["success"]]
+    heavy = sum(bool(e["pushed_heavy"]) for e in won)
+    return {
+        "reward": reward,
+        "configuration": int(k),
+        "episodes": len(episodes),
+        "successes": len(won),
+        "heavy": heavy,
+        "success_rate": len(won) / len(episodes),
+        "heavy_rate": heavy / len(won) if won else None,
+        "energy_per_success": float(np.mean([e["energy"] for e in won])) if won else None,
+    }
+
+
+def per_reward(trials: list[dict]) -> dict:
+    """A reward's trials: bootstrap CIs over trials, and how many trials never pushed the heavy box."""
+    learned = [t for t in trials if t["successes"]]
+    return {
+        "trials": len(trials),
+        "trials_with_success": len(learned),
+        "always_light": sum(t["heavy"] == 0 for t in learned),
+        "heavy_episodes": sum(t["heavy"] for t in trials),
+        "successful_episodes": sum(t["successes"] for t in trials),
+        "success_rate": est([t["success_rate"] for t in trials]),
+        "heavy_rate": est([t["heavy_rate"] for t in learned]),
+        "energy_per_success": est([t["energy_per_success"] for t in learned]),
+        "by_configuration": {t["configuration"]: t for t in sorted(trials, key=lambda t: t["configuration"])},
+    }
+
+
+def mass_per_configuration(findings: dict, lines: list[str]) -> None:
+    doc = json.loads((HERE / "mass_per_configuration" / "episodes.json").read_text())
+    trials = [trial(r["variant"], r["cells"]["own"]["episodes"]) for r in doc["runs"]]
+    rewards = sorted({t["reward"] for t in trials})
+    out = findings.setdefault("mass_per_configuration", {"command": doc["command"]})
+    lines += [
+        "## Variable mass, one trial per configuration",
+        "",
+        f"From `{doc['command']}`; per trial (one per configuration) the mean over its episodes, then the mean",
+        "over trials. Heavy-box rate: heavy boxes pushed / successful episodes.",
+        "",
+        "| reward | trials | trials with a success | always the light box | heavy-box rate | success rate | "
+        "energy per successful episode [J] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    width = 0.8 / max(1, len(rewards))
+    configurations = sorted({t["configuration"] for t in trials})
+    for i, reward in enumerate(rewards):
+        r = out[reward] = per_reward([t for t in trials if t["reward"] == reward])
+        lines.append(f"| {reward} | {r['trials']} | {r['trials_with_success']} | {r['always_light']} | "
+                     f"{fmt(r['heavy_rate'])} | {fmt(r['success_rate'])} | {fmt(r['energy_per_success'])} |")  # fmt: skip
+        by = r["by_configuration"]
+        heights = [
+            (by[k]["heavy_rate"] if k in by and by[k]["heavy_rate"] is not None else np.nan) for k in configurations
+        ]
+        ax.bar(np.arange(len(configurations)) + i * width, heights, width, label=reward)
+    lines += ["", "| configuration | " + " | ".join(f"{w}: heavy / successes of episodes" for w in rewards) + " |",
+              "|---" * (len(rewards) + 1) + "|"]  # fmt: skip
+    for k in configurations:
+        cols = []
+        for w in rewards:
+            t = out[w]["by_configuration"].get(k)
+            cols.append("–" if t is None else f"{t['heavy']} / {t['successes']} of {t['episodes']}")
+        lines.append(f"| {k} | " + " | ".join(cols) + " |")
+    ax.set_xticks(np.arange(len(configurations)) + width * (len(rewards) - 1) / 2)
+    ax.set_xticklabels([str(k) for k in configurations])
+    ax.set_xlabel("configuration (one trial each, trained and evaluated on it)")
+    ax.set_ylabel("heavy boxes / successful episodes")
+    ax.set_ylim(0, 1)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(HERE / "heavy_per_trial.png", dpi=120)
+    plt.close(fig)
+    lines += ["", "![heavy box per trial](heavy_per_trial.png)", ""]
+
+
 def main() -> None:
     findings: dict = {"command": COMMAND}
     lines = ["# Physics-aware findings", "", f"Written by `{COMMAND}`.", ""]
@@ -131,6 +216,8 @@ def main() -> None:
         friction(findings, lines)
     if (HERE / "mass" / "configurations.json").exists():
         mass(findings, lines)
+    if (HERE / "mass_per_configuration" / "episodes.json").exists():
+        mass_per_configuration(findings, lines)
     (HERE / "findings.json").write_text(json.dumps(findings, indent=1, default=lambda x: None))
     (HERE / "findings.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
