@@ -296,6 +296,70 @@ def phys_mass() -> list[str]:
     )
 
 
+MASS_TRIALS = PHYS / "mass_per_configuration"
+
+
+def _not_settled(n: int) -> str:
+    return "" if n >= 10 else f"not settled ({n} of the 10 trials run): "
+
+
+def phys_mass_per_configuration() -> list[str]:
+    """The one-trial-per-configuration study: the seed's two Figure 7 statements and the energy per
+    successful episode, from findings.json and the study's store (finished runs and their wall time)."""
+    m = load(PHYS / "findings.json")["mass_per_configuration"]
+    with Store(MASS_TRIALS / "results.sqlite") as store:
+        runs = store.runs()
+    done = [r for r in runs if r.status == "done"]
+    per_run = float(np.mean([r.seconds for r in done])) if done else math.nan
+    left = len(runs) - len(done)
+    b, e = m["basic"], m["energy_aware"]
+
+    def trials_text(r: dict) -> str:
+        return f"{r['trials']} trials" + (
+            f" (configurations {', '.join(r['by_configuration'])})" if r["trials"] else ""
+        )
+
+    heavy_e = e["trials_with_success"] - e["always_light"]
+    verdict_e = (f"**no**: the heavy box in {heavy_e} of {e['trials_with_success']} configurations" if heavy_e
+                 else "yes" if e["trials_with_success"] else "untested: no trial succeeded")  # fmt: skip
+    hb = b["heavy_rate"]
+    if not b["trials_with_success"]:
+        verdict_b = "untested: no trial succeeded"
+    elif not all(isinstance(x, float) and math.isfinite(x) for x in (hb["ci_low"], hb["ci_high"])):
+        verdict_b = f"CI undefined with {b['trials_with_success']} trial"
+    elif hb["ci_low"] <= 0.5 <= hb["ci_high"]:
+        verdict_b = "yes (the CI holds 0.5)"
+    else:
+        verdict_b = "**no** (the CI excludes 0.5)"
+    rows = [
+        ["the energy-aware agent always pushes the lighter box, in all 10 configurations (Trajectory Distribution, "
+         "Figure 7)", "heavy box in 0 of 10 configurations",
+         f"only the light box in {e['always_light']} of {e['trials_with_success']} trials that succeeded "
+         f"(of {trials_text(e)}); heavy-box rate {ci(e['heavy_rate'])}, {e['heavy_episodes']} of "
+         f"{e['successful_episodes']} successful episodes", _not_settled(e["trials"]) + verdict_e],
+        ["the baseline agent pushes the light or the heavy box with nearly equal probabilities (Trajectory "
+         "Distribution, Figure 7)", "about 0.5", f"heavy-box rate {ci(hb)} over {b['trials_with_success']} "
+         f"trials that succeeded (of {trials_text(b)}); {b['heavy_episodes']} of {b['successful_episodes']} "
+         "successful episodes", _not_settled(b["trials"]) + verdict_b],
+        ["successful-episode energy cost of both rewards is plotted over training (Figure 5, left)",
+         "a plot; the slides state no result", f"energy per successful episode [J]: basic {ci(b['energy_per_success'])}, "
+         f"energy-aware {ci(e['energy_per_success'])}",
+         "no statement to test; " + overlap(b["energy_per_success"], e["energy_per_success"])],
+        ["success rate of both rewards is plotted over training (Figure 5, right)", "a plot; the slides state no result",
+         f"basic {ci(b['success_rate'])}, energy-aware {ci(e['success_rate'])}",
+         "no statement to test; " + overlap(b["success_rate"], e["success_rate"])],
+    ]  # fmt: skip
+    return [
+        f"Written by `{COMMAND}` from `{(PHYS / 'findings.json').relative_to(HERE.parent)}` and "
+        f"`{(MASS_TRIALS / 'results.sqlite').relative_to(HERE.parent)}`; mean [95% bootstrap CI] over trials "
+        "(one trial per configuration; the heavy-box rate over the trials with a success).",
+        f"Evaluation: `{m['command']}`.",
+        f"{len(done)} of {len(runs)} runs finished; a run took {per_run:.0f} s on average (one worker on the "
+        f"2 shared cores), so the {left} left need about {num(left * per_run / 3600)} h more at that rate.",
+        "",
+    ] + table(["finding of the study (slide, figure)", "the study", "boxpush2d", "agrees?"], rows)
+
+
 # --- exploration --------------------------------------------------------------------------------
 # The study's Table 1 and Table 2 (CPM, TPM, CPT; the paper's decimal commas as points).
 TABLE_1 = {"baseline": (4.984, 3.96, 1.25), "curriculum": (10.568, 9.616, 1.09),
@@ -428,7 +492,12 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "obstacle-scale": box_obstacle_scale,
         "box-size": box_sizes,
     },
-    PHYS / "README.md": {"settings": settings(PHYS), "friction": phys_friction, "mass": phys_mass},
+    PHYS / "README.md": {
+        "settings": settings(PHYS),
+        "friction": phys_friction,
+        "mass": phys_mass,
+        "mass-per-configuration": phys_mass_per_configuration,
+    },
     EXPL / "README.md": {"settings": settings(EXPL), "shared": expl_shared, "transfer": expl_transfer},
 }
 

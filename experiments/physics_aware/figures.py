@@ -165,7 +165,7 @@ def per_reward(trials: list[dict]) -> dict:
 def mass_per_configuration(findings: dict, lines: list[str]) -> None:
     doc = json.loads((HERE / "mass_per_configuration" / "episodes.json").read_text())
     trials = [trial(r["variant"], r["cells"]["own"]["episodes"]) for r in doc["runs"]]
-    rewards = sorted({t["reward"] for t in trials})
+    rewards = ("basic", "energy_aware")  # the study's two rewards, listed before their trials finish
     out = findings.setdefault("mass_per_configuration", {"command": doc["command"]})
     lines += [
         "## Variable mass, one trial per configuration",
