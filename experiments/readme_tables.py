@@ -320,7 +320,9 @@ def phys_mass_per_configuration() -> list[str]:
         )
 
     heavy_e = e["trials_with_success"] - e["always_light"]
-    verdict_e = (f"**no**: the heavy box in {heavy_e} of {e['trials_with_success']} configurations" if heavy_e
+    # one configuration whose trial pushes the heavy box contradicts "always ... in all 10", however many are run
+    verdict_e = (f"**no**: the heavy box pushed in {heavy_e} of {e['trials_with_success']} configurations "
+                 f"({e['trials']} of the 10 trials run)" if heavy_e
                  else "yes" if e["trials_with_success"] else "untested: no trial succeeded")  # fmt: skip
     hb = b["heavy_rate"]
     if not b["trials_with_success"]:
@@ -336,7 +338,7 @@ def phys_mass_per_configuration() -> list[str]:
          "Figure 7)", "heavy box in 0 of 10 configurations",
          f"only the light box in {e['always_light']} of {e['trials_with_success']} trials that succeeded "
          f"(of {trials_text(e)}); heavy-box rate {ci(e['heavy_rate'])}, {e['heavy_episodes']} of "
-         f"{e['successful_episodes']} successful episodes", _not_settled(e["trials"]) + verdict_e],
+         f"{e['successful_episodes']} successful episodes", verdict_e if heavy_e else _not_settled(e["trials"]) + verdict_e],
         ["the baseline agent pushes the light or the heavy box with nearly equal probabilities (Trajectory "
          "Distribution, Figure 7)", "about 0.5", f"heavy-box rate {ci(hb)} over {b['trials_with_success']} "
          f"trials that succeeded (of {trials_text(b)}); {b['heavy_episodes']} of {b['successful_episodes']} "
