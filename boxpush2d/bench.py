@@ -342,9 +342,10 @@ def pusht_throughput(cfg: BenchConfig) -> tuple[float | None, str]:
 
 def kernel_ready_seconds() -> float:
     """Seconds until the ray kernels can run: compiled on a first run, loaded from cache after."""
+    from boxpush2d.envs.tasks import PushEnv
     from boxpush2d.physics.raycast import cast_world
 
-    env = gym.make("boxpush2d/Push-v0").unwrapped
+    env = PushEnv()  # the per-env task: gymnasium.make's core would load the kernels while building
     env.reset(seed=0)
     start = time.perf_counter()
     cast_world(env.world, env.sensors["agent"])

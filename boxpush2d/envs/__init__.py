@@ -13,8 +13,9 @@ def register_envs() -> None:
         if task.ENV_ID not in gym.registry:
             gym.register(
                 id=task.ENV_ID,
-                entry_point=f"{task.__module__}:{task.__name__}",
-                # a string, so that importing boxpush2d pulls in neither numba nor torch
+                # the core with N = 1 (boxpush2d.envs.single); strings, so that importing boxpush2d
+                # pulls in neither numba nor torch
+                entry_point=f"boxpush2d.envs.single:{task.__name__}",
                 vector_entry_point=f"boxpush2d.envs.vector:make_{task.__name__}",
             )
 

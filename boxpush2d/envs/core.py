@@ -119,7 +119,8 @@ _SLOT_CLASSES: dict[type, type] = {}
 
 def slot_class(task: type[BoxPushEnv]) -> type[BoxPushEnv]:
     if task not in _SLOT_CLASSES:
-        _SLOT_CLASSES[task] = type(f"Slot{task.__name__}", (_Slot, task), {"__module__": __name__})
+        cls = type(f"Slot{task.__name__}", (_Slot, task), {"__module__": __name__})
+        _SLOT_CLASSES[task] = globals()[cls.__name__] = cls  # importable by name: slots pickle
     return _SLOT_CLASSES[task]
 
 
@@ -491,15 +492,17 @@ class Core:
         return infos
 
     # --- step -------------------------------------------------------------------------------
-    def step(self, actions, active: np.ndarray | None = None) -> dict[str, Any]:
+    def step(self, actions, active: np.ndarray | None = None, checked: bool = False) -> dict[str, Any]:
         """One decision of every world (those not `active` are stepped by the Space but not
         scored: they are about to be reset). Returns arrays: reward, terminated, truncated, success
-        and the rest of the step's measures (`infos` makes the per-world infos of them)."""
+        and the rest of the step's measures (`infos` makes the per-world infos of them). `checked`:
+        the actions are already `mode.check`'s (N, ...) array (the single env checks its own)."""
         if self._dirty:
             self._refresh()
         n = self.n
         active = self._ones if active is None else np.asarray(active, dtype=bool)
-        actions = self._checked(actions, active)
+        if not (checked and len(actions) == n and active is self._ones):
+            actions = self._checked(actions, active)
         decision_dt = self.dt * self.substeps
         fwd, left, omega = self.mode.command(actions, decision_dt)
         nearest = self._nearest() if self._proximity else np.full(n, math.inf)

@@ -3,18 +3,21 @@
 tests/envs/fixtures/rollouts.npz was written by tests/envs/fixtures/make_rollouts.py from the
 single envs of that time. Each case is replayed here through the vector entry point (one env per
 seed, same-step autoreset so that the reset observation comes back at the step that ends an
-episode) and, for one seed of some cases, through `gymnasium.make`; two cases also run as 64
+episode) and through `gymnasium.make` (the core with N = 1; one seed of some cases, every case
+and seed with BOXPUSH2D_FULL=1); two cases also run as 64
 worlds in one core. Observations, rewards, every reward term, terminations, truncations and the
 key infos (contacts that began, in order; contact kinds touching; energy; goal measures; zone;
 box outside) must agree to 1e-6.
 """
 
+import os
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import pytest
 
+from boxpush2d.envs.single import SingleEnv
 from tests.envs.fixtures.make_rollouts import SCALARS, SEEDS, STEPS, STRINGS, as_text, cases, key, record
 
 FIXTURE = Path(__file__).parent / "fixtures" / "rollouts.npz"
@@ -104,15 +107,21 @@ def test_a_core_of_64_worlds_reproduces_the_fixture(fixture, env_id, label):
         assert_matches(want[seed], got, f"{env_id} {label} world {i} (seed {seed})")
 
 
-SINGLE = CASES[::6]
+# The single env is the core with N = 1 (boxpush2d.envs.single): `make test` replays one seed of every
+# sixth case through `gymnasium.make`; BOXPUSH2D_FULL=1 replays every case and seed.
+FULL = os.environ.get("BOXPUSH2D_FULL") == "1"
+SINGLE = [(*c, s) for c in CASES for s in SEEDS] if FULL else [(*c, SEEDS[0]) for c in CASES[::6]]
 
 
-@pytest.mark.parametrize(("env_id", "label", "kwargs"), SINGLE, ids=[f"{e.split('/')[1]}-{m}" for e, m, _ in SINGLE])
-def test_single_env_reproduces_the_fixture(fixture, env_id, label, kwargs):
-    want = expected(fixture, env_id, label, SEEDS[0])
-    got = record(env_id, kwargs, SEEDS[0])
+@pytest.mark.parametrize(("env_id", "label", "kwargs", "seed"), SINGLE,
+                         ids=[f"{e.split('/')[1]}-{m}-{s}" for e, m, _, s in SINGLE])  # fmt: skip
+def test_single_env_reproduces_the_fixture(fixture, env_id, label, kwargs, seed):
+    env = gym.make(env_id, **kwargs)
+    assert isinstance(env.unwrapped, SingleEnv) and env.unwrapped.core.n == 1
+    want = expected(fixture, env_id, label, seed)
+    got = record(env_id, kwargs, seed)
     np.testing.assert_array_equal(got.pop("actions"), want["actions"])  # the same draws
-    assert_matches(want, got, f"{env_id} {label} single env")
+    assert_matches(want, got, f"{env_id} {label} seed {seed} single env")
 
 
 def test_the_fixture_covers_resets_terminations_and_every_term(fixture):

@@ -68,8 +68,8 @@ def test_pickled_env_round_trips(env_id):
     twin = pickle.loads(pickle.dumps(env))
     # pymunk does not pickle its contact cache (solver warm start), so a pickled env is compared
     # from a reset: same seed, same rollout as the original, with the same cross-episode state.
-    for got, want in ((twin.reward_fn.energy.step_energy, env.reward_fn.energy.step_energy),
-                      (twin.reward_fn.energy.episode_energy, env.reward_fn.energy.episode_energy)):  # fmt: skip
+    for got, want in ((twin.core.energy_norm.step_energy, env.core.energy_norm.step_energy),
+                      (twin.core.energy_norm.episode_energy, env.core.energy_norm.episode_energy)):  # fmt: skip
         np.testing.assert_array_equal([got.lo, got.hi], [want.lo, want.hi])
     np.testing.assert_array_equal(rollout(env, seed=11, steps=100), rollout(twin, seed=11, steps=100))
 

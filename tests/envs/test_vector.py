@@ -1,4 +1,4 @@
-"""The batched vector env and its SB3 adapter against N single envs, step for step.
+"""The batched vector env and its SB3 adapter against N per-env references (tests.envs.oracle), step for step.
 
 Long random rollouts with short episodes (many resets): observations within 1e-5, the same
 rewards, every `reward/<term>` and every other info, terminations and truncations, for every
@@ -18,6 +18,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 
 import boxpush2d
 from boxpush2d.envs.vector import VECTOR_ENTRY_POINTS, BatchedVecEnv, BatchedVectorEnv, make_batched_vec_env
+from tests.envs.oracle import oracle
 
 torch.set_num_threads(1)
 N = 3
@@ -41,7 +42,7 @@ def pair(
     env_id: str, mode: AutoresetMode = AutoresetMode.NEXT_STEP, **kwargs
 ) -> tuple[SyncVectorEnv, BatchedVectorEnv]:
     """The reference (N single envs in a SyncVectorEnv) and the batched env, built alike."""
-    ref = SyncVectorEnv([lambda: gym.make(env_id, **kwargs) for _ in range(N)], autoreset_mode=mode)
+    ref = SyncVectorEnv([lambda: oracle(env_id, **kwargs) for _ in range(N)], autoreset_mode=mode)
     return ref, BatchedVectorEnv(env_id, N, autoreset_mode=mode, **kwargs)
 
 
@@ -91,7 +92,7 @@ def test_every_task_has_a_vector_entry_point():
 
 @pytest.mark.parametrize("env_id", sorted(STEPS))
 def test_batched_matches_single_envs_over_long_rollouts(env_id, with_vector_entry_points):
-    ref = SyncVectorEnv([lambda: gym.make(env_id, **SHORT) for _ in range(N)])
+    ref = SyncVectorEnv([lambda: oracle(env_id, **SHORT) for _ in range(N)])
     bat = gym.make_vec(env_id, num_envs=N, vectorization_mode="vector_entry_point", **SHORT)
     assert isinstance(bat, BatchedVectorEnv)
     assert bat.single_observation_space == ref.single_observation_space
@@ -130,7 +131,7 @@ def test_same_step_autoreset_gives_final_obs_and_final_info():
 def test_env_i_behaves_as_a_single_env_reset_with_seed_plus_i():
     env_id = "boxpush2d/Navigate-v0"
     bat = BatchedVectorEnv(env_id, N, **SHORT)
-    singles = [gym.make(env_id, **SHORT) for _ in range(N)]
+    singles = [oracle(env_id, **SHORT) for _ in range(N)]
     obs, _ = bat.reset(seed=100)
     for i, env in enumerate(singles):
         assert_same(obs[i], env.reset(seed=100 + i)[0], f"env {i} reset")
