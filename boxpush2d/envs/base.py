@@ -1,5 +1,10 @@
-"""The common machinery of every boxpush2d env: config, scene per reset, physics, sensing,
-actions, reward and rendering, each chosen by name. Tasks subclass and set DEFAULTS."""
+"""The common machinery of every boxpush2d task: config, scene per reset, physics, sensing,
+actions, reward and rendering, each chosen by name. Tasks subclass and set DEFAULTS.
+
+A task class is what each world of the batched core is made of (boxpush2d.envs.core: its config,
+RNG, scene drawing, World, sensors, curriculum channel and drawing); `gymnasium.make(id)` gives the
+core with N = 1 (boxpush2d.envs.single). Its own `step` and observation (pymunk-query rays,
+boxpush2d.envs.observations) are the per-env reference the core is tested against (tests.envs.oracle)."""
 
 from __future__ import annotations
 
@@ -78,7 +83,8 @@ def deep_merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
 
 
 class BoxPushEnv(gym.Env):
-    """Base class; see the task classes for Description / Observation / Action / Reward sections."""
+    """Base class of the tasks; see the task classes for Description / Observation / Action / Reward
+    sections (the module docstring says which parts run where)."""
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
     DEFAULTS: ClassVar[dict[str, Any]] = {}

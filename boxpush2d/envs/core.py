@@ -521,7 +521,7 @@ class Core:
             pb.set_space_bodies(self.space, _VEL_FIELDS, self._vbuf)
             _friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv, self.zone_mu,
                       self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
-            for j in np.flatnonzero(changed):
+            for j in np.flatnonzero(changed) if changed.any() else ():  # a box crossed into another zone
                 r, mu = self._box_list[j], self.box_mu[j]
                 r.mu = mu
                 r.pivot.max_force = mu * r.mass * G
@@ -544,8 +544,12 @@ class Core:
             bad = _guard(rec, self.body_world, self.body_flat_rec, active, self.offsets, self.arena)
             if bad >= 0:
                 raise PhysicsGuardError("; ".join(self.slots[bad].world.problems()))
+        everyone = active is self._ones
         for _ in range(self.substeps):  # as World.time adds up, one physics step at a time
-            self.time[active] += self.dt
+            if everyone:
+                self.time += self.dt
+            else:
+                self.time[active] += self.dt
         self.steps[active] += 1
         self.episode_collisions[active] += agent_began[active]
         self.episode_energy[active] += energy[active]

@@ -68,7 +68,7 @@ def check_env_id(env_id: str) -> str:
     if isinstance(entry, str):
         ok = entry.startswith("boxpush2d.")
     else:
-        ok = isinstance(entry, type) and issubclass(entry, BoxPushEnv)
+        ok = isinstance(entry, type) and issubclass(getattr(entry, "TASK", entry), BoxPushEnv)  # single env: TASK
     if not ok:
         from boxpush2d.multi import MULTI_ENV_IDS
 
