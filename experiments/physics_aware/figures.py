@@ -117,14 +117,21 @@ def mass(findings: dict, lines: list[str]) -> None:
         ax.bar(np.arange(len(cells)) + i * width, means, width, label=v)
     ax.set_xticks(np.arange(len(cells)) + width * (len(variants) - 1) / 2)
     ax.set_xticklabels([c[1:] + ("" if int(c[1:]) in TRAINED else "*") for c in cells])
-    ax.set_xlabel("configuration (* held out in training)")
-    ax.set_ylabel("fraction of episodes pushing the heavy box")
+    _save_rate_bars(fig, ax, lines, "configuration (* held out in training)",
+                    "fraction of episodes pushing the heavy box", "heavy_by_configuration.png",
+                    "heavy box by configuration")  # fmt: skip
+
+
+def _save_rate_bars(fig, ax, lines: list[str], xlabel: str, ylabel: str, name: str, alt: str) -> None:
+    """Label a bar chart of rates in [0, 1], save it beside this script and link it from `lines`."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
     ax.set_ylim(0, 1)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(HERE / "heavy_by_configuration.png", dpi=120)
+    fig.savefig(HERE / name, dpi=120)
     plt.close(fig)
-    lines += ["", "![heavy box by configuration](heavy_by_configuration.png)", ""]
+    lines += ["", f"![{alt}]({name})", ""]
 
 
 def trial(variant: str, episodes: list[dict]) -> dict:
@@ -199,14 +206,8 @@ def mass_per_configuration(findings: dict, lines: list[str]) -> None:
         lines.append(f"| {k} | " + " | ".join(cols) + " |")
     ax.set_xticks(np.arange(len(configurations)) + width * (len(rewards) - 1) / 2)
     ax.set_xticklabels([str(k) for k in configurations])
-    ax.set_xlabel("configuration (one trial each, trained and evaluated on it)")
-    ax.set_ylabel("heavy boxes / successful episodes")
-    ax.set_ylim(0, 1)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(HERE / "heavy_per_trial.png", dpi=120)
-    plt.close(fig)
-    lines += ["", "![heavy box per trial](heavy_per_trial.png)", ""]
+    _save_rate_bars(fig, ax, lines, "configuration (one trial each, trained and evaluated on it)",
+                    "heavy boxes / successful episodes", "heavy_per_trial.png", "heavy box per trial")  # fmt: skip
 
 
 def main() -> None:
