@@ -4,7 +4,9 @@ For each box in order, the planner gives the legs (waypoints as intermediate goa
 pose). In a leg the navigation policy brings the agent to the pushing side of the box, seen from the
 leg's goal, and the push policy takes the box to it. When contact is lost (the agent farther than
 `lost_distance` from the box for `lost_time`) or the box stops getting closer to the leg's goal for
-`stall_time`, navigation takes over again.
+`stall_time`, or another box is moved (`disturb_distance`), navigation takes over again. With
+waypoints on, a navigation policy that does not plan its own way walks through the waypoints of
+the agent's grid path round what stands in the straight way.
 
 Each phase runs in an env of the policy's own task, built from a SceneSpec of the world as it is
 now with the leg's goal (`Push-v0` for pushing, `Navigate-v0` with `goal: behind_box` for
@@ -35,11 +37,13 @@ from boxpush2d.animate.planner import (
     fmt_point,
     plan_box,
     recovery_point,
+    walk_waypoints,
 )
 from boxpush2d.animate.scripted import box_gap
 from boxpush2d.animate.settle import SETTLE_ACTION_MODE, Rester, SettleConfig, Settler, angle_error
 from boxpush2d.config import Closed
 from boxpush2d.envs import goals as goal_measures
+from boxpush2d.envs.base import behind_box_goal
 from boxpush2d.episodes import Episode, EpisodeRecorder
 from boxpush2d.errors import BoxPushError
 from boxpush2d.scenes.spec import Goal, SceneSpec
@@ -71,6 +75,7 @@ class ControllerConfig(Closed):
     stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
     pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
     navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway
+    disturb_distance: Annotated[float, Field(gt=0)] = 0.3  # [m] another box moved this far ends a push phase
     strikes: Annotated[int, Field(ge=1)] = 2  # stalls, losses or failed approaches on one leg: jammed
     jam_radius: Annotated[float, Field(gt=0)] = 1.0  # [m] jams this close count as the same place
     max_jams: Annotated[int, Field(ge=1)] = 3  # jams at one place: the box is given up as jammed there
@@ -190,7 +195,7 @@ class Animator:
         kwargs.update(
             scene=self._now(box, goal),
             randomize={"box_angle": False, "goal_angle": False, "agent_angle": False},
-            goal="behind_box" if kind == "navigate" else "scene",
+            goal="behind_box" if kind == "navigate" and goal.kind == "box_pose" else "scene",
             max_steps=10**9,
             reward_floor=None,
         )
@@ -228,6 +233,7 @@ class Animator:
         env, obs = self._env(role, box, goal, kind)
         start_step, start = self._begin(env)
         watch = _Watch(cfg, 0.5 * math.hypot(*self.scene.box(box).size), goal.angle is not None)
+        others = {b.name: self.poses[b.name][:2] for b in self.scene.boxes if b.name != box}
         first = True
         while True:
             action = role.act(obs)
@@ -240,12 +246,33 @@ class Animator:
                 outcome = "budget"
             elif kind == "navigate":
                 outcome = "timeout" if now - start > cfg.navigate_time else None
+            elif any(math.dist(env.world.pose(n)[:2], p) > cfg.disturb_distance for n, p in others.items()):
+                outcome = "disturbed"  # the agent is pushing another box: handed back to navigation
             else:
                 outcome = watch(now, box_gap(env), info)
             if outcome is not None:
                 break
         self._end(env, kind, box, leg, start_step, start, outcome)
         return outcome
+
+    def _walk(self, box: str, goal: Goal, deadline: float, leg: int) -> str:
+        """The navigation of a leg. With waypoints on, the agent first walks through the waypoints of
+        its grid path round what stands in the straight way (:func:`walk_waypoints`), each a phase with
+        an agent_reach goal there, then to the pushing side of the box (a walk waypoint that times out
+        is skipped). A navigator that plans its own way (`plans_its_way`) gets no walk waypoints."""
+        if self.config.waypoints and not getattr(self.navigate.act, "plans_its_way", False):
+            spec = self._now(box, goal)
+            target = behind_box_goal(spec).goal.position
+            tolerance = {"position": self.config.planner.tolerance}
+            for p in walk_waypoints(spec, target, self.config.planner):
+                outcome = self._phase(
+                    "navigate", box, Goal(kind="agent_reach", position=p, tolerance=tolerance), deadline, leg
+                )
+                if outcome == "budget":
+                    return outcome
+                if outcome == "timeout":
+                    break
+        return self._phase("navigate", box, goal, deadline, leg)
 
     def _begin(self, env) -> tuple[int, float]:
         if not self.recorder.time:
@@ -440,7 +467,7 @@ class Animator:
                 return f"timed out at {fmt_point(self.poses[box])}"
 
     def _follow(self, plan: BoxPlan, deadline: float, leg: int = 0) -> str:
-        """Runs the legs of `plan`: "delivered", "jammed" (a leg stalled, lost the box or could not be
+        """Runs the legs of `plan`: "delivered", "jammed" (a leg stalled, lost the box, moved another box or could not be
         approached `strikes` times) or "budget" (the box's time ran out). `leg` -1 marks a recovery."""
         box = plan.box
         legs = plan.legs()
@@ -453,12 +480,15 @@ class Animator:
             if self._leg_done(box, legs[k], line):
                 k, strikes = k + 1, 0
                 continue
-            outcome = self._phase(role, box, legs[k], deadline, k if leg >= 0 else leg, line)
+            if role == "navigate":
+                outcome = self._walk(box, legs[k], deadline, k if leg >= 0 else leg)
+            else:
+                outcome = self._phase(role, box, legs[k], deadline, k if leg >= 0 else leg, line)
             if outcome == "reached":
                 k, strikes = k + 1, 0
             elif outcome == "budget":
                 return "budget"
-            elif outcome in ("lost", "stalled", "timeout"):
+            elif outcome in ("lost", "stalled", "timeout", "disturbed"):
                 strikes += 1
                 if strikes >= self.config.strikes:
                     return "jammed"

@@ -42,6 +42,8 @@ class PlannerConfig(Closed):
     margin: Annotated[float, Field(ge=0)] = 0.3  # [m] a leg keeps this much beyond the box's half diagonal
     tolerance: Annotated[float, Field(gt=0)] = 0.6  # [m] a waypoint counts as reached this close
     approach: Annotated[float, Field(ge=0)] = 2.0  # [m] straight final approach of oriented goals (0: none)
+    max_walk: Annotated[float, Field(gt=0)] = 5.0  # [m] longest straight leg of the agent's walk
+    walk_margin: Annotated[float, Field(ge=0)] = 0.12  # [m] the agent's walk keeps from what it walks round
 
 
 @dataclass(frozen=True)
@@ -329,6 +331,67 @@ def recovery_point(
             if s > score:
                 best, score = (round(float(q[0]), 3), round(float(q[1]), 3)), s
     return best
+
+
+def agent_path(grid: OccupancyGrid, cmap: np.ndarray, radius: float, start, goal, margin: float) -> np.ndarray | None:
+    """The agent's (radius [m]) shortest grid path from `start` to `goal`, keeping `margin` [m] from
+    what it walks round and preferring open space: the points after `start`, ending at `goal`. When
+    the goal is out of reach (in or beside an obstacle), the path to the reachable place nearest to
+    it; None when the agent cannot move at all."""
+    comfort = radius + 1.0
+    cost = 1.0 + 3.0 * np.clip((comfort - cmap) / comfort, 0.0, 1.0) ** 2
+    need = radius + margin
+    cmap = cmap.copy()
+    around = grid.near(start, margin + 1.5 * grid.cell)  # the agent may stand closer than margin
+    cmap[around] = np.maximum(cmap[around], need)
+    length, path = shortest_path(grid, need, start, grid.near(goal, 0.3), cost, cmap)
+    if math.isfinite(length):
+        return np.vstack([path[1:], [goal]]) if len(path) > 1 else np.array([goal], dtype=float)
+    labels = grid.components(need, cmap)
+    near = labels[grid.near(start, need + 2 * grid.cell)]
+    near = near[near > 0]
+    if near.size == 0:
+        return None
+    here = int(np.bincount(near).argmax())  # the agent's own cell may touch an obstacle
+    centres = grid.centres()
+    d = np.hypot(centres[..., 0] - goal[0], centres[..., 1] - goal[1])
+    d[labels != here] = np.inf
+    mask = np.zeros(grid.shape, dtype=bool)
+    mask[np.unravel_index(int(np.argmin(d)), grid.shape)] = True
+    length, path = shortest_path(grid, need, start, mask, cost, cmap)
+    return path[1:] if math.isfinite(length) and len(path) > 1 else None
+
+
+def walk_waypoints(spec: SceneSpec, target, config: PlannerConfig | None = None) -> list[tuple[float, float]]:
+    """Waypoints for the agent's walk from where it stands in `spec` to `target`, round obstacles and
+    boxes where they stand: greedy cuts of its grid path (:func:`agent_path`), each the farthest path
+    point that a straight line from the last one reaches with the agent's clearance and within
+    `max_walk`. Empty when the straight way is free and short enough (or there is no path)."""
+    cfg = config or PlannerConfig()
+    agent = spec.agent()
+    grid = OccupancyGrid.of(spec.replace(goal=None, goals=()), cfg.cell or grid_cell(spec), boxes=True)
+    cmap = grid.clearance()
+    start = np.asarray(agent.position, dtype=float)
+    path = agent_path(grid, cmap, agent.radius, start, np.asarray(target, dtype=float), cfg.walk_margin)
+    if path is None:
+        return []
+    # a line is free when it keeps the agent's radius (less half a cell: the grid rounds down), or as
+    # much as its ends have (the agent may stand beside what it touches)
+    need = agent.radius - 0.5 * grid.cell
+    points: list[tuple[float, float]] = []
+    here, k = start, 0
+    while True:
+        room = min(need, cmap[grid.index(here)])
+        reach = [
+            j for j in range(k, len(path))
+            if math.dist(here, path[j]) <= cfg.max_walk
+            and _segment_clearance(grid, cmap, here, path[j]) >= min(room, cmap[grid.index(path[j])])
+        ]  # fmt: skip
+        j = max(reach, default=k)
+        if j == len(path) - 1:
+            return points
+        here, k = path[j], j + 1
+        points.append((round(float(here[0]), 3), round(float(here[1]), 3)))
 
 
 def _spaced(points, start, end, min_leg: float) -> list[tuple[float, float]]:

@@ -20,9 +20,9 @@ from collections import deque
 
 import numpy as np
 
+from boxpush2d.animate.planner import agent_path
 from boxpush2d.scenes.geometry import point_polygon_distance, rect_polygon, wrap_angle
 from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
-from boxpush2d.scenes.paths import shortest_path
 
 FORWARD, BACKWARD, LEFT, RIGHT, CLOCKWISE, ANTICLOCKWISE = range(6)
 _AXIS_ACTIONS = ((0.0, FORWARD), (math.pi / 2, LEFT), (math.pi, BACKWARD), (-math.pi / 2, RIGHT))
@@ -325,30 +325,7 @@ class GridWalker:
             boxes.append(b.model_copy(update={"position": (x, y), "angle": ang}))
         now = env.scene.replace(boxes=tuple(boxes), goal=None, goals=())
         grid = OccupancyGrid.of(now, self._cell, boxes=True)
-        cmap = grid.clearance()
-        r = env.scene.agent(env.agent_name).radius
-        comfort = r + 1.0
-        cost = 1.0 + 3.0 * np.clip((comfort - cmap) / comfort, 0.0, 1.0) ** 2
-        need = r + self.MARGIN
-        around = grid.near(start, self.MARGIN + 1.5 * grid.cell)  # the agent may stand closer than MARGIN
-        cmap[around] = np.maximum(cmap[around], need)
-        length, path = shortest_path(grid, need, start, grid.near(goal, 0.3), cost, cmap)
-        if math.isfinite(length):
-            return np.vstack([path[1:], [goal]]) if len(path) > 1 else np.array([goal], dtype=float)
-        # the goal is out of reach (in or beside an obstacle): the reachable place nearest to it
-        labels = grid.components(need, cmap)
-        near = labels[grid.near(start, need + 2 * grid.cell)]
-        near = near[near > 0]
-        if near.size == 0:
-            return None
-        here = int(np.bincount(near).argmax())  # the agent's own cell may touch an obstacle
-        centres = grid.centres()
-        d = np.hypot(centres[..., 0] - goal[0], centres[..., 1] - goal[1])
-        d[labels != here] = np.inf
-        mask = np.zeros(grid.shape, dtype=bool)
-        mask[np.unravel_index(int(np.argmin(d)), grid.shape)] = True
-        length, path = shortest_path(grid, need, start, mask, cost, cmap)
-        return path[1:] if math.isfinite(length) and len(path) > 1 else None
+        return agent_path(grid, grid.clearance(), now.agent(env.agent_name).radius, start, goal, self.MARGIN)
 
     def step(self, target, turn: bool = True) -> int:
         """The discrete6 action towards `target` [m] (turning the agent to the way first if `turn`)."""
@@ -378,6 +355,8 @@ class GridWalker:
 
 class ScriptedNavigator:
     """Walks to the env's goal point (the pushing side of the box) with a :class:`GridWalker`."""
+
+    plans_its_way = True  # round obstacles: the controller gives it no walk waypoints
 
     def __init__(self):
         self.walker = GridWalker()

@@ -9,9 +9,10 @@ from boxpush2d.scenes.spec import SceneSpec
 AGENT = {"position": (2.0, 5.0), "radius": 0.45, "mass": 70.0, "max_force": 600.0, "max_speed": 1.5}
 
 
-def wall_scene(gap: float | None) -> SceneSpec:
+def wall_scene(gap: float | None, agent: tuple[float, float] = AGENT["position"]) -> SceneSpec:
     """A 20 x 10 arena cut by a wall at x = 10 with an opening of width `gap` at y = 2 (None: no
-    opening); the box at (5, 7), its goal at (15, 7). Not validated: a wall without a gap is a dead end."""
+    opening); the box at (5, 7), its goal at (15, 7), the agent at `agent`. Not validated: a wall
+    without a gap is a dead end."""
     obstacles = [{"name": "wall", "polygon": [(9.6, 0.0), (10.4, 0.0), (10.4, 10.0), (9.6, 10.0)]}]
     if gap is not None:
         lo, hi = 2.0 - gap / 2, 2.0 + gap / 2
@@ -23,7 +24,7 @@ def wall_scene(gap: float | None) -> SceneSpec:
         {
             "name": "wall",
             "arena": {"width": 20.0, "height": 10.0},
-            "agents": [AGENT],
+            "agents": [{**AGENT, "position": agent}],
             "boxes": [{"name": "crate", "position": (5.0, 7.0), "size": (1.0, 0.8), "mass": 15.0}],
             "obstacles": obstacles,
             "goal": {"kind": "box_pose", "box": "crate", "position": (15.0, 7.0)},
