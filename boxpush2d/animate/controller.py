@@ -22,7 +22,7 @@ import math
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import gymnasium as gym
 import numpy as np
@@ -75,6 +75,9 @@ class ControllerConfig(Closed):
     stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
     pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
     navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway
+    # the tag the policies' sensors see on the boxes other than the one being moved: the shipped
+    # policies were trained with one box in the room, so another box tagged "box" looks like theirs
+    others_sensed_as: Literal["box", "obstacle"] = "obstacle"
     disturb_distance: Annotated[float, Field(gt=0)] = 0.3  # [m] another box moved this far ends a push phase
     strikes: Annotated[int, Field(ge=1)] = 2  # stalls, losses or failed approaches on one leg: jammed
     jam_radius: Annotated[float, Field(gt=0)] = 1.0  # [m] jams this close count as the same place
@@ -192,8 +195,12 @@ class Animator:
 
     def _env(self, role: RolePolicy, box: str, goal: Goal, kind: str):
         kwargs = {k: v for k, v in role.env_kwargs.items() if k not in _PHASE_KEYS}
+        scene = self._now(box, goal)
+        if self.config.others_sensed_as != "box":  # the moved box keeps its own tag
+            others = (b.model_copy(update={"tag": self.config.others_sensed_as}) for b in scene.boxes[1:])
+            scene = scene.replace(boxes=(scene.boxes[0], *others))
         kwargs.update(
-            scene=self._now(box, goal),
+            scene=scene,
             randomize={"box_angle": False, "goal_angle": False, "agent_angle": False},
             goal="behind_box" if kind == "navigate" and goal.kind == "box_pose" else "scene",
             max_steps=10**9,

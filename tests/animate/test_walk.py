@@ -98,3 +98,27 @@ def test_a_push_phase_that_moves_another_box_hands_back_at_once(scripted):
     start = np.array([4.0, 7.5])
     moved = np.linalg.norm(result.episode.path("other")[pushes[0]["end_step"], :2] - start)
     assert 0.3 < moved < 0.6  # stopped at disturb_distance, not pushed on until contact with the crate is lost
+
+
+class SeesTags:
+    """Records the tags of the boxes in the env of every phase it is bound to, and stands still."""
+
+    def __init__(self):
+        self.seen: list[tuple[str, ...]] = []
+
+    def bind(self, env) -> None:
+        self.seen.append(tuple(b.tag for b in env.scene.boxes))
+
+    def __call__(self, obs) -> int:
+        return 0
+
+
+def test_the_policies_see_the_other_boxes_as_obstacles_unless_told_otherwise(scripted):
+    push, _ = scripted
+    spec = open_scene()
+    spec = spec.replace(boxes=(*spec.boxes, spec.boxes[0].model_copy(update={"name": "other", "position": (4.0, 8.0)})))
+    for sensed, want in (("obstacle", ("box", "obstacle")), ("box", ("box", "box"))):
+        seer = SeesTags()
+        config = ControllerConfig(box_time=2.0, others_sensed_as=sensed)
+        Animator(spec, push, RolePolicy(seer, "boxpush2d/Navigate-v0", {}, "seer"), config, order=["crate"]).run()
+        assert seer.seen and set(seer.seen) == {want}  # the moved box first, keeping its own tag
