@@ -378,7 +378,10 @@ class Animator:
     def plan(self, box: str, goal: Goal) -> BoxPlan:
         now = self._now(box, goal)
         if self.config.waypoints:
-            return plan_box(now, box, goal, self.config.planner)
+            planner = self.config.planner
+            if getattr(self.push.act, "turns_on_approach", False):  # it turns the box on the way in itself
+                planner = planner.model_copy(update={"turn_before_approach": False})
+            return plan_box(now, box, goal, planner)
         return direct_plan(now, box, goal)
 
     def run(self) -> AnimationResult:
