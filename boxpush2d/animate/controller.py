@@ -378,10 +378,7 @@ class Animator:
     def plan(self, box: str, goal: Goal) -> BoxPlan:
         now = self._now(box, goal)
         if self.config.waypoints:
-            planner = self.config.planner
-            if getattr(self.push.act, "turns_on_approach", False):  # it turns the box on the way in itself
-                planner = planner.model_copy(update={"turn_before_approach": False})
-            return plan_box(now, box, goal, planner)
+            return plan_box(now, box, goal, self.config.planner)
         return direct_plan(now, box, goal)
 
     def run(self) -> AnimationResult:

@@ -42,9 +42,6 @@ class PlannerConfig(Closed):
     margin: Annotated[float, Field(ge=0)] = 0.3  # [m] a leg keeps this much beyond the box's half diagonal
     tolerance: Annotated[float, Field(gt=0)] = 0.6  # [m] a waypoint counts as reached this close
     approach: Annotated[float, Field(ge=0)] = 2.0  # [m] straight final approach of oriented goals (0: none)
-    # the box is turned to its goal angle at the approach point where it has room to turn (for a push
-    # policy that does not turn it on the way in itself, `turns_on_approach`)
-    turn_before_approach: bool = True
     max_walk: Annotated[float, Field(gt=0)] = 5.0  # [m] longest straight leg of the agent's walk
     walk_margin: Annotated[float, Field(ge=0)] = 0.12  # [m] the agent's walk keeps from what it walks round
 
@@ -141,11 +138,8 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
     if pre is not None:
         points.append(tuple(pre))  # chosen with room behind it already
     angles = list(_corridor_angles(grid, cmap, path, [tuple(b.position), *points, (gx, gy)], b.size))
-    turn_room = cmap[grid.index(pre)] >= 0.5 * math.hypot(*b.size) * _GRID_SLACK if pre is not None else False
-    if pre is not None and (angles[-1] is not None or (cfg.turn_before_approach and turn_room)):
-        # into a narrow final approach the box goes as it will stand; into any other it is turned
-        # where there is room, so that the approach is a straight push
-        angles[-1] = goal.angle
+    if pre is not None and angles[-1] is not None:
+        angles[-1] = goal.angle  # into a narrow final approach the box goes as it will stand
     return BoxPlan(b.name, goal, path, tuple(points), length, cfg.tolerance, clear, tuple(angles))
 
 

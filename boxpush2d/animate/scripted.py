@@ -61,7 +61,6 @@ class ScriptedPusher:
     """
 
     STEER_RANGE = 3.0  # [m] from an oriented goal, the pusher keeps the box at the goal's orientation
-    turns_on_approach = True  # so the planner does not turn the box before an oriented goal's approach
     ALIGN = (0.35, 0.12)  # [rad] heading error that starts / ends turning the box on the way
     LOOK = 0.5  # [m] a face is judged by the clearance this far along its push
     OPEN_WEIGHT = 1.0  # score lost per unit of clearance lost per metre pushed

@@ -11,7 +11,7 @@ from boxpush2d.scenes import catalog
 from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
 from boxpush2d.scenes.paths import shortest_path, shortest_path_length
 from boxpush2d.scenes.validation import box_clearance
-from tests.animate.conftest import open_scene, wall_scene
+from tests.animate.conftest import wall_scene
 
 
 def _clearance(spec, points):
@@ -91,13 +91,3 @@ def test_box_goals_follow_the_given_order_and_name_unknown_boxes():
         box_goals(spec, ["crate_c"])
     with pytest.raises(BoxPushError, match="named twice"):
         box_goals(spec, ["crate_a", "crate_a"])
-
-
-def test_an_oriented_goal_is_turned_to_at_the_approach_point_unless_the_pusher_turns_it_itself():
-    spec = open_scene(angle=math.pi / 2)  # open space all round: no corridor asks for the turn
-    turned = plan_box(spec, "crate", spec.goal)
-    assert turned.angles and turned.angles[-1] == math.pi / 2  # the approach point, with the goal's angle
-    leg = turned.legs()[-2]
-    assert leg.angle == math.pi / 2 and leg.position == turned.waypoints[-1]
-    plain = plan_box(spec, "crate", spec.goal, PlannerConfig(turn_before_approach=False))
-    assert plain.waypoints == turned.waypoints and plain.angles[-1] is None
