@@ -100,6 +100,33 @@ class RunDir:
     progress_csv = property(lambda self: self.root / self.PROGRESS_CSV)
     curriculum_csv = property(lambda self: self.root / self.CURRICULUM_CSV)
 
+    def earlier_progress(self, timesteps: int) -> Path:
+        """Where a resumed run keeps the progress.csv of its part that ended at `timesteps`."""
+        return self.root / f"progress.until_{timesteps}.csv"
+
+    def progress_parts(self) -> list[Path]:
+        """SB3's progress CSVs of every part of the run, in order (earlier parts of a resumed run first)."""
+        earlier = sorted(self.root.glob("progress.until_*.csv"), key=lambda p: int(p.stem.split("_")[-1]))
+        return [p for p in [*earlier, self.progress_csv] if p.exists()]
+
+    def training_seconds(self) -> tuple[list[float], list[float]]:
+        """(timesteps, seconds of training so far) at each row of the progress CSVs, the seconds summed
+        over the parts of a resumed run (SB3's time/time_elapsed restarts in each part)."""
+        import csv
+
+        steps: list[float] = []
+        secs: list[float] = []
+        offset = 0.0
+        for part in self.progress_parts():
+            with part.open() as f:
+                rows = [r for r in csv.DictReader(f) if r.get("time/total_timesteps") and r.get("time/time_elapsed")]
+            for r in rows:
+                steps.append(float(r["time/total_timesteps"]))
+                secs.append(offset + float(r["time/time_elapsed"]))
+            if rows:
+                offset = secs[-1]
+        return steps, secs
+
     def checkpoint(self, timesteps: int) -> Path:
         return self.checkpoints / f"model_{timesteps:012d}.zip"
 

@@ -499,7 +499,7 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
             if "curiosity" in state:
                 venv.load(state["curiosity"])
             if run.progress_csv.exists():  # SB3's CSV writer truncates; keep the earlier part beside it
-                run.progress_csv.replace(run.root / f"progress.until_{state['timesteps']}.csv")
+                run.progress_csv.replace(run.earlier_progress(state["timesteps"]))
         elif cfg.init_from is not None:
             model = _initial_model(cfg, venv)
         else:
@@ -536,9 +536,11 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
     write_csv(run.final_episodes, evaluator.last_episodes)
     if evaluator.last_trajectories is not None:
         save_trajectory(run.trajectories, evaluator.last_trajectories, meta={"run": str(run.root)})
+    _, secs = run.training_seconds()
     summary = {
         "timesteps": int(model.num_timesteps),
-        "wall_seconds": time.perf_counter() - started,
+        "wall_seconds": time.perf_counter() - started,  # this invocation's (a resumed run's last part)
+        "train_seconds": secs[-1] if secs else None,  # every part's learning, from SB3's progress CSVs
         "final_eval": final,
     }
     write_text_atomic(run.summary, json.dumps(summary, indent=2, default=float))

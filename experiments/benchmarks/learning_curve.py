@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from boxpush2d.ablation.stats import aggregate_curves, iqm
+from boxpush2d.files import RunDir
 
 KEPT = ("config.yaml", "eval.csv", "progress.csv", "summary.json", "curriculum.csv")
 
@@ -33,18 +34,8 @@ def _rows(path: Path) -> list[dict[str, str]]:
 
 
 def _train_seconds(run: Path) -> tuple[np.ndarray, np.ndarray]:
-    """(timesteps, seconds of training) from SB3's progress.csv, earlier parts of a resumed run first."""
-    parts = sorted(run.glob("progress.until_*.csv"), key=lambda p: int(p.stem.split("_")[-1])) + [run / "progress.csv"]
-    steps, secs, offset = [], [], 0.0
-    for p in parts:
-        if not p.exists():
-            continue
-        rows = [r for r in _rows(p) if r.get("time/total_timesteps")]
-        for r in rows:
-            steps.append(float(r["time/total_timesteps"]))
-            secs.append(offset + float(r["time/time_elapsed"]))
-        if rows:
-            offset = secs[-1]
+    """(timesteps, seconds of training) from SB3's progress CSVs, earlier parts of a resumed run first."""
+    steps, secs = RunDir(run).training_seconds()
     return np.array(steps), np.array(secs)
 
 

@@ -98,6 +98,11 @@ def test_resume_continues_from_the_last_checkpoint(tmp_path, tiny_run):
     steps = [int(r["timesteps"]) for r in read_csv(run / "eval.csv")]
     assert steps == sorted(steps) and steps[-1] == 2048 and 1024 in steps
     assert (run / "progress.until_1024.csv").exists()
+    # the training time covers both parts: the first part's last time_elapsed plus the second's
+    first = read_csv(run / "progress.until_1024.csv")[-1]
+    second = read_csv(run / "progress.csv")[-1]
+    both = float(first["time/time_elapsed"]) + float(second["time/time_elapsed"])
+    assert summary["train_seconds"] == pytest.approx(both)
 
 
 def test_eval_compares_models_on_the_same_scenes(tmp_path, tiny_run):
