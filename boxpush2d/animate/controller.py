@@ -68,6 +68,7 @@ class RolePolicy:
 
 class ControllerConfig(Closed):
     waypoints: bool = True  # False: one leg straight to each box's goal
+    walk: bool = True  # with waypoints: a navigator that does not plan its own way gets walk waypoints
     box_time: Annotated[float, Field(gt=0)] = 240.0  # [s] of simulated time per box
     lost_distance: Annotated[float, Field(gt=0)] = 1.5  # [m] agent-box gap at which contact counts as lost
     lost_time: Annotated[float, Field(gt=0)] = 4.0  # [s]
@@ -267,7 +268,7 @@ class Animator:
         its grid path round what stands in the straight way (:func:`walk_waypoints`), each a phase with
         an agent_reach goal there, then to the pushing side of the box (a walk waypoint that times out
         is skipped). A navigator that plans its own way (`plans_its_way`) gets no walk waypoints."""
-        if self.config.waypoints and not getattr(self.navigate.act, "plans_its_way", False):
+        if self.config.walk and self.config.waypoints and not getattr(self.navigate.act, "plans_its_way", False):
             spec = self._now(box, goal)
             target = behind_box_goal(spec).goal.position
             tolerance = {"position": self.config.planner.tolerance}

@@ -73,22 +73,23 @@ def available(policies: str) -> bool:
     return True
 
 
-def run_one(job: tuple[str, str, int, bool, str]) -> dict:
+def run_one(job: tuple[str, str, int, bool, str, bool]) -> dict:
     import torch
 
     torch.set_num_threads(1)
     from boxpush2d.animate import Animator, ControllerConfig
 
-    group, scene, seed, waypoints, policies = job
+    group, scene, seed, waypoints, policies, walk = job
     spec = variant(scene, seed)
     push, navigate = roles(policies)
     t = time.perf_counter()
-    result = Animator(spec, push, navigate, ControllerConfig(waypoints=waypoints), seed=seed).run()
+    result = Animator(spec, push, navigate, ControllerConfig(waypoints=waypoints, walk=walk), seed=seed).run()
     return {
         "group": group,
         "scene": scene_name(scene),
         "seed": seed,
         "waypoints": waypoints,
+        "walk": walk,
         "policies": policies,
         "boxes": len(result.boxes),
         "delivered": len(result.delivered),
@@ -114,6 +115,7 @@ def summarise(rows: list[dict]) -> dict:
         "delivery_rate": k / n if n else float("nan"),
         "ci95": wilson(k, n) if n else [float("nan")] * 2,
         "runs_delivered": sum(r["success"] for r in rows),
+        "walk": any(r.get("walk", False) for r in rows),
         "failures": {kind: kinds.count(kind) for kind in (*REASONS, "other") if kinds.count(kind)},
         "mean_time_success": float(np.mean(ok)) if ok else None,
         "mean_collisions": float(np.mean([r["collisions"] for r in rows])),
@@ -168,7 +170,8 @@ def aggregate(rows: list[dict]) -> dict:
 
 
 def _key(row: dict) -> tuple:
-    return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"])
+    # rows without "walk" were measured before the controller had walk waypoints
+    return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"], row.get("walk", False))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -176,6 +179,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--policies", default="scripted", help="comma-separated: scripted and/or style names")
     p.add_argument("--groups", default=",".join(GROUPS), help=f"comma-separated, of {', '.join(GROUPS)}")
     p.add_argument("--waypoints", default="on,off", help="on, off or on,off")
+    p.add_argument("--walk", default="on", choices=("on", "off"), help="walk waypoints for a learned navigator")
     p.add_argument("--seeds", type=int, default=30)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1)
@@ -184,20 +188,21 @@ def main(argv: list[str] | None = None) -> None:
     a = p.parse_args(argv)
     policies = [x for x in a.policies.split(",") if available(x)]
     switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
-    jobs = [(g, s, seed, wp, pol) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
+    walk = a.walk == "on"
+    jobs = [(g, s, seed, wp, pol, walk) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
     t = time.perf_counter()
     log = a.out.with_suffix(".runs.jsonl")  # every finished run, at once: a rerun skips what is done
     done = [json.loads(line) for line in log.read_text().splitlines()] if log.exists() else []
     have = {_key(r) for r in done}
-    todo = [j for j in jobs if (j[0], scene_name(j[1]), j[2], j[3], j[4]) not in have]
+    todo = [j for j in jobs if (j[0], scene_name(j[1]), *j[2:]) not in have]
     print(f"{len(jobs)} runs, {len(jobs) - len(todo)} done before (in {log}), {len(todo)} to go", flush=True)
     log.parent.mkdir(parents=True, exist_ok=True)
     with log.open("a") as f:
         for row in run_each(run_one, [] if a.no_run else todo, a.workers):
             f.write(json.dumps(row) + "\n")
             f.flush()
-    wanted = {(j[0], scene_name(j[1]), j[2], j[3], j[4]) for j in jobs}
+    wanted = {(j[0], scene_name(j[1]), *j[2:]) for j in jobs}
     rows = [
         r for r in [*done, *(json.loads(x) for x in log.read_text().splitlines()[len(done) :])] if _key(r) in wanted
     ]

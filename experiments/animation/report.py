@@ -106,7 +106,8 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
                 continue
             scene = f"{a['scenes']} rooms" if pooled else a["scene"]
             lines.append(
-                f"| {a['group']} | {scene} | {a['policies']} | {'on' if a['waypoints'] else 'off'} "
+                f"| {a['group']} | {scene} | {a['policies']} | {'on' if a['waypoints'] else 'off'}"
+                f"{' + walk' if a.get('walk') else ''} "
                 f"| {d['seeds'][0]}-{d['seeds'][1]} | {_boxes(a)} | {a['runs_delivered']}/{a['runs']} | {_why(a)} "
                 f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} | {_settled(a, d['runs'])} |"
             )
