@@ -347,8 +347,7 @@ def kernel_ready_seconds() -> float:
     from boxpush2d.envs.tasks import PushEnv
     from boxpush2d.physics.raycast import cast_world
 
-    env = PushEnv()  # the per-env task: gymnasium.make's core would load the kernels while building
-    env.reset(seed=0)
+    env = PushEnv()  # the per-env task, built with a scene: gymnasium.make's core would load the kernels
     start = time.perf_counter()
     cast_world(env.world, env.sensors["agent"])
     return time.perf_counter() - start

@@ -119,10 +119,15 @@ class BoxPushEnv(gym.Env):
         low = np.concatenate([np.full(n, PARTS[p].low) for p, n in pairs] or [np.zeros(0)])
         high = np.concatenate([np.full(n, PARTS[p].high) for p, n in pairs] or [np.zeros(0)])
         self.observation_space = spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
-        self._low, self._high = low, high
+        self._low, self._high = low, high  # float64: observations are clipped before the float32 cast
         self._camera = None
         if cfg.sensors.camera is not None:
             self.observation_space = observation_dict(cfg.sensors.camera, self.observation_space)
+
+    @property
+    def observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(low, high) of the vector observation, float64, part by part (the core clips to them too)."""
+        return self._low, self._high
 
     # --- scene and episode ------------------------------------------------------------------
     def _draw_scene(self, rng: np.random.Generator) -> SceneSpec:
@@ -315,7 +320,7 @@ class BoxPushEnv(gym.Env):
             dt=decision_dt,
             step=one([self.steps]),
             params=stack_params([cfg.reward_params]),
-            box_radius=one([self._box_radius()]),
+            box_radius=one([self.box_radius()]),
             collided=one([collided]),
             collisions_began=one([collisions_began]),
             agent_collisions_began=one([agent_began]),
@@ -338,7 +343,8 @@ class BoxPushEnv(gym.Env):
         info = self._info(parts, began, sorted(touching), energy, success)
         return obs, float(reward), bool(terminated), bool(truncated), info
 
-    def _box_radius(self) -> float:
+    def box_radius(self) -> float:
+        """[m] the goal box's half diagonal (the agent's radius in a task without a box)."""
         if self.box_name is None:
             return self.scene.agent(self.agent_name).radius
         return 0.5 * math.hypot(*self.scene.box(self.box_name).size)

@@ -184,7 +184,7 @@ class Core:
         self._codes = np.array([c for c, _ in geometric], dtype=np.int64)
         self._cols = np.array([c for _, c in geometric], dtype=np.int64)
         self._ray_parts = [(RAY_PARTS[p], sl) for p, sl in zip(self.parts, slices, strict=True) if p in RAY_PARTS]
-        self.low, self.high = s0._low, s0._high
+        self.low, self.high = s0.observation_bounds
         self.sensor_keys = [k for k in SENSOR_KEYS if getattr(cfg.sensors, k) is not None]
         self.rays = RayBatch(n, [getattr(cfg.sensors, k) for k in self.sensor_keys])
         self.history = {}
@@ -247,7 +247,7 @@ class Core:
         self.agent_row[i] = rows[slot.agent_name]
         self.box_row[i] = rows[slot.box_name] if slot.box_name is not None else self.agent_row[i]
         self.has_box[i] = slot.box_name is not None
-        self.box_radius[i] = slot._box_radius()
+        self.box_radius[i] = slot.box_radius()
         agent = spec.agent(slot.agent_name)
         self.agent_mass[i] = agent.mass
         self.mode.set_limits(i, agent.max_speed, agent.max_angular_speed, agent.radius)
@@ -381,8 +381,8 @@ class Core:
         self.params_list = getattr(self, "params_list", [None] * self.n)
         self.params_list[i] = cfg.reward_params
         # sensors
-        sensors = [slot.sensors.get(k) for k in self.sensor_keys]
-        self.rays.load(i, world, sensors, names)
+        layouts = [slot.sensors[k].layout if k in slot.sensors else None for k in self.sensor_keys]
+        self.rays.load(i, world, layouts, names)
         if self.camera is not None:
             self.camera.load(i, spec, names, slot.agent_name)
         self._fresh[i] = True
@@ -609,7 +609,7 @@ class Core:
             return np.full(self.n, math.inf)
         k = self.sensor_keys.index("agent")
         frac = self.rays.frac(k)
-        tag = self.rays.tag_id[:, self.rays._ray_start[k] : self.rays._ray_start[k + 1]]
+        tag = self.rays.tag_id[:, self.rays.ray_range(k)]
         hit = self._obstacle_tag[tag]
         length = self.rays.configs[k].ray_length
         near = np.where(hit, frac, np.inf).min(axis=1) * length

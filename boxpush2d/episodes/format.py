@@ -24,7 +24,7 @@ a JSON header as a uint8 array under `header`, and per episode i the arrays `e{i
 Each header episode carries the scene (a SceneSpec as data), the env id and kwargs, the seed, the
 ray layout of the recorded sensor (`ray_owner`, per ray `ray_angles` [rad] from the owner's heading and
 `ray_offsets` [m] from its centre to where the ray starts, `ray_length` [m]; see
-`RaySensor.layout()`), and free-form `meta`.
+`RayLayout.to_dict()`, `Episode.ray_layout`), and free-form `meta`.
 
 The agent's facing is its recorded angle, its direction of travel comes from its velocity
 (`Episode.travel`), so the two stay apart.
@@ -49,6 +49,7 @@ import numpy as np
 from boxpush2d.episodes import labels
 from boxpush2d.errors import BoxPushError
 from boxpush2d.files import RunDir, atomic_path
+from boxpush2d.physics.raylayout import RayLayout
 from boxpush2d.scenes.spec import SceneSpec
 
 FORMAT = "boxpush2d-trajectory"
@@ -147,13 +148,17 @@ class Episode:
     def has_rays(self) -> bool:
         return self.rays is not None and self.ray_tags is not None and len(self.ray_angles) > 0
 
+    @property
+    def ray_layout(self) -> RayLayout:
+        """The recorded rays' layout from the header (drawn, not cast: a header holds no filter)."""
+        owner = self.ray_owner if self.ray_owner in self.bodies else self.agent
+        return RayLayout(owner=owner, angles=self.ray_angles, offsets=self.ray_offsets, length=self.ray_length,
+                         tags=tuple(self.ray_tag_names))  # fmt: skip
+
     def ray_segments(self, t: int) -> tuple[np.ndarray, np.ndarray, list[str | None]]:
         """The recorded rays at state t in the world frame: starts (R, 2), ends (R, 2) and the tag hit."""
-        x, y, heading = self.path(self.ray_owner if self.ray_owner in self.bodies else self.agent)[t]
-        ang = heading + np.asarray(self.ray_angles)
-        d = np.c_[np.cos(ang), np.sin(ang)]
-        start = np.array([x, y]) + np.asarray(self.ray_offsets)[:, None] * d
-        end = start + (self.ray_length * np.asarray(self.rays[t], dtype=float))[:, None] * d
+        layout = self.ray_layout
+        start, end = layout.ray_segments(self.path(layout.owner)[t], np.asarray(self.rays[t], dtype=float))
         names = self.ray_tag_names
         tags = [names[k] if 0 <= k < len(names) else None for k in self.ray_tags[t]]
         return start, end, tags

@@ -62,7 +62,7 @@ class EpisodeRecorder:
             self.rays.append(None)
             self.tags.append(None)
             return
-        layout = sensor.layout()
+        layout = sensor.layout.to_dict()
         if self.layout is None:
             self.layout = layout
             self._one_layout &= not self.rays

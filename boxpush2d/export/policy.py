@@ -101,7 +101,7 @@ def env_layout(env_id: str, env_kwargs: dict[str, Any]) -> dict[str, Any]:
                     "doc": PARTS[name].doc}  # fmt: skip
             sensor = {"agent_rays": "agent", "box_rays": "box"}.get(name)
             if sensor is not None:
-                part["rays"] = env.sensors[sensor].layout()
+                part["rays"] = env.sensors[sensor].layout.to_dict()
             parts.append(part)
             offset += size
         mode = env.mode

@@ -184,7 +184,7 @@ class MultiPushEnv(ParallelEnv):
         self._ray_rows = [self.bodies.index(b) for b in live]
         self.states.load(0, self.world, live)
         for i, sensor in enumerate(self.sensors):
-            self.rays.load(i, self.world, [sensor if self.live[i] else None], live)
+            self.rays.load(i, self.world, [sensor.layout if self.live[i] else None], live)
 
     def _read(self) -> None:
         rows = self._ray_rows

@@ -1,12 +1,14 @@
-"""Compiled ray casting: every ray of every sensor of many worlds in one numba call.
+"""Compiled ray casting: every ray of every sensor of many worlds in one numba call, the one ray
+caster of the envs. What it casts is a public `RayLayout` per body (boxpush2d.physics.raylayout:
+angles, edge offsets, length, cast radius, detectable tags, filter).
 
 The kernel reproduces, shape by shape, what pymunk 7 (Munk2D) does in
 `Space.segment_query_first(start, end, radius, filter)`, so that its encodings agree with
 :meth:`boxpush2d.physics.RaySensor.cast` (the reference) to rounding:
 
-- a shape is skipped when the sensor's filter rejects it: the owner's own group, or a category
-  outside the sensor's mask (sensor shapes, targets and goal markers, are in the mask only when
-  the sensor detects their tag, exactly as RaySensor builds its filter);
+- a shape is skipped when the layout's filter rejects it: the owner's own group, or a category
+  outside the layout's mask (sensor shapes, targets and goal markers, are in the mask only when
+  the layout detects their tag, `raylayout.ray_mask`);
 - a ray whose start lies within `cast_radius` of a shape (inside it included) hits it at alpha 0;
 - otherwise a polygon is hit at the first face the swept circle touches (faces nearly parallel to
   the ray, |a·n - b·n| < 1e-5, are skipped as pymunk does) or, for a thick cast, at the first
@@ -41,6 +43,7 @@ import pymunk
 import pymunk.batch
 from numba import njit
 
+from boxpush2d.physics.raylayout import RayLayout, tag_columns
 from boxpush2d.physics.sensors import RaySensor, RaySensorConfig
 from boxpush2d.physics.world import World
 
@@ -385,8 +388,8 @@ def _normals(verts: np.ndarray) -> np.ndarray:
 class RayBatch:
     """The rays of several sensor layouts ("slots", e.g. agent and box) cast in N worlds at once.
 
-    `load(i, world, sensors)` reads world i's shapes (once per scene) and, per slot, the RaySensor
-    whose rays it casts there (None: the slot is off in that world). The caller then writes every
+    `load(i, world, layouts)` reads world i's shapes (once per scene) and, per slot, the RayLayout
+    it casts there (a sensor's `layout`; None: the slot is off in that world). The caller then writes every
     moving body's (x, y, angle) into `pose[i]` (rows in `load`'s `bodies` order) and calls
     `cast()`. Slot k's encodings are `enc(k)` (N x rays x (tags + 2)), its hit fractions `frac(k)`
     and the tag names hit `tags(k)`; `frames` holds every slot's encodings, flat, side by side.
@@ -465,22 +468,18 @@ class RayBatch:
             self.tag_ids[tag] = len(self.tag_ids)
             self.tag_names = np.array([*self.tag_ids, None], dtype=object)
             self.slot_tag_col = np.array(
-                [
-                    [c.detectable_tags.index(t) if t in c.detectable_tags else -1 for t in self.tag_ids]
-                    for c in self.configs
-                ],
-                dtype=np.int64,
+                [tag_columns(c.detectable_tags, list(self.tag_ids)) for c in self.configs], dtype=np.int64
             ).reshape(len(self.configs), len(self.tag_ids))
         return self.tag_ids[tag]
 
     # --- loading a scene --------------------------------------------------------------------
-    def load(self, i: int, world: World, sensors: Sequence[RaySensor | None], bodies: Sequence[str] | None = None):
-        """Read world i's shapes and, per slot, the sensor cast in it (None: that slot is off).
+    def load(self, i: int, world: World, layouts: Sequence[RayLayout | None], bodies: Sequence[str] | None = None):
+        """Read world i's shapes and, per slot, the ray layout cast in it (None: that slot is off).
 
         `bodies` fixes the order of `pose[i]` (default: `world.names`).
         """
         bodies = list(world.names if bodies is None else bodies)
-        self._loaded[i] = (world, list(sensors), bodies)
+        self._loaded[i] = (world, list(layouts), bodies)
         static, moving = [], []
         for shape in world.shapes:
             (moving if shape.body.body_type != pymunk.Body.STATIC else static).append(shape)
@@ -506,17 +505,16 @@ class RayBatch:
                 self.dyn_nv[i, d] = len(loc)
                 self.loc_verts[i, d, : len(loc)] = loc
                 self.loc_norms[i, d, : len(loc)] = _normals(loc)
-        for k, (config, sensor) in enumerate(zip(self.configs, sensors, strict=True)):
-            self.slot_active[i, k] = sensor is not None
-            if sensor is None:
+        for k, (config, layout) in enumerate(zip(self.configs, layouts, strict=True)):
+            self.slot_active[i, k] = layout is not None
+            if layout is None:
                 continue
-            if sensor.config != config:
-                raise ValueError(f"the sensor of '{sensor.owner}' differs from slot {k}'s config: {sensor.config}")
-            self.slot_owner[i, k] = bodies.index(sensor.owner)
-            # the sensor's own filter and edge offsets: one source for what its rays skip and start from
-            self.slot_group[i, k] = sensor._filter.group
-            self.slot_mask[i, k] = sensor._filter.mask
-            self.offsets[i, self._ray_start[k] : self._ray_start[k + 1]] = sensor._offsets
+            _check_layout(layout, config, k)
+            self.slot_owner[i, k] = bodies.index(layout.owner)
+            # the layout's own filter and edge offsets: one source for what its rays skip and start from
+            self.slot_group[i, k] = layout.filter.group
+            self.slot_mask[i, k] = layout.filter.mask
+            self.offsets[i, self.ray_range(k)] = layout.offsets
 
     def _put_shape(self, i: int, s: int, world: World, shape: pymunk.Shape) -> None:
         info = world.shape_info(shape)
@@ -557,18 +555,33 @@ class RayBatch:
         c = self.configs[k]
         return self.frames[:, self._col_start[k] : self._col_start[k + 1]].reshape(self.n, -1, c.ray_width)
 
+    def ray_range(self, k: int) -> slice:
+        """Slot k's rays among all rays (columns of `fractions`, `tag_id` and `offsets`)."""
+        return slice(int(self._ray_start[k]), int(self._ray_start[k + 1]))
+
     def frac(self, k: int) -> np.ndarray:
-        return self.fractions[:, self._ray_start[k] : self._ray_start[k + 1]]
+        return self.fractions[:, self.ray_range(k)]
 
     def tags(self, k: int) -> np.ndarray:
         """Tag names of slot k's hits (None on a miss), N x rays, as an object array."""
-        return self.tag_names[self.tag_id[:, self._ray_start[k] : self._ray_start[k + 1]]]
+        return self.tag_names[self.tag_id[:, self.ray_range(k)]]
+
+
+def _check_layout(layout: RayLayout, config: RaySensorConfig, k: int) -> None:
+    """A slot casts its config's rays: a layout of other angles, length, radius or tags is refused."""
+    same = (np.array_equal(layout.angles, config.angles()) and layout.length == config.ray_length
+            and layout.cast_radius == config.cast_radius and layout.tags == tuple(config.detectable_tags)
+            and layout.stack == config.stack)  # fmt: skip
+    if not same:
+        raise ValueError(f"the rays of '{layout.owner}' differ from slot {k}'s config: {config}")
+    if layout.filter is None:
+        raise ValueError(f"the rays of '{layout.owner}' have no filter (a recorded layout): they cannot be cast")
 
 
 def cast_world(world: World, sensor: RaySensor) -> np.ndarray:
     """One frame of `sensor`'s encodings through the kernel; the same as `sensor.cast()`."""
     batch = RayBatch(1, [sensor.config])
-    batch.load(0, world, [sensor])
+    batch.load(0, world, [sensor.layout])
     states = BodyStates(1)
     states.load(0, world, world.names)
     batch.pose[0, : len(world.names)] = states.read()[0, :, :3]

@@ -17,7 +17,7 @@ import pymunk
 from pydantic import Field, model_validator
 
 from boxpush2d.config import Closed
-from boxpush2d.physics import categories as cat
+from boxpush2d.physics.raylayout import RayLayout, ray_mask
 from boxpush2d.physics.world import World
 
 
@@ -83,65 +83,55 @@ class RaySensorConfig(Closed):
         return np.array(out)
 
 
+def body_layout(config: RaySensorConfig, world: World, owner: str) -> RayLayout:
+    """The layout of `config`'s rays on body `owner` of `world`: edge offsets and the ray filter."""
+    angles = config.angles()
+    spec = world.spec
+    if owner in [a.name for a in spec.agents]:
+        offsets = np.full(len(angles), spec.agent(owner).radius)
+    else:  # a box: from its centre to its edge along each ray
+        hx, hy = (0.5 * s for s in spec.box(owner).size)
+        c, s = np.abs(np.cos(angles)), np.abs(np.sin(angles))
+        with np.errstate(divide="ignore"):
+            offsets = np.minimum(np.where(c > 1e-12, hx / c, np.inf), np.where(s > 1e-12, hy / s, np.inf))
+    # One filter, built once: the owner's group keeps rays off the owner's own shape.
+    ray_filter = pymunk.ShapeFilter(group=world.group_of(owner), mask=ray_mask(config.detectable_tags))
+    return RayLayout(owner=owner, angles=angles, offsets=offsets, length=config.ray_length,
+                     tags=config.detectable_tags, cast_radius=config.cast_radius, stack=config.stack,
+                     filter=ray_filter)  # fmt: skip
+
+
 class RaySensor:
-    """Casts a config's rays from one body of a world; `observe()` returns the stacked encoding."""
+    """A config's rays on one body of a world: `layout` (what the ray kernel casts and renderers
+    draw), the last cast's hit fractions and tags, and `observe()`, the stacked encoding.
+
+    `cast()` casts with pymunk's own segment queries, one ray at a time: the reference the compiled
+    kernel (boxpush2d.physics.raycast) is tested against, used only by the per-env reference task
+    (tests.envs.oracle). Envs cast through the kernel and write `last_fractions` / `last_tags`."""
 
     def __init__(self, config: RaySensorConfig, world: World, owner: str):
         self.config = config
         self.world = world
         self.owner = owner
-        self.angles = config.angles()
-        self._offsets = self._edge_offsets()
-        mask = cat.SOLID
-        for tag, bit in cat.SENSOR_CATEGORIES.items():
-            if tag in config.detectable_tags:
-                mask |= bit
-        # One filter, built once: the owner's group keeps rays off the owner's own shape.
-        self._filter = pymunk.ShapeFilter(group=world.group_of(owner), mask=mask)
+        self.layout = body_layout(config, world, owner)
         self._tag_index = {t: i for i, t in enumerate(config.detectable_tags)}
         self._history: deque[np.ndarray] = deque(maxlen=config.stack)
-        self.last_fractions = np.ones(len(self.angles))
-        self.last_tags: list[str | None] = [None] * len(self.angles)
-
-    def _edge_offsets(self) -> np.ndarray:
-        """Distance from the owner's centre to its edge along each ray."""
-        spec = self.world.spec
-        names = [a.name for a in spec.agents]
-        if self.owner in names:
-            return np.full(len(self.angles), spec.agent(self.owner).radius)
-        hx, hy = (0.5 * s for s in spec.box(self.owner).size)
-        c, s = np.abs(np.cos(self.angles)), np.abs(np.sin(self.angles))
-        with np.errstate(divide="ignore"):
-            return np.minimum(np.where(c > 1e-12, hx / c, np.inf), np.where(s > 1e-12, hy / s, np.inf))
-
-    def layout(self) -> dict:
-        """The ray layout as plain data, for recordings and exported policies: the owner, per ray its
-        angle [rad] from the heading and the offset [m] from the owner's centre where it starts, the
-        length [m], the cast radius [m], the detectable tags (one-hot order), floats per ray and stack."""
-        cfg = self.config
-        return {
-            "owner": self.owner,
-            "angles": [float(a) for a in self.angles],
-            "offsets": [float(o) for o in self._offsets],
-            "length": float(cfg.ray_length),
-            "cast_radius": float(cfg.cast_radius),
-            "tags": list(cfg.detectable_tags),
-            "ray_width": cfg.ray_width,
-            "stack": cfg.stack,
-        }
+        self.last_fractions = np.ones(self.layout.count)
+        self.last_tags: list[str | None] = [None] * self.layout.count
 
     def cast(self) -> np.ndarray:
         """One frame of encodings, shape (n_rays, n_tags + 2)."""
         x, y, heading = self.world.pose(self.owner)
         cfg = self.config
-        out = np.zeros((len(self.angles), cfg.ray_width))
+        out = np.zeros((self.layout.count, cfg.ray_width))
         query = self.world.space.segment_query_first
         info = self.world.shape_info
-        for i, (a, off) in enumerate(zip(self.angles, self._offsets, strict=True)):
+        ray_filter = self.layout.filter
+        for i, (a, off) in enumerate(zip(self.layout.angles, self.layout.offsets, strict=True)):
             dx, dy = math.cos(heading + a), math.sin(heading + a)
             start = (x + off * dx, y + off * dy)
             end = (start[0] + cfg.ray_length * dx, start[1] + cfg.ray_length * dy)
-            hit = query(start, end, cfg.cast_radius, self._filter)
+            hit = query(start, end, cfg.cast_radius, ray_filter)
             if hit is None:
                 out[i, -2] = 1.0
                 out[i, -1] = 1.0
@@ -159,14 +149,8 @@ class RaySensor:
 
     def segments(self) -> list[tuple[tuple[float, float], tuple[float, float], str | None]]:
         """(start, end, tag) of each ray as last cast, for drawing."""
-        x, y, heading = self.world.pose(self.owner)
-        out = []
-        for a, off, f, tag in zip(self.angles, self._offsets, self.last_fractions, self.last_tags, strict=True):
-            dx, dy = math.cos(heading + a), math.sin(heading + a)
-            start = (x + off * dx, y + off * dy)
-            reach = f * self.config.ray_length
-            out.append((start, (start[0] + reach * dx, start[1] + reach * dy), tag))
-        return out
+        start, end = self.layout.ray_segments(self.world.pose(self.owner), self.last_fractions)
+        return [(tuple(s), tuple(e), tag) for s, e, tag in zip(start, end, self.last_tags, strict=True)]
 
     def reset(self) -> None:
         self._history.clear()

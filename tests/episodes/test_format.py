@@ -100,7 +100,7 @@ def test_wrong_version_format_and_missing_arrays(tmp_path):
 def test_header_carries_the_sensor_ray_layout_and_segments_match_the_sensor():
     env, ep = random_episode(seed=3, steps=5)
     sensor = env.unwrapped.sensors["agent"]
-    layout = sensor.layout()
+    layout = sensor.layout.to_dict()
     assert ep.ray_owner == layout["owner"] == env.unwrapped.agent_name
     assert ep.ray_angles == layout["angles"] and ep.ray_offsets == layout["offsets"]
     start, end, tags = ep.ray_segments(ep.steps)  # the last state is the world the sensor saw last
@@ -118,7 +118,7 @@ def test_a_box_sensor_layout_starts_its_rays_at_the_box_edge():
     spec = resolve("sparse", 0)
     box = spec.boxes[0]
     sensor = RaySensor(RaySensorConfig(n_rays=4), World(spec), box.name)
-    layout = sensor.layout()
+    layout = sensor.layout.to_dict()
     hx, hy = 0.5 * box.size[0], 0.5 * box.size[1]
     np.testing.assert_allclose(layout["offsets"], [hx, hy, hx, hy])  # rays at 0, 90, 180, 270 degrees
     assert layout["owner"] == box.name and len(layout["angles"]) == 4 and layout["ray_width"] == 5

@@ -130,7 +130,7 @@ def test_metadata_describes_the_observation_layout_and_the_action_decoding(tmp_p
     assert sum(p["size"] for p in parts) == meta["observation"]["size"] == env.observation_space.shape[0]
     assert [p["offset"] for p in parts] == list(np.cumsum([0] + [p["size"] for p in parts])[:-1])
     rays = {p["name"]: p["rays"] for p in parts if "rays" in p}
-    assert rays["agent_rays"]["angles"] == pytest.approx(env.sensors["agent"].angles.tolist())
+    assert rays["agent_rays"]["angles"] == pytest.approx(env.sensors["agent"].layout.angles.tolist())
     assert rays["agent_rays"]["offsets"] == pytest.approx([env.scene.agent().radius] * 8)
     assert rays["box_rays"]["owner"] == env.box_name and rays["box_rays"]["stack"] == 1
     action = meta["action"]

@@ -140,7 +140,7 @@ def test_many_worlds_in_one_batch_match_each_world_alone():
         sensors = [RaySensor(c, world, o) for c, o in zip(configs, owners, strict=True)]
         if i == 2:
             sensors[1] = None  # a slot can be off in some worlds
-        batch.load(i, world, sensors)
+        batch.load(i, world, [None if s is None else s.layout for s in sensors])
         states.load(i, world, world.names)
         expected.append([None if s is None else s.cast() for s in sensors])
     state = states.read()
