@@ -32,22 +32,12 @@ def wall_distance(x: float, y: float, theta: float) -> float:
     ],
 )
 def test_segments_end_at_the_walls_the_kernel_hits(owner, heading, edge):
-    w = World(
-        make_spec(
-            arena={"width": SIZE, "height": SIZE},
-            # for the box's rays the agent stands in a corner none of them passes near
-            agents=[
-                {
-                    "position": (3.0, 4.0) if owner == "agent" else (9.0, 1.0),
-                    "radius": 0.5,
-                    "angle": heading if owner == "agent" else 0.0,
-                }
-            ],  # fmt: skip
-            boxes=[{"name": "box", "position": (6.0, 7.0), "size": (2.0, 1.0), "angle": heading}]
-            if owner == "box"
-            else [],
-        )
-    )
+    if owner == "agent":
+        agent, boxes = {"position": (3.0, 4.0), "radius": 0.5, "angle": heading}, []
+    else:  # the agent stands in a corner that none of the box's rays passes near
+        agent = {"position": (9.0, 1.0), "radius": 0.5}
+        boxes = [{"name": "box", "position": (6.0, 7.0), "size": (2.0, 1.0), "angle": heading}]
+    w = World(make_spec(arena={"width": SIZE, "height": SIZE}, agents=[agent], boxes=boxes))
     sensor = RaySensor(RaySensorConfig(n_rays=7, ray_length=30.0, detectable_tags=("wall",)), w, owner)
     layout = sensor.layout
     fractions = cast_world(w, sensor)[:, -1]
