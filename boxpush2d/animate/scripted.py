@@ -89,21 +89,22 @@ class ScriptedPusher:
         self.walker.bind(env)
         spec = env.scene
         others = tuple(b for b in spec.boxes if b.name != env.box_name)
-        self._grid = OccupancyGrid.of(spec.replace(boxes=others, goal=None, goals=()), grid_cell(spec), boxes=True)
-        self._cmap = self._grid.clearance()
-        self._away = np.gradient(self._cmap)  # (d/dy, d/dx): away from obstacles
+        # the grid of obstacles, walls and other boxes, and its clearance map [m]: the settler reads them too
+        self.grid = OccupancyGrid.of(spec.replace(boxes=others, goal=None, goals=()), grid_cell(spec), boxes=True)
+        self.clearance = self.grid.clearance()
+        self._away = np.gradient(self.clearance)  # (d/dy, d/dx): away from obstacles
 
     def _free(self, point, radius: float) -> bool:
         """Whether the agent fits at `point` (obstacles, walls and the other boxes where they started)."""
         spec = self.env.scene
         if not (radius <= point[0] <= spec.arena.width - radius and radius <= point[1] <= spec.arena.height - radius):
             return False
-        return bool(self._cmap[self._grid.index(point)] >= radius + GridWalker.MARGIN)
+        return bool(self.clearance[self.grid.index(point)] >= radius + GridWalker.MARGIN)
 
     def _stand(self, ctx, k: int, offset: float, stand_off: float = 0.1):
         """Where the agent stands to push face k, `offset` m along the face from its middle."""
         _, _, b, bh, size, r, _ = ctx
-        n, t, half_n, half_t = _face(size, bh, k)
+        n, t, half_n, half_t = box_face(size, bh, k)
         return b - n * (half_n + r + stand_off) + offset * t
 
     def reset(self) -> None:
@@ -145,7 +146,7 @@ class ScriptedPusher:
             self.turning = True
         elif abs(error) < stop:
             self.turning, self.stroke = False, None
-        room = self._cmap[self._grid.index((bx, by))]
+        room = self.clearance[self.grid.index((bx, by))]
         if self.turning and room < 0.5 * math.hypot(*box.size) + 0.5 * r:
             self.turning, self.stroke = False, None  # no room to walk round the box here: push on
         heading = self._unjam(w.time, dist, room, box.size, heading, (bx, by))
@@ -155,7 +156,7 @@ class ScriptedPusher:
             if action is not None:
                 return action  # else there is no room to turn the box here: push on
         self.face = self._best_face(ctx, heading)
-        n, t, half_n, half_t = _face(box.size, bh, self.face)
+        n, t, half_n, half_t = box_face(box.size, bh, self.face)
         return self._push_face(ctx, n, t, half_n, half_t, 0.0)[0]
 
     def _unjam(self, now: float, dist: float, room: float, size, heading: float, where) -> float:
@@ -171,7 +172,7 @@ class ScriptedPusher:
             h.clear()
         if now >= self.unjam_until:
             return heading
-        i, j = self._grid.index(where)
+        i, j = self.grid.index(where)
         away = np.array([self._away[1][i, j], self._away[0][i, j]])
         if np.linalg.norm(away) < 1e-9:
             return heading
@@ -186,11 +187,11 @@ class ScriptedPusher:
         """The face to push: the one pointing most nearly at the goal that the agent can stand behind."""
         b, bh, r = ctx[2], ctx[3], ctx[5]
         comfort = 0.5 * math.hypot(*ctx[4]) + r  # [m] closer than this to an obstacle, the box may catch
-        here = min(self._cmap[self._grid.index(b)], comfort)
+        here = min(self.clearance[self.grid.index(b)], comfort)
         score = []
         for k in range(4):  # pointing at the goal, and not into an obstacle
             a = bh + k * math.pi / 2
-            ahead = min(self._cmap[self._grid.index(b + self.LOOK * np.array([math.cos(a), math.sin(a)]))], comfort)
+            ahead = min(self.clearance[self.grid.index(b + self.LOOK * np.array([math.cos(a), math.sin(a)]))], comfort)
             score.append(math.cos(a - heading) - self.OPEN_WEIGHT * max(here - ahead, 0.0) / self.LOOK)
         free = [k for k in range(4) if self._free(self._stand(ctx, k, 0.0), r) and score[k] > 0.0] or list(range(4))
         best = max(free, key=lambda k: score[k])
@@ -239,7 +240,7 @@ class ScriptedPusher:
 
         def stroke(side):
             k = long_face + (1 - side)
-            n, t, half_n, half_t = _face(size, bh, k)
+            n, t, half_n, half_t = box_face(size, bh, k)
             offset = -math.copysign(self.STROKE_OFFSET * half_t, error)  # the torque turns by -offset
             return k, n, t, half_n, half_t, offset
 
@@ -278,7 +279,7 @@ class ScriptedPusher:
         return action
 
 
-def _face(size, box_angle: float, k: int):
+def box_face(size, box_angle: float, k: int):
     """Face k of a box (k = 0..3: pushed along the box's +x, +y, -x, -y axis): the push direction n,
     the face's direction t (n turned by +90 degrees), and the half extents along n and t."""
     a = box_angle + (k % 4) * math.pi / 2

@@ -31,7 +31,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from boxpush2d.animate.scripted import ScriptedPusher, _face
+from boxpush2d.animate.scripted import ScriptedPusher, box_face
 from boxpush2d.config import Closed
 from boxpush2d.scenes.geometry import wrap_angle
 from boxpush2d.scenes.spec import Tolerance
@@ -189,7 +189,7 @@ class _Mover:
 
     def room(self, point) -> bool:
         """Whether the agent fits at `point` beside the obstacles, walls and other boxes, with SLACK."""
-        grid, cmap = self.pusher._grid, self.pusher._cmap
+        grid, cmap = self.pusher.grid, self.pusher.clearance
         spec, r = self.env.scene, self.radius
         if not (r <= point[0] <= spec.arena.width - r and r <= point[1] <= spec.arena.height - r):
             return False
@@ -198,7 +198,7 @@ class _Mover:
     def way(self, a, target) -> bool:
         """Whether the agent walks straight from `a` to `target` clear of the obstacles, walls and other
         boxes (a straight walk through one pushes another box off its pose)."""
-        grid, cmap = self.pusher._grid, self.pusher._cmap
+        grid, cmap = self.pusher.grid, self.pusher.clearance
         a, target = np.asarray(a, dtype=float), np.asarray(target, dtype=float)
         n = max(2, int(math.dist(a, target) / (0.5 * grid.cell)) + 1)
         spec, r = self.env.scene, self.radius
@@ -210,7 +210,7 @@ class _Mover:
 
     def box_fits(self, centre, angle: float, size) -> bool:
         """Whether the box at `centre`, `angle` keeps clear of the obstacles, walls and other boxes."""
-        grid, cmap = self.pusher._grid, self.pusher._cmap
+        grid, cmap = self.pusher.grid, self.pusher.clearance
         c, s = math.cos(angle), math.sin(angle)
         spec = self.env.scene
         for u in np.linspace(-0.5, 0.5, 5):
@@ -288,7 +288,7 @@ class Settler:
                 return self.drive.act(0.0, 0.0)
             self.strokes += 1
         st = self.stroke
-        n, t, half_n, half_t = _face(self.box.size, bh, st["k"])
+        n, t, half_n, half_t = box_face(self.box.size, bh, st["k"])
         stand = b - n * (half_n + self.radius + self.GAP) + st["offset"] * t
         if st["stage"] == "approach":
             facing = math.atan2(n[1], n[0])
@@ -341,7 +341,7 @@ class Settler:
         turning = abs(phi) > cfg.finish * cfg.tolerance.angle
         far = float(np.linalg.norm(e)) > self.FAR
         for k in range(4):
-            n, t, half_n, half_t = _face(size, bh, k)
+            n, t, half_n, half_t = box_face(size, bh, k)
             along = float(n @ e)
             if turning and k % 2 == long_face % 2:  # best the long side whose push also helps the position
                 offset = -math.copysign(self.STROKE_OFFSET * half_t, phi)  # the torque turns by -offset
@@ -356,7 +356,7 @@ class Settler:
             if not self._reachable(st, b, bh, now):
                 out_of_reach.append((pref, st))
                 continue
-            n, t, half_n, half_t = _face(size, bh, st["k"])
+            n, t, half_n, half_t = box_face(size, bh, st["k"])
             moved = b + n * (st["amount"] if st["kind"] == "shift" else self.TURN_DRIFT)
             back = moved + n * (half_n + self.radius + self.GAP)  # where the agent pushes it back from
             pref -= 0.0 if st["kind"] == "shift" or self.mover.room(back) else 1.0  # a turn must not trap the box
@@ -377,7 +377,7 @@ class Settler:
         return {**best[1], "stage": "approach", "since": now}
 
     def _stand(self, st: dict, b, bh: float) -> np.ndarray:
-        n, t, half_n, _ = _face(self.box.size, bh, st["k"])
+        n, t, half_n, _ = box_face(self.box.size, bh, st["k"])
         return b - n * (half_n + self.radius + self.GAP) + st["offset"] * t
 
     def _reachable(self, st: dict, b, bh: float, now: float) -> bool:
@@ -395,7 +395,7 @@ class Settler:
         for s in self.DETOURS:
             for side in (1, 3):  # faces k + 1 (push along +t) and k + 3 (along -t)
                 kk = (k + side) % 4
-                n2 = _face(size, bh, kk)[0]
+                n2 = box_face(size, bh, kk)[0]
                 sideways = {"kind": "shift", "k": kk, "offset": 0.0, "amount": float(s), "n": n2}
                 there = b + s * n2
                 fits = all(self.mover.box_fits(b + f * s * n2, bh, size) for f in np.linspace(0.25, 1.0, 4))

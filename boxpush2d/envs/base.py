@@ -251,6 +251,15 @@ class BoxPushEnv(gym.Env):
         """The tunable part of the config now in effect."""
         return {k: copy.deepcopy(self._raw_config.get(k)) for k in TUNABLE}
 
+    def next_config(self) -> dict[str, Any]:
+        """The raw config the next reset takes: a curriculum's pending change, else the one in effect."""
+        return self._pending if self._pending is not None else self._raw_config
+
+    def schedule_config(self, raw: dict[str, Any]) -> None:
+        """Take `raw` (a `next_config` of an env of the same id) from the next reset on."""
+        if raw != self._raw_config:
+            self._pending = copy.deepcopy(raw)
+
     def _apply_pending(self) -> None:
         if self._pending is None:
             return

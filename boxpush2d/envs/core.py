@@ -45,7 +45,7 @@ from boxpush2d.envs.kernels import (
 from boxpush2d.envs.observations import PARTS, VELOCITY_BOUND
 from boxpush2d.errors import PhysicsGuardError
 from boxpush2d.physics.camera import CameraBatch
-from boxpush2d.physics.contacts import _KIND_ORDER
+from boxpush2d.physics.contacts import KIND_ORDER
 from boxpush2d.physics.raycast import RayBatch
 from boxpush2d.physics.world import ITERATIONS, G, World
 from boxpush2d.rewards import StepContext
@@ -261,7 +261,7 @@ class Core:
             name, kind, _ = world.shape_info(shape)
             code = KINDS.index(kind) if kind in KINDS else 4
             ents.append((shape.body.id, code, name))
-        solid = sorted((e for e in ents if e[1] < 4), key=lambda e: (_KIND_ORDER[KINDS[e[1]]], e[2]))
+        solid = sorted((e for e in ents if e[1] < 4), key=lambda e: (KIND_ORDER[KINDS[e[1]]], e[2]))
         rank = {e[2]: r for r, e in enumerate(solid)}
         e_n = len(ents)
         self.e_ids = pad.get("e_ids", (e_n,), np.uint64)
@@ -367,10 +367,10 @@ class Core:
         self.has_target[i] = target is not None
         self.agent_radius[i] = agent.radius
         if target is not None:
-            from boxpush2d.physics.raycast import _normals
+            from boxpush2d.physics.raycast import edge_normals
 
             self.t_verts[i, : len(tv)] = tv
-            self.t_norms[i, : len(tv)] = _normals(tv)
+            self.t_norms[i, : len(tv)] = edge_normals(tv)
             self.t_nv[i] = len(tv)
         if "boxes_in_agent" in self.parts and nb != self.n_boxes_obs:
             raise ValueError(f"{self.env_id}: a scene with {nb} boxes; the observation holds {self.n_boxes_obs}")

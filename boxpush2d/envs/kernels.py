@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
-from boxpush2d.physics.raycast import _poly_distance
+from boxpush2d.physics.raycast import poly_distance
 from boxpush2d.physics.world import G
 
 RX, RY, RA = 1, 2, 0  # x, y, angle columns of a body record (pymunk.batch packs ANGLE, POSITION, ...)
@@ -146,7 +146,7 @@ def _touch_target(rec, active, agent_rec, offset, radius, has_target, t_verts, t
         if active[i] and has_target[i]:
             x = rec[agent_rec[i], RX] - offset[i, 0]
             y = rec[agent_rec[i], RY] - offset[i, 1]
-            if _poly_distance(t_verts[i], t_norms[i], t_nv[i], x, y) < radius[i]:
+            if poly_distance(t_verts[i], t_norms[i], t_nv[i], x, y) < radius[i]:
                 touched[i] = True
 
 

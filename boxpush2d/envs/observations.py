@@ -28,7 +28,7 @@ class Part:
     doc: str
 
 
-def _to_frame(dx: float, dy: float, angle: float) -> tuple[float, float]:
+def to_frame(dx: float, dy: float, angle: float) -> tuple[float, float]:
     c, s = math.cos(angle), math.sin(angle)
     return (c * dx + s * dy, -s * dx + c * dy)
 
@@ -36,7 +36,7 @@ def _to_frame(dx: float, dy: float, angle: float) -> tuple[float, float]:
 def goal_in_box(env) -> np.ndarray:
     bx, by, ba = env.world.pose(env.box_name)
     gx, gy = env.goal_point()
-    return np.array(_to_frame(gx - bx, gy - by, ba)) / env.diagonal
+    return np.array(to_frame(gx - bx, gy - by, ba)) / env.diagonal
 
 
 def orientation(env) -> np.ndarray:
@@ -47,7 +47,7 @@ def orientation(env) -> np.ndarray:
 def box_in_agent(env) -> np.ndarray:
     ax, ay, aa = env.world.pose(env.agent_name)
     bx, by, ba = env.world.pose(env.box_name)
-    dx, dy = _to_frame(bx - ax, by - ay, aa)
+    dx, dy = to_frame(bx - ax, by - ay, aa)
     return np.array([dx / env.diagonal, dy / env.diagonal, math.sin(ba - aa), math.cos(ba - aa)])
 
 
@@ -56,21 +56,21 @@ def boxes_in_agent(env) -> np.ndarray:
     out = []
     for b in env.scene.boxes:
         bx, by, _ = env.world.pose(b.name)
-        out += [v / env.diagonal for v in _to_frame(bx - ax, by - ay, aa)]
+        out += [v / env.diagonal for v in to_frame(bx - ax, by - ay, aa)]
     return np.array(out)
 
 
 def goal_in_agent(env) -> np.ndarray:
     ax, ay, aa = env.world.pose(env.agent_name)
     gx, gy = env.goal_point()
-    return np.array(_to_frame(gx - ax, gy - ay, aa)) / env.diagonal
+    return np.array(to_frame(gx - ax, gy - ay, aa)) / env.diagonal
 
 
 def agent_velocity(env) -> np.ndarray:
     vx, vy, w = env.world.velocity(env.agent_name)
     _, _, aa = env.world.pose(env.agent_name)
     agent = env.scene.agent(env.agent_name)
-    fwd, left = _to_frame(vx, vy, aa)
+    fwd, left = to_frame(vx, vy, aa)
     v = np.array([fwd / agent.max_speed, left / agent.max_speed, w / agent.max_angular_speed])
     return np.clip(v, -VELOCITY_BOUND, VELOCITY_BOUND)
 

@@ -98,8 +98,8 @@ class SingleEnv(gym.Env):
 
     def __reduce__(self):
         slot = self.slot
-        state = {"rng": slot._np_random, "seed": slot._np_random_seed, "raw": slot._raw_config,
-                 "pending": slot._pending, "energy": self.core.energy_norm, "spec": self.spec}  # fmt: skip
+        state = {"rng": slot._np_random, "seed": slot._np_random_seed, "config": slot.next_config(),
+                 "energy": self.core.energy_norm, "spec": self.spec}  # fmt: skip
         return (_rebuild, (type(self), self._kwargs, state))
 
 
@@ -108,9 +108,7 @@ def _rebuild(cls: type[SingleEnv], kwargs: dict[str, Any], state: dict[str, Any]
     env = cls(**kwargs)
     slot = env.slot
     slot._np_random, slot._np_random_seed = state["rng"], state["seed"]
-    pending = state["pending"] if state["pending"] is not None else state["raw"]
-    if pending != slot._raw_config:  # a curriculum's change, in effect from the next reset as before
-        slot._pending = copy.deepcopy(pending)
+    slot.schedule_config(state["config"])  # a curriculum's change, in effect from the next reset as before
     env.core.energy_norm = state["energy"]
     env.spec = state["spec"]
     return env

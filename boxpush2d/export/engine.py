@@ -28,8 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from boxpush2d.envs.observations import VELOCITY_BOUND
-from boxpush2d.envs.observations import _to_frame as to_frame  # the env's own frame change
+from boxpush2d.envs.observations import VELOCITY_BOUND, to_frame  # the env's own bound and frame change
 
 
 def ray_frame(layout: dict[str, Any], hits: list[tuple[str | None, float]]) -> np.ndarray:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 # Pair kinds are ordered so that a pair reads the same whichever body reported it.
-_KIND_ORDER = {"agent": 0, "box": 1, "obstacle": 2, "wall": 3}
+KIND_ORDER = {"agent": 0, "box": 1, "obstacle": 2, "wall": 3}
 
 
 @dataclass(frozen=True)
@@ -36,6 +36,6 @@ class ContactLedger:
 
 def pair_key(name_a: str, kind_a: str, name_b: str, kind_b: str) -> tuple[str, str, str]:
     """(first, second, 'kind-kind') in canonical order."""
-    if (_KIND_ORDER[kind_a], name_a) > (_KIND_ORDER[kind_b], name_b):
+    if (KIND_ORDER[kind_a], name_a) > (KIND_ORDER[kind_b], name_b):
         name_a, kind_a, name_b, kind_b = name_b, kind_b, name_a, kind_a
     return name_a, name_b, f"{kind_a}-{kind_b}"

@@ -79,7 +79,7 @@ def _circle_sweep(cx, cy, r1, ax, ay, bx, by, r2):
 
 
 @njit(cache=True, inline="always")
-def _poly_distance(verts, norms, n, px, py):
+def poly_distance(verts, norms, n, px, py):
     """Signed distance from a point to a convex polygon's boundary (negative inside)."""
     v0x = verts[n - 1, 0]
     v0y = verts[n - 1, 1]
@@ -145,7 +145,7 @@ def _shape_sweep(kind, nv, verts, norms, circ, bb, ax, ay, bx, by, r2):
     """Chipmunk's cpShapeSegmentQuery: a start within r2 of the shape hits at alpha 0."""
     if kind == KIND_POLY:
         near = bb[0] - r2 <= ax <= bb[2] + r2 and bb[1] - r2 <= ay <= bb[3] + r2
-        if near and _poly_distance(verts, norms, nv, ax, ay) <= r2:
+        if near and poly_distance(verts, norms, nv, ax, ay) <= r2:
             return 0.0
         return _poly_sweep(verts, norms, nv, ax, ay, bx, by, r2)
     cx = circ[0]
@@ -378,7 +378,7 @@ class BodyStates:
 # --------------------------------------------------------------------------------------------
 # The geometry of many worlds, and their sensors
 # --------------------------------------------------------------------------------------------
-def _normals(verts: np.ndarray) -> np.ndarray:
+def edge_normals(verts: np.ndarray) -> np.ndarray:
     """Chipmunk's plane normals: normal i belongs to the edge from vertex i-1 to vertex i."""
     edge = verts - np.roll(verts, 1, axis=0)
     inv = 1.0 / (np.sqrt((edge * edge).sum(axis=1)) + DBL_MIN)
@@ -504,7 +504,7 @@ class RayBatch:
                 self.dyn_kind[i, d] = KIND_POLY
                 self.dyn_nv[i, d] = len(loc)
                 self.loc_verts[i, d, : len(loc)] = loc
-                self.loc_norms[i, d, : len(loc)] = _normals(loc)
+                self.loc_norms[i, d, : len(loc)] = edge_normals(loc)
         for k, (config, layout) in enumerate(zip(self.configs, layouts, strict=True)):
             self.slot_active[i, k] = layout is not None
             if layout is None:
@@ -533,7 +533,7 @@ class RayBatch:
             self.kind[i, s] = KIND_POLY
             self.nv[i, s] = len(verts)
             self.verts[i, s, : len(verts)] = verts
-            self.norms[i, s, : len(verts)] = _normals(verts)
+            self.norms[i, s, : len(verts)] = edge_normals(verts)
         else:
             raise NotImplementedError(f"{type(shape).__name__} shapes are not supported by the ray kernel")
 

@@ -74,6 +74,21 @@ def test_pickled_env_round_trips(env_id):
     np.testing.assert_array_equal(rollout(env, seed=11, steps=100), rollout(twin, seed=11, steps=100))
 
 
+def test_a_curriculum_change_survives_pickling_pending_or_in_effect():
+    env = gym.make("boxpush2d/Push-v0").unwrapped
+    default = env.config.max_steps
+    env.set_parameters({"max_steps": 7})  # pending: in effect from the next reset
+    twin = pickle.loads(pickle.dumps(env))
+    assert twin.config.max_steps == default and twin.next_config()["max_steps"] == 7
+    twin.reset(seed=0)
+    assert twin.config.max_steps == 7
+    applied = pickle.loads(pickle.dumps(twin))  # now in effect: still so after the next reset
+    applied.reset(seed=0)
+    applied.action_space.seed(0)
+    truncated = [applied.step(applied.action_space.sample())[3] for _ in range(7)]
+    assert truncated == [False] * 6 + [True]
+
+
 @pytest.mark.parametrize("env_id", ALL_IDS)
 def test_render_returns_a_non_blank_frame(env_id):
     env = gym.make(env_id, render_mode="rgb_array", render_size=(256, 192))
