@@ -32,15 +32,15 @@ from boxpush2d.envs.kernels import (
     RA,
     RX,
     RY,
-    _contacts,
-    _drive,
-    _energy,
-    _friction,
-    _goals,
-    _guard,
-    _touch_target,
-    _zones_of,
     assemble,
+    classify_contacts,
+    drive_servo,
+    floor_friction,
+    friction_work,
+    goal_tests,
+    guard_bodies,
+    touch_targets,
+    zones_of,
 )
 from boxpush2d.envs.observations import PARTS, VELOCITY_BOUND
 from boxpush2d.errors import PhysicsGuardError
@@ -55,7 +55,7 @@ from boxpush2d.rewards.context import Snapshot, stack_params
 SENSOR_KEYS = ("agent", "box")
 KINDS = ("agent", "box", "obstacle", "wall")  # entity kind codes 0..3; 4: sensor shapes (no contacts)
 PAIR_KINDS = tuple(f"{a}-{b}" for a in KINDS for b in KINDS)  # code 4 * a + b
-# _contacts spells these codes out: agent-obstacle, agent-wall, box-obstacle, box-wall; agent-box
+# classify_contacts spells these codes out: agent-obstacle, agent-wall, box-obstacle, box-wall; agent-box
 assert [PAIR_KINDS.index(k) for k in OBSTACLE_KINDS] == [2, 3, 6, 7] and PAIR_KINDS.index("agent-box") == 1
 GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_in_region", "box_outside_circle")
 NO_BOX = -(1 << 40)  # an entity index no entity has
@@ -460,10 +460,10 @@ class Core:
     def _measure(self, state: np.ndarray, touched: np.ndarray):
         n = self.n
         dist, phi, success, outside = np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool), np.zeros(n, np.int64)
-        _goals(state, self.agent_row, self.box_row, self.goal_kind, self.goal_point, self.tol[:, 0], self.tol[:, 1],
-               self.has_angle, self.goal_angle, self.symmetric, self.center, self.radius, self.region,
-               self.region_nv, self.eligible, self.n_boxes, self.box_rows, touched, dist, phi, success,
-               outside)  # fmt: skip
+        goal_tests(state, self.agent_row, self.box_row, self.goal_kind, self.goal_point, self.tol[:, 0],
+                   self.tol[:, 1], self.has_angle, self.goal_angle, self.symmetric, self.center, self.radius,
+                   self.region, self.region_nv, self.eligible, self.n_boxes, self.box_rows, touched, dist, phi,
+                   success, outside)  # fmt: skip
         return dist, phi, success, outside
 
     # --- reset ------------------------------------------------------------------------------
@@ -516,11 +516,13 @@ class Core:
         rec = self._read()
         for _ in range(self.substeps):
             vel = np.ascontiguousarray(rec[:, 3:6])
-            _drive(rec, active, self.agent_rec, self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, vel)
+            drive_servo(
+                rec, active, self.agent_rec, self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, vel
+            )
             self._vbuf.set_float_buf(vel)
             pb.set_space_bodies(self.space, _VEL_FIELDS, self._vbuf)
-            _friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv, self.zone_mu,
-                      self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
+            floor_friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv,
+                           self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
             for j in np.flatnonzero(changed) if changed.any() else ():  # a box crossed into another zone
                 r, mu = self._box_list[j], self.box_mu[j]
                 r.mu = mu
@@ -528,20 +530,20 @@ class Core:
                 r.gear.max_force = mu * r.mass * G * r.gyration
             self.space.step(self.dt)
             rec = self._read()
-            _energy(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
+            friction_work(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
             self._tick += 1
             self._abuf.clear()
             pb.get_space_arbiters(self.space, _ARB_FIELDS, self._abuf)
             ints = np.frombuffer(self._abuf.int_buf(), dtype=np.uintp).reshape(-1, 3)
             floats = np.frombuffer(self._abuf.float_buf(), dtype=np.float64).reshape(-1, 2)
-            _contacts(ints[:, :2].astype(np.uint64), ints[:, 2], floats, self.ent_ids, self.ent_world, self.ent_kind,
-                      self.ent_rank, self.ent_local, self.agent_ent, self.box_ent, self.agent_mass, self.stamp,
-                      self._tick, active, touching, collided, pushing, began, agent_began, impact, ev_world, ev_kind,
-                      n_ev)  # fmt: skip
+            classify_contacts(ints[:, :2].astype(np.uint64), ints[:, 2], floats, self.ent_ids, self.ent_world,
+                              self.ent_kind, self.ent_rank, self.ent_local, self.agent_ent, self.box_ent,
+                              self.agent_mass, self.stamp, self._tick, active, touching, collided, pushing, began,
+                              agent_began, impact, ev_world, ev_kind, n_ev)  # fmt: skip
             if self._targets:
-                _touch_target(rec, active, self.agent_rec, self.offsets, self.agent_radius, self.has_target,
+                touch_targets(rec, active, self.agent_rec, self.offsets, self.agent_radius, self.has_target,
                               self.t_verts, self.t_norms, self.t_nv, touched)  # fmt: skip
-            bad = _guard(rec, self.body_world, self.body_flat_rec, active, self.offsets, self.arena)
+            bad = guard_bodies(rec, self.body_world, self.body_flat_rec, active, self.offsets, self.arena)
             if bad >= 0:
                 raise PhysicsGuardError("; ".join(self.slots[bad].world.problems()))
         everyone = active is self._ones
@@ -688,7 +690,7 @@ class Core:
         zone = np.full(self.n, -1, dtype=np.int64)
         if self.n_zones.max(initial=0) > 0:
             b = last["state"][self._all, self.box_row]
-            _zones_of(b, self.zone_verts, self.zone_nv, self.n_zones, zone)
+            zones_of(b, self.zone_verts, self.zone_nv, self.n_zones, zone)
             zone[~self.has_box] = -1
         cap["zone"] = zone
         return cap

@@ -48,7 +48,7 @@ def _zone_of(i, x, y, zone_verts, zone_nv, n_zones):
 
 
 @njit(cache=True)
-def _drive(rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega, vel):
+def drive_servo(rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega, vel):
     """World.drive for every active world's agent: the servo's world-frame velocity into `vel`."""
     for i in range(active.shape[0]):
         if not active[i]:
@@ -68,8 +68,8 @@ def _drive(rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_ome
 
 
 @njit(cache=True)
-def _friction(rec, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
-              changed, before):  # fmt: skip
+def floor_friction(rec, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
+                   changed, before):  # fmt: skip
     """Floor friction under each box's centre (flagging those whose mu changed) and its pose now."""
     for j in range(box_world.shape[0]):
         i = box_world[j]
@@ -85,7 +85,7 @@ def _friction(rec, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_z
 
 
 @njit(cache=True)
-def _energy(rec, box_world, box_rec, box_mu, box_mass, box_k, before, energy):
+def friction_work(rec, box_world, box_rec, box_mu, box_mass, box_k, before, energy):
     """Work against floor friction in the step, summed per world in box order."""
     for j in range(box_world.shape[0]):
         normal = box_mu[j] * box_mass[j] * G
@@ -96,9 +96,9 @@ def _energy(rec, box_world, box_rec, box_mu, box_mass, box_k, before, energy):
 
 
 @njit(cache=True)
-def _contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_rank, ent_local, agent_ent, box_ent,
-              agent_mass, stamp, tick, active, touching, collided, pushing, began, agent_began, impact,
-              ev_world, ev_kind, n_ev):  # fmt: skip
+def classify_contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_rank, ent_local, agent_ent, box_ent,
+                      agent_mass, stamp, tick, active, touching, collided, pushing, began, agent_began, impact,
+                      ev_world, ev_kind, n_ev):  # fmt: skip
     """Classify the step's contacts as World._collect_contacts and the env's step do, per world."""
     for k in range(count.shape[0]):
         if count[k] == 0:
@@ -141,7 +141,7 @@ def _contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_rank, ent_l
 
 
 @njit(cache=True)
-def _touch_target(rec, active, agent_rec, offset, radius, has_target, t_verts, t_norms, t_nv, touched):
+def touch_targets(rec, active, agent_rec, offset, radius, has_target, t_verts, t_norms, t_nv, touched):
     for i in range(active.shape[0]):
         if active[i] and has_target[i]:
             x = rec[agent_rec[i], RX] - offset[i, 0]
@@ -151,7 +151,7 @@ def _touch_target(rec, active, agent_rec, offset, radius, has_target, t_verts, t
 
 
 @njit(cache=True)
-def _guard(rec, body_world, body_rec, active, offset, arena):
+def guard_bodies(rec, body_world, body_rec, active, offset, arena):
     """Index of the first world with a body outside its arena or a non-finite pose, -1 if none."""
     for j in range(body_world.shape[0]):
         i = body_world[j]
@@ -166,8 +166,9 @@ def _guard(rec, body_world, body_rec, active, offset, arena):
 
 
 @njit(cache=True)
-def _goals(state, agent_row, box_row, kind, point, tol_pos, tol_ang, has_angle, angle, symmetric, center, radius,
-           region, region_nv, eligible, n_boxes, box_rows, touched, dist, phi, success, outside):  # fmt: skip
+def goal_tests(state, agent_row, box_row, kind, point, tol_pos, tol_ang, has_angle, angle, symmetric, center,
+               radius, region, region_nv, eligible, n_boxes, box_rows, touched, dist, phi, success,
+               outside):  # fmt: skip
     """boxpush2d.envs.goals for every world: d^t, phi, finished, and the first box out of the circle."""
     for i in range(kind.shape[0]):
         k = kind[i]
@@ -279,6 +280,6 @@ def assemble(idx, codes, cols, state, agent_row, box_row, orient_row, box_rows, 
 
 
 @njit(cache=True)
-def _zones_of(xy, zone_verts, zone_nv, n_zones, out):
+def zones_of(xy, zone_verts, zone_nv, n_zones, out):
     for i in range(out.shape[0]):
         out[i] = _zone_of(i, xy[i, 0], xy[i, 1], zone_verts, zone_nv, n_zones)

@@ -22,8 +22,8 @@ import boxpush2d  # noqa: F401  (registers the ids)
 import boxpush2d.envs.core as core_mod
 from boxpush2d.envs.vector import BatchedVectorEnv
 
-KERNELS = ("_drive", "_friction", "_energy", "_contacts", "_touch_target", "_guard", "_goals", "assemble",
-           "weighted_terms", "_zones_of")  # fmt: skip
+KERNELS = ("drive_servo", "floor_friction", "friction_work", "classify_contacts", "touch_targets", "guard_bodies",
+           "goal_tests", "assemble", "weighted_terms", "zones_of")  # fmt: skip
 BATCH = ("get_space_bodies", "set_space_bodies", "get_space_arbiters")
 METHODS = ("_read", "_local_state", "_snapshot", "_measure", "_observe", "_reward", "_nearest", "capture",
            "info_arrays", "_checked", "reset")  # fmt: skip
@@ -66,7 +66,8 @@ def main() -> None:
     per = 1000 * wall / args.steps
     print(f"N={args.n}: {per:.2f} ms per vector step, {args.n * args.steps / wall:,.0f} env steps/s")
     nested = {"Core._read": ("pymunk.batch.get_space_bodies",), "Core._reward": ("weighted_terms",),
-              "Core._observe": ("assemble",), "Core._measure": ("_goals",), "Core.capture": ("_zones_of",)}  # fmt: skip
+              "Core._observe": ("assemble",), "Core._measure": ("goal_tests",),
+              "Core.capture": ("zones_of",)}  # fmt: skip
     inner = {k for v in nested.values() for k in v}
     top = sum(v for k, v in spent.items() if k not in inner)
     for name, secs in spent.most_common():
