@@ -389,9 +389,9 @@ class RayBatch:
     """The rays of several sensor layouts ("slots", e.g. agent and box) cast in N worlds at once.
 
     `load(i, world, layouts)` reads world i's shapes (once per scene) and, per slot, the RayLayout
-    it casts there (a sensor's `layout`; None: the slot is off in that world). The caller then writes every
-    moving body's (x, y, angle) into `pose[i]` (rows in `load`'s `bodies` order) and calls
-    `cast()`. Slot k's encodings are `enc(k)` (N x rays x (tags + 2)), its hit fractions `frac(k)`
+    it casts there (a sensor's `layout`; None: the slot is off in that world). The caller then
+    writes every moving body's (x, y, angle) into `pose[i]` (rows in `load`'s `bodies` order) and
+    calls `cast()`. Slot k's encodings are `enc(k)` (N x rays x (tags + 2)), its hit fractions `frac(k)`
     and the tag names hit `tags(k)`; `frames` holds every slot's encodings, flat, side by side.
     """
 
