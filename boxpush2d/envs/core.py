@@ -32,20 +32,20 @@ from boxpush2d.envs.kernels import (
     RA,
     RX,
     RY,
-    _contacts,
-    _drive,
-    _energy,
-    _friction,
-    _goals,
-    _guard,
-    _touch_target,
-    _zones_of,
     assemble,
+    classify_contacts,
+    drive_servo,
+    floor_friction,
+    friction_work,
+    goal_tests,
+    guard_bodies,
+    touch_targets,
+    zones_of,
 )
 from boxpush2d.envs.observations import PARTS, VELOCITY_BOUND
 from boxpush2d.errors import PhysicsGuardError
 from boxpush2d.physics.camera import CameraBatch
-from boxpush2d.physics.contacts import _KIND_ORDER
+from boxpush2d.physics.contacts import KIND_ORDER
 from boxpush2d.physics.raycast import RayBatch
 from boxpush2d.physics.world import ITERATIONS, G, World
 from boxpush2d.rewards import StepContext
@@ -55,7 +55,7 @@ from boxpush2d.rewards.context import Snapshot, stack_params
 SENSOR_KEYS = ("agent", "box")
 KINDS = ("agent", "box", "obstacle", "wall")  # entity kind codes 0..3; 4: sensor shapes (no contacts)
 PAIR_KINDS = tuple(f"{a}-{b}" for a in KINDS for b in KINDS)  # code 4 * a + b
-# _contacts spells these codes out: agent-obstacle, agent-wall, box-obstacle, box-wall; agent-box
+# classify_contacts spells these codes out: agent-obstacle, agent-wall, box-obstacle, box-wall; agent-box
 assert [PAIR_KINDS.index(k) for k in OBSTACLE_KINDS] == [2, 3, 6, 7] and PAIR_KINDS.index("agent-box") == 1
 GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_in_region", "box_outside_circle")
 NO_BOX = -(1 << 40)  # an entity index no entity has
@@ -184,7 +184,7 @@ class Core:
         self._codes = np.array([c for c, _ in geometric], dtype=np.int64)
         self._cols = np.array([c for _, c in geometric], dtype=np.int64)
         self._ray_parts = [(RAY_PARTS[p], sl) for p, sl in zip(self.parts, slices, strict=True) if p in RAY_PARTS]
-        self.low, self.high = s0._low, s0._high
+        self.low, self.high = s0.observation_bounds
         self.sensor_keys = [k for k in SENSOR_KEYS if getattr(cfg.sensors, k) is not None]
         self.rays = RayBatch(n, [getattr(cfg.sensors, k) for k in self.sensor_keys])
         self.history = {}
@@ -247,7 +247,7 @@ class Core:
         self.agent_row[i] = rows[slot.agent_name]
         self.box_row[i] = rows[slot.box_name] if slot.box_name is not None else self.agent_row[i]
         self.has_box[i] = slot.box_name is not None
-        self.box_radius[i] = slot._box_radius()
+        self.box_radius[i] = slot.box_radius()
         agent = spec.agent(slot.agent_name)
         self.agent_mass[i] = agent.mass
         self.mode.set_limits(i, agent.max_speed, agent.max_angular_speed, agent.radius)
@@ -261,7 +261,7 @@ class Core:
             name, kind, _ = world.shape_info(shape)
             code = KINDS.index(kind) if kind in KINDS else 4
             ents.append((shape.body.id, code, name))
-        solid = sorted((e for e in ents if e[1] < 4), key=lambda e: (_KIND_ORDER[KINDS[e[1]]], e[2]))
+        solid = sorted((e for e in ents if e[1] < 4), key=lambda e: (KIND_ORDER[KINDS[e[1]]], e[2]))
         rank = {e[2]: r for r, e in enumerate(solid)}
         e_n = len(ents)
         self.e_ids = pad.get("e_ids", (e_n,), np.uint64)
@@ -367,10 +367,10 @@ class Core:
         self.has_target[i] = target is not None
         self.agent_radius[i] = agent.radius
         if target is not None:
-            from boxpush2d.physics.raycast import _normals
+            from boxpush2d.physics.raycast import edge_normals
 
             self.t_verts[i, : len(tv)] = tv
-            self.t_norms[i, : len(tv)] = _normals(tv)
+            self.t_norms[i, : len(tv)] = edge_normals(tv)
             self.t_nv[i] = len(tv)
         if "boxes_in_agent" in self.parts and nb != self.n_boxes_obs:
             raise ValueError(f"{self.env_id}: a scene with {nb} boxes; the observation holds {self.n_boxes_obs}")
@@ -381,8 +381,8 @@ class Core:
         self.params_list = getattr(self, "params_list", [None] * self.n)
         self.params_list[i] = cfg.reward_params
         # sensors
-        sensors = [slot.sensors.get(k) for k in self.sensor_keys]
-        self.rays.load(i, world, sensors, names)
+        layouts = [slot.sensors[k].layout if k in slot.sensors else None for k in self.sensor_keys]
+        self.rays.load(i, world, layouts, names)
         if self.camera is not None:
             self.camera.load(i, spec, names, slot.agent_name)
         self._fresh[i] = True
@@ -460,10 +460,10 @@ class Core:
     def _measure(self, state: np.ndarray, touched: np.ndarray):
         n = self.n
         dist, phi, success, outside = np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool), np.zeros(n, np.int64)
-        _goals(state, self.agent_row, self.box_row, self.goal_kind, self.goal_point, self.tol[:, 0], self.tol[:, 1],
-               self.has_angle, self.goal_angle, self.symmetric, self.center, self.radius, self.region,
-               self.region_nv, self.eligible, self.n_boxes, self.box_rows, touched, dist, phi, success,
-               outside)  # fmt: skip
+        goal_tests(state, self.agent_row, self.box_row, self.goal_kind, self.goal_point, self.tol[:, 0],
+                   self.tol[:, 1], self.has_angle, self.goal_angle, self.symmetric, self.center, self.radius,
+                   self.region, self.region_nv, self.eligible, self.n_boxes, self.box_rows, touched, dist, phi,
+                   success, outside)  # fmt: skip
         return dist, phi, success, outside
 
     # --- reset ------------------------------------------------------------------------------
@@ -516,11 +516,13 @@ class Core:
         rec = self._read()
         for _ in range(self.substeps):
             vel = np.ascontiguousarray(rec[:, 3:6])
-            _drive(rec, active, self.agent_rec, self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, vel)
+            drive_servo(
+                rec, active, self.agent_rec, self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, vel
+            )
             self._vbuf.set_float_buf(vel)
             pb.set_space_bodies(self.space, _VEL_FIELDS, self._vbuf)
-            _friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv, self.zone_mu,
-                      self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
+            floor_friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv,
+                           self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
             for j in np.flatnonzero(changed) if changed.any() else ():  # a box crossed into another zone
                 r, mu = self._box_list[j], self.box_mu[j]
                 r.mu = mu
@@ -528,20 +530,20 @@ class Core:
                 r.gear.max_force = mu * r.mass * G * r.gyration
             self.space.step(self.dt)
             rec = self._read()
-            _energy(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
+            friction_work(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
             self._tick += 1
             self._abuf.clear()
             pb.get_space_arbiters(self.space, _ARB_FIELDS, self._abuf)
             ints = np.frombuffer(self._abuf.int_buf(), dtype=np.uintp).reshape(-1, 3)
             floats = np.frombuffer(self._abuf.float_buf(), dtype=np.float64).reshape(-1, 2)
-            _contacts(ints[:, :2].astype(np.uint64), ints[:, 2], floats, self.ent_ids, self.ent_world, self.ent_kind,
-                      self.ent_rank, self.ent_local, self.agent_ent, self.box_ent, self.agent_mass, self.stamp,
-                      self._tick, active, touching, collided, pushing, began, agent_began, impact, ev_world, ev_kind,
-                      n_ev)  # fmt: skip
+            classify_contacts(ints[:, :2].astype(np.uint64), ints[:, 2], floats, self.ent_ids, self.ent_world,
+                              self.ent_kind, self.ent_rank, self.ent_local, self.agent_ent, self.box_ent,
+                              self.agent_mass, self.stamp, self._tick, active, touching, collided, pushing, began,
+                              agent_began, impact, ev_world, ev_kind, n_ev)  # fmt: skip
             if self._targets:
-                _touch_target(rec, active, self.agent_rec, self.offsets, self.agent_radius, self.has_target,
+                touch_targets(rec, active, self.agent_rec, self.offsets, self.agent_radius, self.has_target,
                               self.t_verts, self.t_norms, self.t_nv, touched)  # fmt: skip
-            bad = _guard(rec, self.body_world, self.body_flat_rec, active, self.offsets, self.arena)
+            bad = guard_bodies(rec, self.body_world, self.body_flat_rec, active, self.offsets, self.arena)
             if bad >= 0:
                 raise PhysicsGuardError("; ".join(self.slots[bad].world.problems()))
         everyone = active is self._ones
@@ -609,7 +611,7 @@ class Core:
             return np.full(self.n, math.inf)
         k = self.sensor_keys.index("agent")
         frac = self.rays.frac(k)
-        tag = self.rays.tag_id[:, self.rays._ray_start[k] : self.rays._ray_start[k + 1]]
+        tag = self.rays.tag_id[:, self.rays.ray_range(k)]
         hit = self._obstacle_tag[tag]
         length = self.rays.configs[k].ray_length
         near = np.where(hit, frac, np.inf).min(axis=1) * length
@@ -688,7 +690,7 @@ class Core:
         zone = np.full(self.n, -1, dtype=np.int64)
         if self.n_zones.max(initial=0) > 0:
             b = last["state"][self._all, self.box_row]
-            _zones_of(b, self.zone_verts, self.zone_nv, self.n_zones, zone)
+            zones_of(b, self.zone_verts, self.zone_nv, self.n_zones, zone)
             zone[~self.has_box] = -1
         cap["zone"] = zone
         return cap
