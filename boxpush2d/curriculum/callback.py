@@ -62,9 +62,9 @@ class CurriculumCallback(BaseCallback):
     def _on_step(self) -> bool:
         changed = False
         finished = []
-        for i, (done, info) in enumerate(zip(self.locals["dones"], self.locals["infos"], strict=True)):
-            if not done:
-                continue
+        infos = self.locals["infos"]
+        for i in np.flatnonzero(self.locals["dones"]).tolist():  # the finished envs only
+            info = infos[i]
             episode = info.get("episode")
             if episode is None:
                 if not self._warned:

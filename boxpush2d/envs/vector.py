@@ -16,7 +16,9 @@ Infos:
     task's info (every `reward/<name>`, contacts, energy, ...) are filled in when a dict is first
     asked for one of them (a key the task's info cannot hold, such as the "episode" SB3 looks up
     in every info every step, is answered without filling), and the list's `reward_terms` holds
-    every term as (values, mask) arrays for readers of all envs at once (the trainer's per-term means).
+    every term as (values, mask) arrays for readers of all envs at once (the trainer's per-term means;
+    its `own_terms` says whether a wrapper also wrote a `reward/<name>` into the dicts). A step costs
+    one dict per env and no Python call per env until someone reads a task key.
 Autoreset and seeding:
     `BatchedVectorEnv` follows gymnasium 1.x: next-step autoreset by default (`autoreset_mode`
     may also be "same_step", which adds `final_obs` / `final_info` to infos, or "disabled", with
@@ -245,46 +247,82 @@ class BatchedVectorEnv(VectorEnv):
 # asks every info for "episode" every step) is answered without building the info.
 TASK_INFO_KEYS = frozenset(("is_success", "contacts_began", "touching", "energy", "episode_energy", "goal_distance",
                             "orientation_error", "collisions", "targets", "time", "zone", "box_outside"))  # fmt: skip
+# Set when they exist (every step, or at an episode's end), never by the fill: SB3 and the trainer
+# look these up in every info every step, and each look-up is a plain dict look-up.
+EAGER_KEYS = frozenset(("is_success", "TimeLimit.truncated", "episode", "terminal_observation"))
+
+_get, _has, _set = dict.get, dict.__contains__, dict.__setitem__
 
 
 def _may_be_lazy(key) -> bool:
     return key in TASK_INFO_KEYS or (isinstance(key, str) and key.startswith("reward/"))
 
 
+def _is_term(key) -> bool:
+    return isinstance(key, str) and key.startswith("reward/")
+
+
+class StepSource:
+    """One step's infos in arrays (the core and its capture), shared by that step's StepInfos;
+    `own_terms` is set when a wrapper writes a `reward/<name>` into one of them."""
+
+    __slots__ = ("cap", "core", "own_terms")
+
+    def __init__(self, core: Core, cap: dict[str, Any]):
+        self.core, self.cap, self.own_terms = core, cap, False
+
+
 class StepInfo(dict):
-    """One env's info: the keys SB3 reads now, the rest of the task's info when first asked for."""
+    """One env's info: the keys SB3 reads now, the rest of the task's info when first asked for.
+    Built by `dict`'s own constructor (the eager keys), then given its source and index: no Python
+    call per env."""
 
-    __slots__ = ("_fill", "_lazy")
-
-    def __init__(self, eager: dict[str, Any], fill: Callable[[], dict[str, Any]] | None):
-        super().__init__(eager)
-        self._fill = fill
-        self._lazy: frozenset[str] = frozenset()
+    __slots__ = ("_i", "_lazy", "_src")
 
     def _full(self) -> StepInfo:
-        fill, self._fill = self._fill, None
-        if fill is not None:
-            filled = {k: v for k, v in fill().items() if not dict.__contains__(self, k)}
+        if self._lazy is None:
+            filled = {k: v for k, v in self._src.core.info_of(self._src.cap, self._i).items() if not _has(self, k)}
             dict.update(self, filled)
             self._lazy = frozenset(filled)
         return self
 
     def own_items(self) -> list[tuple[str, Any]]:
         """The keys set eagerly or by a wrapper (not the lazily filled task info)."""
-        return [(k, v) for k, v in dict.items(self) if k not in self._lazy]
+        lazy = self._lazy or ()
+        return [(k, v) for k, v in dict.items(self) if k not in lazy]
 
     def __getitem__(self, key):
-        if not dict.__contains__(self, key) and _may_be_lazy(key):
+        if self._lazy is None and key not in EAGER_KEYS and not _has(self, key) and _may_be_lazy(key):
             self._full()
         return dict.__getitem__(self, key)
 
     def get(self, key, default=None):
-        if not dict.__contains__(self, key) and _may_be_lazy(key):
+        if self._lazy is None and key not in EAGER_KEYS and not _has(self, key) and _may_be_lazy(key):
             self._full()
-        return dict.get(self, key, default)
+        return _get(self, key, default)
 
     def __contains__(self, key):
-        return dict.__contains__(self, key) or (_may_be_lazy(key) and dict.__contains__(self._full(), key))
+        return _has(self, key) or (self._lazy is None and _may_be_lazy(key) and _has(self._full(), key))
+
+    def __setitem__(self, key, value):
+        if _is_term(key):
+            self._src.own_terms = True
+        _set(self, key, value)
+
+    def update(self, *args, **kwargs):
+        other = dict(*args, **kwargs)
+        if any(_is_term(k) for k in other):
+            self._src.own_terms = True
+        dict.update(self, other)
+
+    def setdefault(self, key, default=None):
+        if key not in self:
+            self[key] = default
+        return dict.__getitem__(self, key)
+
+    def __ior__(self, other):
+        self.update(other)
+        return self
 
     def __iter__(self):
         return dict.__iter__(self._full())
@@ -320,9 +358,15 @@ class StepInfo(dict):
 
 
 class StepInfos(list):
-    """SB3's list of per-env infos, plus `reward_terms`: {"reward/<name>": (values, mask)} over envs."""
+    """SB3's list of per-env infos, plus `reward_terms`: {"reward/<name>": (values, mask)} over envs,
+    and `own_terms`: whether a wrapper wrote a `reward/<name>` into the dicts (readers of every env's
+    terms then read those from the dicts, `StepInfo.own_items`)."""
 
     reward_terms: dict[str, tuple[np.ndarray, np.ndarray]]
+
+    @property
+    def own_terms(self) -> bool:
+        return bool(self) and self[0]._src.own_terms  # one source for the step's infos
 
 
 class BatchedVecEnv(VecEnv):
@@ -359,21 +403,19 @@ class BatchedVecEnv(VecEnv):
         self.actions = actions
 
     def step_wait(self):
-        core, n = self.core, self.num_envs
+        core = self.core
         out = core.step(self.actions)
         rewards = out["reward"].astype(np.float32)
         terminated, truncated = out["terminated"], out["truncated"]
         dones = terminated | truncated
         success = out["success"].tolist()
         cut = (truncated & ~terminated).tolist()
-        cap = core.capture()
-
-        def filler(i: int) -> Callable[[], dict[str, Any]]:
-            return lambda: core.info_of(cap, i)
-
-        infos = StepInfos(
-            StepInfo({"is_success": success[i], "TimeLimit.truncated": cut[i]}, filler(i)) for i in range(n)
-        )
+        src = StepSource(core, core.capture())
+        # dict's own constructor per env, then three slot stores: no Python call per env
+        eager = ({"is_success": s, "TimeLimit.truncated": c} for s, c in zip(success, cut, strict=True))
+        infos = StepInfos(map(StepInfo, eager))
+        for i, info in enumerate(infos):
+            info._src, info._i, info._lazy = src, i, None
         if self.monitor:  # as stable_baselines3.common.monitor.Monitor: Python floats summed in order
             self._returns += out["reward"]
             self._lengths += 1

@@ -45,19 +45,27 @@ class TermStats(BaseCallback):
         self.success_rate = math.nan
 
     def _on_step(self) -> bool:
-        infos = self.locals["infos"]
+        infos, dones = self.locals["infos"], self.locals["dones"]
         batched = getattr(infos, "reward_terms", None)  # the batched core's terms as arrays over envs
-        if batched is not None:
-            for k, (values, mask) in batched.items():
-                self._sums[k] = self._sums.get(k, 0.0) + float(values[mask].sum())
-        for info, done in zip(infos, self.locals["dones"], strict=True):
-            # with the batched core, only what wrappers added (e.g. reward/curiosity) is read per env
-            for k, v in info.own_items() if batched is not None else info.items():
-                if k.startswith("reward/"):
-                    self._sums[k] = self._sums.get(k, 0.0) + float(v)
-            self._count += 1
-            if done:
-                self._success.append(float(info.get("is_success", False)))
+        if batched is None:
+            for info, done in zip(infos, dones, strict=True):
+                for k, v in info.items():
+                    if k.startswith("reward/"):
+                        self._sums[k] = self._sums.get(k, 0.0) + float(v)
+                self._count += 1
+                if done:
+                    self._success.append(float(info.get("is_success", False)))
+            return True
+        for k, (values, mask) in batched.items():
+            self._sums[k] = self._sums.get(k, 0.0) + float(values[mask].sum())
+        if infos.own_terms:  # a wrapper wrote terms into the dicts (reward/curiosity): read those per env
+            for info in infos:
+                for k, v in info.own_items():
+                    if k.startswith("reward/"):
+                        self._sums[k] = self._sums.get(k, 0.0) + float(v)
+        self._count += len(infos)
+        for i in np.flatnonzero(dones):  # no Python work per env on the other steps
+            self._success.append(float(infos[i].get("is_success", False)))
         return True
 
     def _on_rollout_end(self) -> None:
