@@ -9,7 +9,9 @@ first on the path), each round and each N, the child measures, as `boxpush2d ben
 (boxpush2d.bench.ppo_throughput: SB3 PPO, bench_core.py's reduced PPO settings, one torch thread,
 timed from after learn's first reset):
 
-- `core`: PPO on `vec_env: batched` (make_batched_vec_env), Push-v0 with 12+12 rays;
+- `env`: the SB3 adapter alone (make_batched_vec_env, Push-v0 with 12+12 rays, random actions),
+  its infos read as SB3's collect_rollouts reads them and fed to the trainer's TermStats, no learner;
+- `core`: PPO on `vec_env: batched` on the same env;
 - `trainer`: the same with the callback the trainer attaches to every run for its per-term
   TensorBoard means and success rate (boxpush2d.training.train.TermStats) added to the bench's clock;
 - `ceiling`: PPO on bench's FreeVecEnv with the same spaces, which does no work.
@@ -17,6 +19,8 @@ timed from after learn's first reset):
 A short PPO run on two envs comes first in each child (the ray kernels loaded, torch warm) and is
 not counted.
 
+Each is given in env steps per wall second (bench's figure) and per CPU second of the measuring
+process (`_cpu`: on a machine shared with other work, far steadier; torch runs one thread).
 One process per tree stays up for the whole run; each measurement of one tree is followed by the same
 measurement of the other (the order flipping each time), so that a machine loaded by other work
 slows both alike. Each round gives the ratios core / ceiling and trainer / ceiling of one tree's
@@ -40,8 +44,10 @@ ENV_ID = "boxpush2d/Push-v0"
 RAYS = 12
 
 CHILD = """
-import json, sys
+import json, sys, time, types
+import numpy as np
 import boxpush2d
+import boxpush2d.bench
 import stable_baselines3
 from stable_baselines3.common.callbacks import CallbackList
 from boxpush2d.bench import BenchConfig, FreeVecEnv, env_kwargs, ppo_throughput
@@ -63,23 +69,56 @@ def with_term_stats(self, total_timesteps, callback=None, **kwargs):  # the benc
 def core(n):
     return make_batched_vec_env(env_id, n, seed=cfg.seed, env_kwargs=kw)
 
+marks = []  # (wall, CPU) at each of bench's clock readings: ppo_throughput's start and end
+
+def clock():
+    marks.append((time.perf_counter(), time.process_time()))
+    return marks[-1][0]
+
+boxpush2d.bench.time = types.SimpleNamespace(perf_counter=clock)
+
+def rates(wall_rate):  # env steps per wall second (bench's figure) and per CPU second of this process
+    (w0, c0), (w1, c1) = marks[-2:]
+    return [wall_rate, wall_rate * (w1 - w0) / (c1 - c0)]
+
+def env_alone(n, steps=2048):  # the adapter stepped as SB3 reads it, with TermStats: no learner
+    venv = core(n)
+    venv.reset()
+    stats = TermStats()
+    acts = np.random.default_rng(0).integers(0, venv.action_space.n, (max(20, steps // n), n))
+    w0, c0 = time.perf_counter(), time.process_time()
+    for a in acts:
+        venv.step_async(a)
+        _, _, dones, infos = venv.step_wait()
+        for i, info in enumerate(infos):  # SB3's _update_info_buffer and its bootstrap test
+            info.get("episode"), info.get("is_success")
+            if dones[i] and info.get("terminal_observation") is not None:
+                info.get("TimeLimit.truncated", False)
+        stats.locals = {"infos": infos, "dones": dones}
+        stats._on_step()
+    w1, c1 = time.perf_counter(), time.process_time()
+    venv.close()
+    return [acts.size / (w1 - w0), acts.size / (c1 - c0)]
+
 warm = BenchConfig(ppo_timesteps=128, ppo={"n_steps": 64, "batch_size": 64, "n_epochs": 1}, ppo_net=(16,))
 ppo_throughput(lambda: core(2), warm)  # kernels loaded, torch warm
 print("ready", flush=True)
-for line in sys.stdin:  # "<what> <n>": one measurement, its env steps/s on one line
+for line in sys.stdin:  # "<what> <n>": one measurement, [per wall s, per CPU s] on one line
     what, n = line.split()
     n = int(n)
-    if what == "ceiling":
-        rate = ppo_throughput(lambda: FreeVecEnv(*spaces, n), cfg)
+    if what == "env":
+        out = env_alone(n)
+    elif what == "ceiling":
+        out = rates(ppo_throughput(lambda: FreeVecEnv(*spaces, n), cfg))
     else:
         stable_baselines3.PPO.learn = with_term_stats if what == "trainer" else learn
         try:
-            rate = ppo_throughput(lambda: core(n), cfg)
+            out = rates(ppo_throughput(lambda: core(n), cfg))
         finally:
             stable_baselines3.PPO.learn = learn
-    print(rate, flush=True)
+    print(json.dumps(out), flush=True)
 """
-MEASURES = ("core", "trainer", "ceiling")
+MEASURES = ("env", "core", "trainer", "ceiling")
 
 
 class Child:
@@ -99,10 +138,10 @@ class Child:
             raise SystemExit(f"{self.tree}: the measuring process stopped (see its error above)")
         return line
 
-    def measure(self, what: str, n: int) -> float:
+    def measure(self, what: str, n: int) -> list[float]:
         self.proc.stdin.write(f"{what} {n}\n")
         self.proc.stdin.flush()
-        return float(self._expect(""))
+        return json.loads(self._expect(""))
 
     def close(self) -> None:
         self.proc.stdin.close()
@@ -148,11 +187,13 @@ def main() -> None:
                     flip = not flip
                     for name in reversed(trees) if flip else trees:
                         print(f"round {r + 1}/{args.rounds}, N={n}, {what}: {name}", flush=True)
-                        row[name][str(n)][what] = children[name].measure(what, n)
+                        wall, cpu = children[name].measure(what, n)
+                        row[name][str(n)].update({what: wall, f"{what}_cpu": cpu})
             for name in trees:
                 for x in row[name].values():
-                    x["core_vs_ceiling"] = x["core"] / x["ceiling"]
-                    x["trainer_vs_ceiling"] = x["trainer"] / x["ceiling"]
+                    for clock in ("", "_cpu"):
+                        x[f"core_vs_ceiling{clock}"] = x[f"core{clock}"] / x[f"ceiling{clock}"]
+                        x[f"trainer_vs_ceiling{clock}"] = x[f"trainer{clock}"] / x[f"ceiling{clock}"]
                 rounds[name].append(row[name])
     finally:
         for child in children.values():
@@ -161,17 +202,21 @@ def main() -> None:
               "config": {"env_id": ENV_ID, "rays": f"{RAYS}+{RAYS}", "envs": args.envs, "timesteps": args.timesteps,
                          "rounds": args.rounds, "trees": revisions},
               "load_average_at_start": load, "rounds": rounds, "median": {}}  # fmt: skip
-    keys = (*MEASURES, "core_vs_ceiling", "trainer_vs_ceiling")
+    keys = [f"{k}{clock}" for clock in ("", "_cpu") for k in (*MEASURES, "core_vs_ceiling", "trainer_vs_ceiling")]
     for name in trees:
         result["median"][name] = {
             str(n): {k: statistics.median(x[str(n)][k] for x in rounds[name]) for k in keys} for n in args.envs
         }
     result["wall_s"] = time.perf_counter() - started
-    print(f"{'tree':>10} {'N':>4} {'core':>8} {'trainer':>8} {'ceiling':>8} {'core/ceil':>10} {'trainer/ceil':>13}")
-    for name, med in result["median"].items():
-        for n, row in med.items():
-            print(f"{name:>10} {n:>4} {row['core']:8.0f} {row['trainer']:8.0f} {row['ceiling']:8.0f} "
-                  f"{row['core_vs_ceiling']:10.3f} {row['trainer_vs_ceiling']:13.3f}")  # fmt: skip
+    for clock in ("", "_cpu"):
+        print("env steps per " + ("CPU second of the measuring process" if clock else "wall second"))
+        print(f"{'tree':>10} {'N':>4} {'env':>8} {'core':>8} {'trainer':>8} {'ceiling':>8} {'core/ceil':>10} "
+              f"{'trainer/ceil':>13}")  # fmt: skip
+        for name, med in result["median"].items():
+            for n, x in med.items():
+                print(f"{name:>10} {n:>4} {x['env' + clock]:8.0f} {x['core' + clock]:8.0f} {x['trainer' + clock]:8.0f} "
+                      f"{x['ceiling' + clock]:8.0f} {x['core_vs_ceiling' + clock]:10.3f} "
+                      f"{x['trainer_vs_ceiling' + clock]:13.3f}")  # fmt: skip
     if args.out is not None:
         from boxpush2d.files import write_text_atomic
 

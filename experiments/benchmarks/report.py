@@ -69,6 +69,7 @@ def main() -> None:
         ]
         lines += [f"| {n} | {s} | {w['1'] / s:.2f} |" for n, s in sorted(w.items())]
     lines += bench_lines(HERE / "bench.json")
+    lines += ppo_overhead_lines(HERE / "ppo_info_overhead.json")
     (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
 
 
@@ -121,6 +122,38 @@ def bench_lines(path: Path) -> list[str]:
         value = "-" if aim["value"] is None else f"{aim['value']:.3g}"
         met = aim.get("note", "-") if aim["met"] is None else ("met" if aim["met"] else "not met")
         out.append(f"| {name} | {value} | {met} |")
+    return out
+
+
+def ppo_overhead_lines(path: Path) -> list[str]:
+    """PPO on the core against its ceiling for two trees side by side (ppo_info_overhead.py)."""
+    if not path.exists():
+        return []
+    r = json.loads(path.read_text())
+    cfg = r["config"]
+    trees = ", ".join(f"{name} = {rev[:7]}" for name, rev in cfg["trees"].items())
+    out = [
+        "",
+        f"PPO training env steps/s, {cfg['env_id']} {cfg['rays']} rays, {cfg['timesteps']} timesteps per "
+        f"measurement, two trees measured back to back ({trees}; `{r['command']}`; load average at start "
+        f"{r['load_average_at_start'][0]:.1f}; medians of {cfg['rounds']} rounds, the ratios taken within each round; "
+        "`env`: the SB3 adapter alone, read as SB3 and the trainer read it; `trainer`: PPO with the trainer's "
+        "per-term means callback):",
+    ]
+    for clock, unit in (("", "wall second"), ("_cpu", "CPU second of the measuring process")):
+        out += [
+            "",
+            f"| tree | N | env steps per {unit}: env alone | PPO on the core | with the trainer's callback "
+            "| free env (ceiling) | core / ceiling | trainer / ceiling |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for name, rows in r["median"].items():
+            out += [
+                f"| {name} | {n} | {x['env' + clock]:,.0f} | {x['core' + clock]:,.0f} | {x['trainer' + clock]:,.0f} "
+                f"| {x['ceiling' + clock]:,.0f} | {x['core_vs_ceiling' + clock]:.2f} "
+                f"| {x['trainer_vs_ceiling' + clock]:.2f} |"
+                for n, x in rows.items()
+            ]
     return out
 
 
