@@ -73,3 +73,30 @@ def test_term_means_from_the_arrays_equal_those_from_the_dicts(wrapper_term, mon
             assert rb[key] == pytest.approx(value, rel=1e-9, abs=1e-12), (k, key)
     # only the envs that finished had their task info built (their terminal infos, by the adapter itself)
     assert len(built) == ended_b
+
+
+def test_a_term_written_into_the_dicts_in_any_way_is_noticed():
+    """`own_terms` turns on however a wrapper writes a `reward/<name>` (item, update, setdefault, |=),
+    and not for other keys; a written dict still fills the task's own keys when asked."""
+    venv = make_batched_vec_env(ENV_ID, 2, seed=0, env_kwargs=KW)
+    venv.reset()
+
+    def step():
+        return venv.step(np.zeros(2, dtype=np.int64))[3]
+
+    infos = step()
+    infos[0]["note"] = 1
+    infos[1].update(other=2)
+    assert not infos.own_terms
+    for write in (
+        lambda info: info.__setitem__("reward/x", 1.0),
+        lambda info: info.update({"reward/x": 1.0}),
+        lambda info: info.setdefault("reward/x", 1.0),
+        lambda info: info.__ior__({"reward/x": 1.0}),
+    ):
+        infos = step()
+        write(infos[1])
+        assert infos.own_terms
+        assert dict(infos[1].own_items())["reward/x"] == 1.0
+        assert infos[1]["goal_distance"] > 0 and "reward/forward" in infos[1]
+        assert "reward/forward" not in dict(infos[1].own_items())
