@@ -89,7 +89,7 @@ def run_one(job: tuple[str, str, int, bool, str, bool]) -> dict:
         "scene": scene_name(scene),
         "seed": seed,
         "waypoints": waypoints,
-        "walk": walk,
+        "walk": walk and waypoints,  # the walk needs waypoints on
         "policies": policies,
         "boxes": len(result.boxes),
         "delivered": len(result.delivered),
