@@ -92,10 +92,10 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
     """One row per scene (or the held-out rooms pooled), policies and waypoint switch; with
     `heldout_rooms`, one row per held-out room instead."""
     lines = [
-        "| group | scene | policies | waypoints | seeds | boxes delivered [95% CI] | runs with every box "
+        "| file | group | scene | policies | waypoints | seeds | boxes delivered [95% CI] | runs with every box "
         "| not delivered: why | time [s] | collisions | runs settled [95% CI] | not settled: why "
         "| final position error [m] | final angle error [rad] | end speed [m/s] |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     commands = []
     for f in files:
@@ -106,7 +106,8 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
                 continue
             scene = f"{a['scenes']} rooms" if pooled else a["scene"]
             lines.append(
-                f"| {a['group']} | {scene} | {a['policies']} | {'on' if a['waypoints'] else 'off'}"
+                f"| {f.stem.removeprefix('delivery_')} | {a['group']} | {scene} | {a['policies']} "
+                f"| {'on' if a['waypoints'] else 'off'}"
                 f"{' + walk' if a.get('walk') else ''} "
                 f"| {d['seeds'][0]}-{d['seeds'][1]} | {_boxes(a)} | {a['runs_delivered']}/{a['runs']} | {_why(a)} "
                 f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} | {_settled(a, d['runs'])} |"
