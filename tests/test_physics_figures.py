@@ -1,20 +1,14 @@
 """experiments/physics_aware/figures.py: the per-configuration mass trials' statistics against values
 worked out by hand from a few episodes."""
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
-SCRIPT = Path(__file__).parents[1] / "experiments" / "physics_aware" / "figures.py"
+from tests.scripts import load_script
 
 
 @pytest.fixture(scope="module")
 def figures():
-    spec = importlib.util.spec_from_file_location("physics_figures", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("physics_aware/figures.py", "physics_figures")
 
 
 def ep(success: bool, heavy: bool | None, energy: float) -> dict:

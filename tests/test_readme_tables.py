@@ -1,21 +1,16 @@
 """experiments/readme_tables.py: it rewrites only its marked blocks, and the committed READMEs hold what
 it writes from the committed stores (a store regenerated without its README fails here)."""
 
-import importlib.util
 import sys
-from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).parents[1] / "experiments" / "readme_tables.py"
+from tests.scripts import load_script
 
 
 @pytest.fixture(scope="module")
 def tables():
-    spec = importlib.util.spec_from_file_location("readme_tables", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("readme_tables.py", "readme_tables")
 
 
 def test_rewrite_replaces_only_its_block(tables):
