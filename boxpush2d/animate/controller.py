@@ -475,8 +475,9 @@ class Animator:
                 return f"timed out at {fmt_point(self.poses[box])}"
 
     def _follow(self, plan: BoxPlan, deadline: float, leg: int = 0) -> str:
-        """Runs the legs of `plan`: "delivered", "jammed" (a leg stalled, lost the box, moved another box or could not be
-        approached `strikes` times) or "budget" (the box's time ran out). `leg` -1 marks a recovery."""
+        """Runs the legs of `plan`: "delivered", "jammed" (a leg stalled, lost the box, moved another box
+        or could not be approached `strikes` times) or "budget" (the box's time ran out). `leg` -1 marks
+        a recovery."""
         box = plan.box
         legs = plan.legs()
         points = [tuple(plan.path[0]), *plan.waypoints]

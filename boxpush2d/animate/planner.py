@@ -27,6 +27,7 @@ from boxpush2d.scenes.spec import Goal, SceneSpec
 from boxpush2d.scenes.validation import box_clearance
 
 _GRID_SLACK = 0.98  # as in validation: a gap of exactly the clearance stays passable
+WALK_MARGIN = 0.12  # [m] an agent's grid walk keeps this from what it walks round (scripted or planned)
 
 
 class NoPathError(BoxPushError):
@@ -43,7 +44,7 @@ class PlannerConfig(Closed):
     tolerance: Annotated[float, Field(gt=0)] = 0.6  # [m] a waypoint counts as reached this close
     approach: Annotated[float, Field(ge=0)] = 2.0  # [m] straight final approach of oriented goals (0: none)
     max_walk: Annotated[float, Field(gt=0)] = 5.0  # [m] longest straight leg of the agent's walk
-    walk_margin: Annotated[float, Field(ge=0)] = 0.12  # [m] the agent's walk keeps from what it walks round
+    walk_margin: Annotated[float, Field(ge=0)] = WALK_MARGIN  # [m] the agent's walk keeps from what it walks round
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ from collections import deque
 
 import numpy as np
 
-from boxpush2d.animate.planner import agent_path
+from boxpush2d.animate.planner import WALK_MARGIN, agent_path
 from boxpush2d.scenes.geometry import point_polygon_distance, rect_polygon, wrap_angle
 from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
 
@@ -301,7 +301,7 @@ class GridWalker:
 
     REPLAN_EVERY = 10  # decisions
     LOOKAHEAD = 0.8  # [m]
-    MARGIN = 0.12  # [m] kept between the agent and what it walks round
+    MARGIN = WALK_MARGIN  # [m] kept between the agent and what it walks round
 
     def __init__(self):
         self.env = None
