@@ -76,6 +76,9 @@ class ControllerConfig(Closed):
     stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
     pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
     navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway
+    # [s] a navigation that has not come stall_progress closer to its goal in this long has timed out:
+    # a navigator pinned against furniture or the box does not spend the whole navigate_time there
+    navigate_stall_time: Annotated[float, Field(gt=0)] = 6.0
     # the tag the policies' sensors see on the boxes other than the one being moved: the shipped
     # policies were trained with one box in the room, so another box tagged "box" looks like theirs
     others_sensed_as: Literal["box", "obstacle"] = "obstacle"
@@ -241,6 +244,7 @@ class Animator:
         env, obs = self._env(role, box, goal, kind)
         start_step, start = self._begin(env)
         watch = _Watch(cfg, 0.5 * math.hypot(*self.scene.box(box).size), goal.angle is not None)
+        pinned = _Stall(cfg.navigate_stall_time, cfg.stall_progress)
         others = {b.name: self.poses[b.name][:2] for b in self.scene.boxes if b.name != box}
         first = True
         while True:
@@ -253,7 +257,8 @@ class Animator:
             elif now >= deadline:
                 outcome = "budget"
             elif kind == "navigate":
-                outcome = "timeout" if now - start > cfg.navigate_time else None
+                late = now - start > cfg.navigate_time or pinned(now, info["goal_distance"])
+                outcome = "timeout" if late else None
             elif any(math.dist(env.world.pose(n)[:2], p) > cfg.disturb_distance for n, p in others.items()):
                 outcome = "disturbed"  # the agent is pushing another box: handed back to navigation
             else:
@@ -507,6 +512,21 @@ class Animator:
         return "delivered"
 
 
+class _Stall:
+    """True once a distance still to go has not shrunk by `gain` [m] within `window` [s]."""
+
+    def __init__(self, window: float, gain: float):
+        self.window, self.gain = window, gain
+        self.history: deque[tuple[float, float]] = deque()
+
+    def __call__(self, now: float, to_go: float) -> bool:
+        self.history.append((now, to_go))
+        stalled = False
+        while self.history and self.history[0][0] < now - self.window:
+            stalled |= to_go > self.history.popleft()[1] - self.gain
+        return stalled
+
+
 class _Watch:
     """Tells when a push phase hands back to navigation: "lost" when the agent has been farther than
     lost_distance from the box for lost_time, "stalled" when the box (its distance to the goal, plus
@@ -515,7 +535,7 @@ class _Watch:
     def __init__(self, cfg: ControllerConfig, radius: float, oriented: bool):
         self.cfg, self.radius, self.oriented = cfg, radius, oriented
         self.lost_since: float | None = None
-        self.history: deque[tuple[float, float]] = deque()
+        self.stall = _Stall(cfg.stall_time, cfg.stall_progress)
 
     def __call__(self, now: float, gap: float, info: dict[str, Any]) -> str | None:
         cfg = self.cfg
@@ -526,11 +546,7 @@ class _Watch:
         elif now - self.lost_since >= cfg.lost_time:
             return "lost"
         progress = info["goal_distance"] + (self.radius * abs(info["orientation_error"]) if self.oriented else 0.0)
-        self.history.append((now, progress))
-        stalled = False
-        while self.history and self.history[0][0] < now - cfg.stall_time:
-            stalled |= progress > self.history.popleft()[1] - cfg.stall_progress
-        return "stalled" if stalled else None
+        return "stalled" if self.stall(now, progress) else None
 
 
 def _pose_update(pose) -> dict[str, Any]:

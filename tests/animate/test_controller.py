@@ -69,3 +69,12 @@ def test_any_callable_is_a_policy_and_a_hopeless_one_runs_out_of_time(scripted):
     assert not result.success and result.delivered == [] and result.time == pytest.approx(5.0, abs=0.2)
     assert calls and calls[0] == (119,)  # the Push-v0 observation a trained policy would see
     assert "FAILED" in result.summary() and "0/1 boxes delivered" in result.summary()
+
+
+def test_a_pinned_navigator_times_out_after_the_stall_time_not_the_whole_navigate_time(scripted):
+    push, _ = scripted
+    spin = RolePolicy(lambda obs: 5, "boxpush2d/Navigate-v0")  # turns on the spot: never gets closer
+    config = ControllerConfig(box_time=30.0, navigate_time=20.0, navigate_stall_time=3.0, walk=False)
+    first = Animator(open_scene(), push, spin, config).run().phases[0]
+    assert first["role"] == "navigate" and first["outcome"] == "timeout"
+    assert first["end_time"] - first["start_time"] == pytest.approx(3.0, abs=0.3)
