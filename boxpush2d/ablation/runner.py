@@ -7,10 +7,14 @@ from __future__ import annotations
 import math
 import multiprocessing
 import shutil
+import signal
+import threading
 import time
 import traceback
+from collections.abc import Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -199,11 +203,35 @@ def _record(store: Store, run: Run, result: dict[str, Any], bar: Progress) -> No
     bar.update(store.counts(), result["seconds"], node=node, status="done" if result["ok"] else "failed")
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+@contextmanager
+def _workers_stop_with_the_study() -> Iterator[None]:
+    """SIGTERM to the study process ends it as Ctrl-C does, and whatever ends it early terminates the
+    worker processes it started: they would otherwise train on as orphans (into folders a resumed
+    study redoes). Their runs stay 'running' in the store, which a rerun puts back to pending."""
+    before = set(multiprocessing.active_children())
+    main = threading.current_thread() is threading.main_thread()  # only it may set signal handlers
+    previous = signal.signal(signal.SIGTERM, _interrupt) if main else None
+    try:
+        yield
+    except BaseException:
+        for child in set(multiprocessing.active_children()) - before:
+            child.terminate()
+        raise
+    finally:
+        if main:
+            signal.signal(signal.SIGTERM, previous)
+
+
 def _run_local(store, todo: list[Run], out_dir: Path, evaluation, workers: int, bar: Progress) -> None:
     ctx = multiprocessing.get_context("spawn")  # a fresh interpreter per worker: no inherited torch state
     queue = list(todo)
     while queue:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        # the workers are stopped before the pool's exit, which would wait for their runs to finish
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool, _workers_stop_with_the_study():
             futures = {}
             broken = False
             while (queue or futures) and not broken:

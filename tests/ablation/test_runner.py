@@ -1,5 +1,6 @@
 """Running studies: results in the store, resume after SIGKILL, failing runs isolated, Ray backend."""
 
+import contextlib
 import os
 import signal
 import sqlite3
@@ -100,6 +101,43 @@ def test_resume_after_sigkill_loses_and_reruns_nothing_finished(tiny_study, tmp_
         assert store.counts()["done"] == 4 and store.integrity() == "ok"
         after = {r.id: (r.seconds, r.attempts) for r in store.runs()}
         assert all(after[k] == v for k, v in before.items())  # finished runs kept, not rerun
+
+
+def test_sigterm_to_the_study_process_stops_its_workers_and_a_rerun_finishes(tiny_study, tmp_path):
+    import psutil
+
+    study = tiny_study(seeds=(0,))
+    out = tmp_path / "out"
+    cmd = [
+        sys.executable,
+        "-m",
+        "boxpush2d",
+        "ablate",
+        str(study),
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline, workers = time.time() + 180, []
+        while time.time() < deadline and not (workers and status_counts(out / "results.sqlite").get("running")):
+            time.sleep(0.3)
+            workers = psutil.Process(proc.pid).children(recursive=True)
+        assert workers, "the study did not start a worker"
+        proc.send_signal(signal.SIGTERM)  # to the study process only, as a scheduler or `kill` sends it
+        assert proc.wait(timeout=60) != 0
+        _, alive = psutil.wait_procs(workers, timeout=30)
+        assert not alive, f"workers left running: {[p.pid for p in alive]}"
+    finally:
+        with contextlib.suppress(ProcessLookupError):  # whatever is left, so the test never leaks a process
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+    run_study(study, out, workers=1, progress=False)
+    with Store(out / "results.sqlite") as store:
+        assert store.counts()["done"] == 2 and store.integrity() == "ok"
 
 
 def test_the_ray_backend_gives_the_same_records(tiny_study, tmp_path, local_study):
