@@ -75,7 +75,10 @@ class ControllerConfig(Closed):
     stall_time: Annotated[float, Field(gt=0)] = 12.0  # [s]
     stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
     pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
-    navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway
+    navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway...
+    # ...plus this many times the straight way's length at the agent's max speed: a walk across a big
+    # room is not cut short where the agent has not yet reached the box
+    navigate_pace: Annotated[float, Field(ge=0)] = 2.0
     # [s] a navigation that has not come stall_progress closer to its goal in this long has timed out:
     # a navigator pinned against furniture or the box does not spend the whole navigate_time there
     navigate_stall_time: Annotated[float, Field(gt=0)] = 6.0
@@ -245,11 +248,14 @@ class Animator:
         start_step, start = self._begin(env)
         watch = _Watch(cfg, 0.5 * math.hypot(*self.scene.box(box).size), goal.angle is not None)
         pinned = _Stall(cfg.navigate_stall_time, cfg.stall_progress)
+        limit = cfg.navigate_time
         others = {b.name: self.poses[b.name][:2] for b in self.scene.boxes if b.name != box}
         first = True
         while True:
             action = role.act(obs)
             obs, terminated, info = self._step(env, action, kind, first)
+            if first and kind == "navigate":
+                limit += cfg.navigate_pace * info["goal_distance"] / self.scene.agent().max_speed
             first = False
             now = self.t0 + env.world.time
             if terminated or (kind == "push" and self._passed(*env.world.pose(box)[:2], line)):
@@ -257,7 +263,7 @@ class Animator:
             elif now >= deadline:
                 outcome = "budget"
             elif kind == "navigate":
-                late = now - start > cfg.navigate_time or pinned(now, info["goal_distance"])
+                late = now - start > limit or pinned(now, info["goal_distance"])
                 outcome = "timeout" if late else None
             elif any(math.dist(env.world.pose(n)[:2], p) > cfg.disturb_distance for n, p in others.items()):
                 outcome = "disturbed"  # the agent is pushing another box: handed back to navigation

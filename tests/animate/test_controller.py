@@ -78,3 +78,14 @@ def test_a_pinned_navigator_times_out_after_the_stall_time_not_the_whole_navigat
     first = Animator(open_scene(), push, spin, config).run().phases[0]
     assert first["role"] == "navigate" and first["outcome"] == "timeout"
     assert first["end_time"] - first["start_time"] == pytest.approx(3.0, abs=0.3)
+
+
+def test_the_navigate_time_grows_with_the_way_to_walk(scripted):
+    spec = open_scene()
+    far = spec.replace(agents=(spec.agents[0].model_copy(update={"position": (1.0, 1.0)}),))  # some 5 m away
+    phases = {}
+    for pace in (0.0, 2.0):
+        config = ControllerConfig(box_time=30.0, navigate_time=1.0, navigate_pace=pace, walk=False)
+        phases[pace] = Animator(far, *scripted, config).run().phases[0]
+    assert phases[0.0]["outcome"] == "timeout" and phases[0.0]["end_time"] == pytest.approx(1.0, abs=0.2)
+    assert phases[2.0]["outcome"] == "arrived" and phases[2.0]["end_time"] > 2.0  # a walk of seconds, not cut at 1
