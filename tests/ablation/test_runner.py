@@ -68,9 +68,8 @@ def status_counts(db_path):
         return {}
 
 
-def test_resume_after_sigkill_loses_and_reruns_nothing_finished(tiny_study, tmp_path):
-    study = tiny_study(seeds=(0, 1))  # 4 runs, one after another: killed in the third
-    out = tmp_path / "out"
+def start_ablate(study, out) -> subprocess.Popen:
+    """`boxpush2d ablate STUDY --out OUT --workers 1` in a session of its own (killable as a group)."""
     cmd = [
         sys.executable,
         "-m",
@@ -83,7 +82,13 @@ def test_resume_after_sigkill_loses_and_reruns_nothing_finished(tiny_study, tmp_
         "1",
         "--no-progress",
     ]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def test_resume_after_sigkill_loses_and_reruns_nothing_finished(tiny_study, tmp_path):
+    study = tiny_study(seeds=(0, 1))  # 4 runs, one after another: killed in the third
+    out = tmp_path / "out"
+    proc = start_ablate(study, out)
     deadline = time.time() + 180
     try:
         while time.time() < deadline and status_counts(out / "results.sqlite").get("done", 0) < 2:
@@ -108,19 +113,7 @@ def test_sigterm_to_the_study_process_stops_its_workers_and_a_rerun_finishes(tin
 
     study = tiny_study(seeds=(0,))
     out = tmp_path / "out"
-    cmd = [
-        sys.executable,
-        "-m",
-        "boxpush2d",
-        "ablate",
-        str(study),
-        "--out",
-        str(out),
-        "--workers",
-        "1",
-        "--no-progress",
-    ]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = start_ablate(study, out)
     try:
         deadline, workers = time.time() + 180, []
         while time.time() < deadline and not (workers and status_counts(out / "results.sqlite").get("running")):
