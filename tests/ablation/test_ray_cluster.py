@@ -1,8 +1,12 @@
-"""Studies on a multi-node Ray cluster (a head and worker raylets on this machine, `ray.cluster_utils`):
-placement across nodes and equality with the local backend, both storage modes, a worker node lost
-mid-study, the driver SIGKILLed and the same command rerun. The cluster tests run short studies with
-BOXPUSH2D_RAY_CLUSTER=1, and more seeds and longer runs with BOXPUSH2D_RAY_LONG=1; plain `make test`
-skips them (the study-lock test always runs)."""
+"""Studies on a multi-node Ray cluster (a head and worker raylets on this machine,
+boxpush2d.ablation.cluster): placement across nodes and equality with the local backend, both storage
+modes, a worker node lost mid-study, the driver SIGKILLed and the same command rerun. Every study is
+checked by check_study: the store's PRAGMA integrity_check and the artifacts of every finished run.
+
+`make test` runs the short version: one cluster for the module (a head that drives and runs nothing,
+two workers of 1 CPU), one in-process driver for the module's studies (their task workers and torch
+start once) and tiny runs. BOXPUSH2D_RAY_LONG=1 (or BOXPUSH2D_FULL=1) runs the long version: workers
+of 1 and 2 CPUs, more seeds, longer runs, and the killed-driver test."""
 
 from __future__ import annotations
 
@@ -19,57 +23,35 @@ from pathlib import Path
 import pytest
 
 from boxpush2d.ablation import artifacts
+from boxpush2d.ablation.cluster import WORKER, connect, local_cluster
 from boxpush2d.ablation.runner import run_study
 from boxpush2d.ablation.store import Store
 from boxpush2d.files import RunDir
 from tests.ablation.test_runner import records, status_counts
 
 ray = pytest.importorskip("ray")
-from ray.cluster_utils import Cluster  # noqa: E402
 
-pytestmark = pytest.mark.timeout(900)  # a hung Ray call fails the test instead of hanging the suite
-LONG = os.environ.get("BOXPUSH2D_RAY_LONG") == "1"
-# Three raylets on two cores take minutes to start and to import torch in their workers; `make test` runs
-# them only when asked (BOXPUSH2D_RAY_CLUSTER=1, or the long version), so a loaded CI machine is not stalled.
-needs_cluster = pytest.mark.skipif(
-    not (LONG or os.environ.get("BOXPUSH2D_RAY_CLUSTER") == "1"),
-    reason="multi-node Ray tests run with BOXPUSH2D_RAY_CLUSTER=1 (or BOXPUSH2D_RAY_LONG=1)",
-)
-SEEDS = (0, 1, 2, 3) if LONG else (0, 1, 2)  # x 2 variants: 6 runs (8 long)
+LONG = "1" in (os.environ.get("BOXPUSH2D_RAY_LONG"), os.environ.get("BOXPUSH2D_FULL"))
+pytestmark = pytest.mark.timeout(1800 if LONG else 900)  # a hung Ray call fails the test, not the suite
+long_only = pytest.mark.skipif(not LONG, reason="the long version: BOXPUSH2D_RAY_LONG=1")
+WORKERS = (1, 2) if LONG else (1, 1)  # the worker nodes' CPUs (and units of WORKER)
+SEEDS = (0, 1, 2, 3) if LONG else (0, 1, 2)  # x 2 variants: 8 runs (6 short)
+LOCAL_SEEDS = SEEDS if LONG else (0,)  # those the local backend also runs (short: one process, 2 runs)
 TIMESTEPS = {"total_timesteps": 2048, "eval.every": 512, "checkpoint_every": 512} if LONG else {}
-WORKER = "boxpush2d_worker"  # the custom resource that places runs on the worker nodes, not the head
 WAIT = 600.0  # [s] the bound on every wait: Ray starts slowly on a busy machine
-LOOPBACK = {"node_ip_address": "127.0.0.1"}
 
 
 @pytest.fixture(scope="module")
 def cluster():
-    """A head (1 CPU, no worker resource) and two workers of 1 and 2 CPUs, all on 127.0.0.1."""
-    from ray._private import ray_constants
-
-    saved = os.environ.get("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER")
-    os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"  # Ray's own switch for loopback-only nodes: for
-    ray_constants.ENABLE_RAY_CLUSTER = False  # the processes it starts, and for this one (read at import)
-    c = Cluster(initialize_head=True, head_node_args={"num_cpus": 1, "include_dashboard": False, **LOOPBACK})
-    try:
-        c.add_node(num_cpus=1, resources={WORKER: 1}, **LOOPBACK)
-        c.add_node(num_cpus=2, resources={WORKER: 2}, **LOOPBACK)
-        c.wait_for_nodes()
+    """The README's cluster on 127.0.0.1: a head of 0 CPUs and the WORKERS, for the whole module."""
+    with local_cluster(0, WORKERS) as c:
         yield c
-    finally:
-        if ray.is_initialized():
-            ray.shutdown()
-        c.shutdown()  # every raylet and the address file it wrote
-        ray_constants.ENABLE_RAY_CLUSTER = True
-        if saved is None:
-            os.environ.pop("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", None)
-        else:
-            os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = saved
 
 
-@pytest.fixture
-def connected(cluster):
-    ray.init(address=cluster.address, include_dashboard=False, log_to_driver=False, _node_ip_address="127.0.0.1")
+@pytest.fixture(scope="module")
+def driver(cluster):
+    """This process as the cluster's driver, for the module's in-process studies."""
+    connect(cluster)
     try:
         yield cluster
     finally:
@@ -106,33 +88,33 @@ def _worker_ids(cluster) -> set[str]:
     return {n.node_id for n in cluster.worker_nodes}
 
 
-@needs_cluster
-def test_a_study_runs_across_nodes_with_the_local_backends_records(tiny_study, tmp_path, connected):
-    study = _study(tiny_study)
-    remote = run_study(study, tmp_path / "ray", backend="ray", progress=False, resource=WORKER)
-    local = run_study(study, tmp_path / "local", workers=2, progress=False)
+def test_a_study_runs_across_nodes_with_the_local_backends_records(tiny_study, tmp_path, driver):
+    remote = run_study(_study(tiny_study), tmp_path / "ray", backend="ray", progress=False, resource=WORKER)
+    local = run_study(_study(tiny_study, LOCAL_SEEDS), tmp_path / "local", workers=min(2, len(LOCAL_SEEDS)),
+                      progress=False)  # fmt: skip
     with Store(local / "results.sqlite") as a, Store(remote / "results.sqlite") as b:
-        assert b.counts()["done"] == 2 * len(SEEDS)
-        assert records(a) == records(b) and [r.id for r in a.runs()] == [r.id for r in b.runs()]
+        assert b.counts()["done"] == 2 * len(SEEDS) and a.counts()["done"] == 2 * len(LOCAL_SEEDS)
+        assert records(a) and records(a) == records(b, set(LOCAL_SEEDS))
+        assert [r.id for r in a.runs()] == [r.id for r in b.runs() if r.seed in LOCAL_SEEDS]
         nodes = {r.node for r in b.runs()}
-        assert nodes <= _worker_ids(connected) and len(nodes) == 2  # both workers ran some, the head none
+        assert nodes <= _worker_ids(driver) and len(nodes) == 2  # both workers ran some, the head none
         assert all(r.attempts == 1 and r.lost is None for r in b.runs())
         check_study(remote, b)
 
 
-@needs_cluster
-def test_archive_storage_brings_the_run_folders_back_through_the_object_store(tiny_study, tmp_path, connected):
+def test_archive_storage_brings_the_run_folders_back_through_the_object_store(tiny_study, tmp_path, driver):
     study = _study(tiny_study, seeds=(0,))
     out = run_study(study, tmp_path / "ray", backend="ray", progress=False, resource=WORKER, storage="archive")
     with Store(out / "results.sqlite") as store:
         assert store.counts()["done"] == 2
         check_study(out, store)
     # a limit smaller than any packed run: a clear error naming it, the traceback whole in the store
-    small = run_study(study, tmp_path / "small", backend="ray", progress=False, resource=WORKER,
+    small = _study(tiny_study, seeds=(0,), variants={"full": {}})
+    small = run_study(small, tmp_path / "small", backend="ray", progress=False, resource=WORKER,
                       storage="archive", archive_limit_mb=0.001)  # fmt: skip
     with Store(small / "results.sqlite") as store:
         rows = store.runs()
-        assert [r.status for r in rows] == ["failed", "failed"]
+        assert [r.status for r in rows] == ["failed"]
         for r in rows:
             assert r.error.startswith("Traceback (most recent call last)") and "execute_remote" in r.error
             assert "over the archive limit of 0.0 MiB (--archive-limit-mb)" in r.error.splitlines()[-1]
@@ -140,9 +122,9 @@ def test_archive_storage_brings_the_run_folders_back_through_the_object_store(ti
         check_study(small, store)
 
 
-@needs_cluster
+@long_only
 def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, cluster):
-    study = _study(tiny_study, seeds=SEEDS if LONG else (0, 1))
+    study = _study(tiny_study)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "boxpush2d", "ablate", str(study), "--out", str(out), "--backend", "ray",
            "--ray-resource", WORKER, "--no-progress"]  # fmt: skip
@@ -172,37 +154,41 @@ def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, clust
         check_study(out, store)
 
 
-@needs_cluster
-def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, tmp_path, connected):
-    cluster = connected
-    doomed = cluster.add_node(num_cpus=2, resources={"boxpush2d_loss": 2}, **LOOPBACK)
-    cluster.wait_for_nodes()
-    study = _study(tiny_study, seeds=(0, 1) if LONG else (0,))  # 4 runs long, else 2: both on the doomed node
+def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, tmp_path, driver):
+    """Last in the module: it kills the worker with the most slots while each of its slots trains a run,
+    and the other worker finishes the study."""
+    cluster = driver
+    slots = {n["NodeID"]: int(n["Resources"].get(WORKER, 0)) for n in ray.nodes() if n["Alive"]}
+    doomed = max(cluster.worker_nodes, key=lambda n: slots[n.node_id])
+    study = _study(tiny_study, seeds=(0,) if not LONG else (0, 1))  # 2 runs: one per worker (4 long: 3 slots)
+    busy = sum(slots.values())  # runs training at once when every slot is
     out = tmp_path / "out"
     errors: list[BaseException] = []
 
     def drive():
         try:
-            run_study(study, out, backend="ray", progress=False, resource="boxpush2d_loss")
+            run_study(study, out, backend="ray", progress=False, resource=WORKER)
         except BaseException as err:  # noqa: BLE001 - handed to the test's thread
             errors.append(err)
 
-    driver = threading.Thread(target=drive, daemon=True)
-    driver.start()
+    def training() -> bool:  # every slot has a run that has started and not yet finished training
+        staging = out / "runs" / artifacts.STAGING
+        return len(list(staging.glob("*/config.yaml"))) >= busy and not any(staging.glob("*/model.zip"))
+
+    driver_thread = threading.Thread(target=drive, daemon=True)
+    driver_thread.start()
     deadline = time.monotonic() + WAIT
-    staging = out / "runs" / artifacts.STAGING
-    while time.monotonic() < deadline and len(list(staging.glob("*/config.yaml"))) < 2:
-        time.sleep(0.3)  # both slots of the doomed node are training
-    assert len(list(staging.glob("*/config.yaml"))) >= 2, "the runs did not start"
-    cluster.remove_node(doomed)  # the node dies under two training runs
-    cluster.add_node(num_cpus=1, resources={"boxpush2d_loss": 1}, **LOOPBACK)  # somewhere to retry
-    driver.join(timeout=WAIT)
-    assert not driver.is_alive() and not errors, errors
+    while time.monotonic() < deadline and not training() and driver_thread.is_alive():
+        time.sleep(0.1)
+    assert training(), "the runs were not all training at once"
+    cluster.remove_node(doomed, allow_graceful=False)  # the node dies under its training runs
+    driver_thread.join(timeout=WAIT)
+    assert not driver_thread.is_alive() and not errors, errors
     with Store(out / "results.sqlite") as store:
         rows = store.runs()
-        assert [r.status for r in rows] == ["done"] * len(rows) and len(rows) in (2, 4)
+        assert [r.status for r in rows] == ["done"] * len(rows) and len(rows) == 2 * (2 if LONG else 1)
         lost = [r for r in rows if r.lost]
-        assert len(lost) >= 2 and all(r.attempts == 1 + len(r.lost.splitlines()) for r in lost)
+        assert len(lost) == slots[doomed.node_id] and all(r.attempts == 1 + len(r.lost.splitlines()) for r in lost)
         assert all(r.lost.startswith("attempt 1: ") and "Error" in r.lost for r in lost)  # count and reason
         assert doomed.node_id not in {r.node for r in rows}
         # none counted twice: one metrics set per run, curves without repeats
