@@ -21,6 +21,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+import yaml
 
 from boxpush2d.ablation import artifacts
 from boxpush2d.ablation.cluster import WORKER, connect, local_cluster
@@ -37,7 +38,9 @@ long_only = pytest.mark.skipif(not LONG, reason="the long version: BOXPUSH2D_RAY
 WORKERS = (1, 2) if LONG else (1, 1)  # the worker nodes' CPUs (and units of WORKER)
 SEEDS = (0, 1, 2, 3) if LONG else (0, 1, 2)  # x 2 variants: 8 runs (6 short)
 LOCAL_SEEDS = SEEDS if LONG else (0,)  # those the local backend also runs (short: one process, 2 runs)
-TIMESTEPS = {"total_timesteps": 2048, "eval.every": 512, "checkpoint_every": 512} if LONG else {}
+# the runs' length over tests/ablation/conftest.py's tiny runs: longer, or one rollout of 256 steps (short)
+TIMESTEPS = {"total_timesteps": 2048, "eval.every": 512, "checkpoint_every": 512} if LONG else \
+    {"total_timesteps": 256, "eval.every": 256, "checkpoint_every": 256}  # fmt: skip
 WAIT = 600.0  # [s] the bound on every wait: Ray starts slowly on a busy machine
 
 
@@ -60,12 +63,9 @@ def driver(cluster):
 
 def _study(tiny_study, seeds=SEEDS, **extra):
     path = tiny_study(seeds=seeds, **extra)
-    if TIMESTEPS:
-        import yaml
-
-        raw = yaml.safe_load(path.read_text())
-        raw["overrides"].update(TIMESTEPS)
-        path.write_text(yaml.safe_dump(raw))
+    raw = yaml.safe_load(path.read_text())
+    raw["overrides"].update(TIMESTEPS)
+    path.write_text(yaml.safe_dump(raw))
     return path
 
 
