@@ -68,6 +68,21 @@ def main() -> None:
             "|---|---|---|",
         ]
         lines += [f"| {n} | {s} | {w['1'] / s:.2f} |" for n, s in sorted(w.items())]
+    cluster = HERE / "ray_cluster_speedup.json"
+    if cluster.exists():
+        r = json.loads(cluster.read_text())
+        lines += [
+            "",
+            f"The same study of {r['runs']} runs of {r['timesteps_per_run']} timesteps each on the Ray backend, each "
+            f"setup a fresh `ray.cluster_utils` cluster on this machine, its start not counted (`{r['command']}`; "
+            f"{r['cpus']} CPUs, load average {r['load_average_at_start'][0]:.1f} at start and "
+            f"{r['load_average_at_end'][0]:.1f} at end):",
+            "",
+            "| setup | nodes that ran runs | wall s | speed-up over 1 node of 1 CPU |",
+            "|---|---|---|---|",
+        ]
+        lines += [f"| {name} | {x['nodes_that_ran']} | {x['wall_s']} | {x['speedup_over_1_cpu']:.2f} |"
+                  for name, x in r["setups"].items()]  # fmt: skip
     lines += bench_lines(HERE / "bench.json")
     lines += ppo_overhead_lines(HERE / "ppo_info_overhead.json")
     (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
