@@ -2,7 +2,7 @@
 (0 CPUs: it drives) plus two worker nodes of 1 CPU, each a fresh `ray.cluster_utils` cluster on this
 machine (boxpush2d.ablation.cluster), as wall-clock ratios measured side by side in one run.
 
-python experiments/benchmarks/ray_cluster_speedup.py --out experiments/benchmarks/ray_cluster_speedup.json
+python experiments/benchmarks/ray_cluster_speedup.py --timesteps 4096 --out experiments/benchmarks/ray_cluster_speedup.json
 """
 
 from __future__ import annotations
@@ -22,7 +22,6 @@ from study_speedup import timed_study, write_study  # noqa: E402  (one implement
 from boxpush2d.ablation.cluster import WORKER, local_cluster  # noqa: E402
 from boxpush2d.ablation.store import Store  # noqa: E402
 
-COMMAND = "python experiments/benchmarks/ray_cluster_speedup.py --out experiments/benchmarks/ray_cluster_speedup.json"
 # name: (head CPUs, whether the head takes runs, the worker nodes' CPUs), as `ray start --num-cpus` would give them
 SETUPS = {
     "1 node, 1 CPU": (1, True, ()),
@@ -56,7 +55,7 @@ def main() -> None:
     for r in result["setups"].values():
         r["speedup_over_1_cpu"] = round(first / r["wall_s"], 2)
     result["load_average_at_end"] = os.getloadavg()
-    result["command"] = COMMAND
+    result["command"] = " ".join(["python", "experiments/benchmarks/ray_cluster_speedup.py", *sys.argv[1:]])
     args.out.write_text(json.dumps(result, indent=2) + "\n")
 
 

@@ -180,7 +180,7 @@ def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, t
     deadline = time.monotonic() + WAIT
     while time.monotonic() < deadline and not training() and driver_thread.is_alive():
         time.sleep(0.1)
-    assert training(), "the runs were not all training at once"
+    assert training(), ("the runs were not all training at once", errors)
     cluster.remove_node(doomed, allow_graceful=False)  # the node dies under its training runs
     driver_thread.join(timeout=WAIT)
     assert not driver_thread.is_alive() and not errors, errors
