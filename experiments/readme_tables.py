@@ -356,8 +356,9 @@ def phys_mass_per_configuration() -> list[str]:
         f"`{(MASS_TRIALS / 'results.sqlite').relative_to(HERE.parent)}`; mean [95% bootstrap CI] over trials "
         "(one trial per configuration; the heavy-box rate over the trials with a success).",
         f"Evaluation: `{m['command']}`.",
-        f"{len(done)} of {len(runs)} runs finished; a run took {per_run:.0f} s on average (one worker on the "
-        f"2 shared cores), so the {left} left need about {num(left * per_run / 3600)} h more at that rate.",
+        f"{len(done)} of {len(runs)} runs finished; a run took {per_run:.0f} s on average (on the 2 cores, "
+        "shared with other work)"
+        + (f", so the {left} left need about {num(left * per_run / 3600)} h more at that rate." if left else "."),
         "",
     ] + table(["finding of the study (slide, figure)", "the study", "boxpush2d", "agrees?"], rows)
 
