@@ -20,6 +20,12 @@ COMMANDS = {
 }
 
 
+def section(caption: str, columns: list[str], rows: list[list]) -> list[str]:
+    """A captioned Markdown table, set off by blank lines, as the lines of RESULTS.md."""
+    head = ["", caption, "", "| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    return head + ["| " + " | ".join(str(v) for v in row) + " |" for row in rows]
+
+
 def main() -> None:
     lines = [
         "# Benchmark results",
@@ -46,43 +52,36 @@ def main() -> None:
     fps = HERE / "render_fps.json"
     if fps.exists():
         r = json.loads(fps.read_text())
-        lines += [
-            "",
+        lines += section(
             f"Renderer at {r['size'][0]}x{r['size'][1]} with rays, trails and HUD "
             "(`python experiments/benchmarks/render_fps.py --out experiments/benchmarks/render_fps.json`):",
-            "",
-            "| env | frames | draw fps | MP4 export fps (draw + H.264 encode) |",
-            "|---|---|---|---|",
-        ]
-        lines += [f"| {x['env']} | {x['frames']} | {x['draw_fps']} | {x['mp4_export_fps']} |" for x in r["rows"]]
+            ["env", "frames", "draw fps", "MP4 export fps (draw + H.264 encode)"],
+            [[x["env"], x["frames"], x["draw_fps"], x["mp4_export_fps"]] for x in r["rows"]],
+        )
     speedup = HERE / "study_speedup.json"
     if speedup.exists():
         r = json.loads(speedup.read_text())
         w = r["workers"]
-        lines += [
-            "",
+        lines += section(
             f"A study of {r['runs']} runs of {r['timesteps_per_run']} timesteps each on local worker processes "
             f"(`{r['command']}`, {r['cpus']} CPUs):",
-            "",
-            "| workers | wall s | speed-up over 1 |",
-            "|---|---|---|",
-        ]
-        lines += [f"| {n} | {s} | {w['1'] / s:.2f} |" for n, s in sorted(w.items())]
+            ["workers", "wall s", "speed-up over 1"],
+            [[n, s, f"{w['1'] / s:.2f}"] for n, s in sorted(w.items())],
+        )
     cluster = HERE / "ray_cluster_speedup.json"
     if cluster.exists():
         r = json.loads(cluster.read_text())
-        lines += [
-            "",
+        lines += section(
             f"The same study of {r['runs']} runs of {r['timesteps_per_run']} timesteps each on the Ray backend, each "
             f"setup a fresh `ray.cluster_utils` cluster on this machine, its start not counted (`{r['command']}`; "
             f"{r['cpus']} CPUs, load average {r['load_average_at_start'][0]:.1f} at start and "
             f"{r['load_average_at_end'][0]:.1f} at end):",
-            "",
-            "| setup | nodes that ran runs | wall s | speed-up over 1 node of 1 CPU |",
-            "|---|---|---|---|",
-        ]
-        lines += [f"| {name} | {x['nodes_that_ran']} | {x['wall_s']} | {x['speedup_over_1_cpu']:.2f} |"
-                  for name, x in r["setups"].items()]  # fmt: skip
+            ["setup", "nodes that ran runs", "wall s", "speed-up over 1 node of 1 CPU"],
+            [
+                [name, x["nodes_that_ran"], x["wall_s"], f"{x['speedup_over_1_cpu']:.2f}"]
+                for name, x in r["setups"].items()
+            ],
+        )
     lines += bench_lines(HERE / "bench.json")
     lines += ppo_overhead_lines(HERE / "ppo_info_overhead.json")
     (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
