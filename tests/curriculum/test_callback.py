@@ -50,9 +50,10 @@ def test_env_method_reaches_the_env_through_the_wrappers(vec_env_cls):
 def test_callback_advances_the_lesson_in_a_short_ppo_run(tmp_path, vec_env_cls):
     venv = make_vec_env(IDS[vec_env_cls], n_envs=2, vec_env_cls=vec_env_cls, seed=0,
                         env_kwargs={"max_steps": 20})  # fmt: skip
+    logger = configure(str(tmp_path / "log"), ["csv"])
     try:
         model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, n_epochs=1, seed=0, verbose=0)
-        model.set_logger(configure(str(tmp_path / "log"), ["csv"]))
+        model.set_logger(logger)
         callback = CurriculumCallback(Curriculum.from_dict(RAW), log_path=tmp_path, seed=0)
         model.learn(384, callback=callback)
         assert n_obstacles(venv) == [7, 7]
@@ -60,6 +61,7 @@ def test_callback_advances_the_lesson_in_a_short_ppo_run(tmp_path, vec_env_cls):
         assert all(0.5 <= x <= 2.5 for x in offsets) and offsets[0] != offsets[1]
     finally:
         venv.close()
+        logger.close()  # else progress.csv stays open until the GC warns inside a later test
 
     with (tmp_path / "curriculum.csv").open() as f:
         rows = list(csv.DictReader(f))

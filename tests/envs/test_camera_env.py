@@ -1,13 +1,10 @@
 """Envs with a camera: a Dict observation (uint8 channels-first image and the vector parts) that
 passes check_env, the same images from the single env and the batched core, and SB3 training."""
 
-import warnings
-
 import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium import spaces
-from gymnasium.utils.env_checker import check_env
 
 import boxpush2d  # noqa: F401
 from boxpush2d.envs.vector import BatchedVectorEnv, make_batched_vec_env
@@ -15,6 +12,7 @@ from boxpush2d.errors import ConfigError
 from boxpush2d.physics.camera import CameraConfig, pixel_centres
 
 from ..physics.test_camera import inside_box
+from .test_registry import check_without_warnings
 
 TAGS = {"camera": {"size": (40, 40), "fov": 12.0, "tags": ["box", "goal", "obstacle", "wall"]}}
 RGB = {"camera": {"size": (36, 36), "fov": 12.0, "channels": "rgb", "rotate": False}}
@@ -37,10 +35,7 @@ def test_check_env_is_clean_with_a_camera(env_id, kwargs):
     cam = CameraConfig(**kwargs["sensors"]["camera"])
     assert space["image"] == spaces.Box(0, 255, cam.shape, dtype=np.uint8)
     assert ("vector" in space.spaces) == bool(env.unwrapped.config.observation)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(env.unwrapped, skip_render_check=False)
-    assert [str(w.message) for w in caught] == []
+    check_without_warnings(env)
 
 
 def test_the_image_shows_the_box_where_the_world_has_it():

@@ -1,5 +1,6 @@
 """Every registered boxpush2d id: env_checker without warnings, determinism, pickling, rendering."""
 
+import gc
 import pickle
 import warnings
 
@@ -19,7 +20,10 @@ def test_the_registry_holds_every_task():
     assert set(ALL_IDS) == set(boxpush2d.ENV_IDS) and len(ALL_IDS) >= 6
 
 
-def _check_without_warnings(env):
+def check_without_warnings(env):
+    """check_env on `env` raises no warning. Garbage left by earlier tests is collected first, so a
+    ResourceWarning from another test's unclosed file is not blamed on this env."""
+    gc.collect()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(env.unwrapped, skip_render_check=False)
@@ -29,12 +33,12 @@ def _check_without_warnings(env):
 
 @pytest.mark.parametrize("env_id", ALL_IDS)
 def test_env_checker_passes_without_warnings(env_id):
-    _check_without_warnings(gym.make(env_id, render_mode="rgb_array"))
+    check_without_warnings(gym.make(env_id, render_mode="rgb_array"))
 
 
 @pytest.mark.parametrize("mode", sorted(ACTION_MODES))
 def test_every_action_mode_on_push(mode):
-    _check_without_warnings(gym.make("boxpush2d/Push-v0", action_mode=mode))
+    check_without_warnings(gym.make("boxpush2d/Push-v0", action_mode=mode))
 
 
 def rollout(env, seed, steps=300):
