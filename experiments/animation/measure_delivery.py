@@ -189,7 +189,8 @@ def main(argv: list[str] | None = None) -> None:
     policies = [x for x in a.policies.split(",") if available(x)]
     switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
     walk = a.walk == "on"
-    jobs = [(g, s, seed, wp, pol, walk) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
+    # the walk needs waypoints on: a run without waypoints is keyed (and recorded) walk off
+    jobs = [(g, s, seed, wp, pol, walk and wp) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
     t = time.perf_counter()
     log = a.out.with_suffix(".runs.jsonl")  # every finished run, at once: a rerun skips what is done
