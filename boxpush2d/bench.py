@@ -9,8 +9,8 @@ and each batch size N, on the same scenes, seeds, actions and substeps:
 - core: `BatchedVectorEnv` (boxpush2d.envs.vector on boxpush2d.envs.core);
 - single envs: N single envs (`gymnasium.make`) in `gymnasium.vector.SyncVectorEnv`, and one single
   env alone;
-- reset share: the part of the core's rollout spent resetting worlds (scene drawing, validation,
-  world building), with the task's own episode length;
+- reset share: the part of an episode's time spent resetting its world (scene drawing, validation,
+  world building), with the task's own episode length (`max_steps`, truncated: random actions);
 - PPO training throughput (env steps/s of a short `PPO.learn`, model built beforehand, timed from
   after learn's first reset, a one-off in a long run) on the core (`vec_env: batched`) and on a free
   VecEnv with the same spaces that does no work (the learner's own ceiling);
@@ -139,35 +139,35 @@ class _SpaceStepTimer:
 
 
 def timed_rollout(make_venv, actions: list[np.ndarray], seed: int) -> dict[str, float]:
-    """One seeded rollout: env steps/s overall, of the time inside Space.step alone, and the share
-    of the wall time spent in the core's resets (0 for venvs without a core)."""
+    """One seeded rollout: env steps/s overall and of the time inside Space.step alone; for a venv
+    with a core, also the share of an episode's time spent resetting its world (`reset_share`)."""
     venv = make_venv()
     venv.reset(seed=seed)
-    core = getattr(venv, "core", None)
-    spent = {"reset": 0.0}
-    if core is not None:
-        reset = core.reset
-
-        def timed_reset(*args, **kwargs):
-            t0 = time.perf_counter()
-            try:
-                return reset(*args, **kwargs)
-            finally:
-                spent["reset"] += time.perf_counter() - t0
-
-        core.reset = timed_reset
     with _SpaceStepTimer() as timer:
         start = time.perf_counter()
         for a in actions:
             venv.step(a)
         wall = time.perf_counter() - start
-    venv.close()
     steps = len(actions) * len(actions[0])
-    return {
-        "steps_per_s": steps / wall,
-        "physics_steps_per_s": steps / timer.seconds,
-        "reset_share": spent["reset"] / wall,
-    }
+    out = {"steps_per_s": steps / wall, "physics_steps_per_s": steps / timer.seconds}
+    core = getattr(venv, "core", None)
+    if core is not None:
+        out["reset_share"] = reset_share(core, steps / wall)
+    venv.close()
+    return out
+
+
+def reset_share(core, steps_per_s: float) -> float:
+    """The share of a truncated episode's time that goes into its reset: each world reset on its own
+    once (as autoreset does when one episode ends: a new scene drawn and validated, the world rebuilt,
+    the batch re-read), against that world's `max_steps` steps at the core's rate. A rollout block
+    is shorter than an episode, so it holds no reset to time."""
+    start = time.perf_counter()
+    for i in range(core.n):
+        core.reset([i])
+    per_world = (time.perf_counter() - start) / core.n
+    episode = float(np.mean(core.max_steps)) / steps_per_s
+    return per_world / (per_world + episode)
 
 
 class FreeVecEnv:

@@ -264,6 +264,22 @@ def test_ppo_learns_on_the_adapter():
     assert venv.action_space.contains(action[0])
 
 
+def test_the_reset_share_weighs_one_reset_against_an_episode_at_the_cores_rate(monkeypatch):
+    import boxpush2d.bench as bench
+
+    clock = [0.0]
+    monkeypatch.setattr(bench.time, "perf_counter", lambda: clock[0])
+
+    class Core:  # resets take 0.01 s per world on the fake clock; episodes are 100 and 300 steps
+        n, max_steps = 2, np.array([100, 300])
+
+        def reset(self, idx):
+            clock[0] += 0.01 * len(idx)
+
+    # 200 steps on average at 1000 env steps/s: 0.2 s of stepping per episode, then 0.01 s of reset
+    assert bench.reset_share(Core(), 1000.0) == pytest.approx(0.01 / 0.21)
+
+
 def test_bench_runs_end_to_end_on_a_tiny_config():
     from boxpush2d.bench import BenchConfig, run_bench
 
@@ -275,7 +291,7 @@ def test_bench_runs_end_to_end_on_a_tiny_config():
     for key in ("physics_separate_steps_per_s", "physics_shared_steps_per_s", "core_steps_per_s",
                 "single_envs_steps_per_s", "single_env_steps_per_s", "heap_kib_per_env_core"):  # fmt: skip
         assert row[key] > 0, key
-    assert 0.0 <= row["reset_share"] < 1.0
+    assert 0.0 < row["reset_share"] < 1.0  # every world's reset is timed, whatever the block's length
     assert row["core_vs_single_envs"] == pytest.approx(row["core_steps_per_s"] / row["single_envs_steps_per_s"])
     (ppo,) = result["ppo"]
     assert ppo["ppo_vs_ceiling"] == pytest.approx(ppo["ppo_core_steps_per_s"] / ppo["ppo_ceiling_steps_per_s"])
