@@ -15,7 +15,6 @@ THIRD_PARTY = {
     "_last_original_obs": "SB3 BaseAlgorithm, as above (VecNormalize)",
     "_reset_seeds": "SB3 VecEnv: restoring the envs' RNGs clears its pending seeds",
 }
-SHIMS = {"render/trajectory.py"}  # the old module name re-exports episodes.format as it was, for old imports
 
 
 def _private(name: str) -> bool:
@@ -45,7 +44,7 @@ def private_reads(package: Path) -> list[str]:
         tree = ast.parse(path.read_text())
         own = _own_names(tree)
         for node in ast.walk(tree):
-            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("boxpush2d") and rel not in SHIMS:
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("boxpush2d"):
                 found += [f"{rel}:{node.lineno}: imports {a.name}" for a in node.names if _private(a.name)]
             elif isinstance(node, ast.Attribute) and _private(node.attr):
                 mine = isinstance(node.value, ast.Name) and node.value.id in ("self", "cls")
