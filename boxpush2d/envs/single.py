@@ -30,6 +30,11 @@ from boxpush2d.envs.base import BoxPushEnv
 from boxpush2d.envs.tasks import TASKS
 
 
+def _slot_attribute(name: str) -> property:
+    """An attribute that the env reads and writes on its slot."""
+    return property(lambda self: getattr(self.slot, name), lambda self, value: setattr(self.slot, name, value))
+
+
 class SingleEnv(gym.Env):
     """One world of a task on the batched core (see the module docstring); a subclass per task sets TASK."""
 
@@ -45,22 +50,10 @@ class SingleEnv(gym.Env):
         self.action_space = self.core.action_space
         self.render_mode = self.core.render_mode
 
-    # One RNG per env: the slot's, which draws the scenes.
-    @property
-    def _np_random(self):  # type: ignore[override]
-        return self.slot._np_random
-
-    @_np_random.setter
-    def _np_random(self, value) -> None:
-        self.slot._np_random = value
-
-    @property
-    def _np_random_seed(self):  # type: ignore[override]
-        return self.slot._np_random_seed
-
-    @_np_random_seed.setter
-    def _np_random_seed(self, value) -> None:
-        self.slot._np_random_seed = value
+    # One RNG per env: the slot's, which draws the scenes. gym.Env defines these two, so __getattr__
+    # never sees them: they are forwarded explicitly.
+    _np_random = _slot_attribute("_np_random")
+    _np_random_seed = _slot_attribute("_np_random_seed")
 
     @property
     def mode(self):
