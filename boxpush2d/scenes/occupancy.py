@@ -47,7 +47,7 @@ class OccupancyGrid:
     def clearance(self) -> np.ndarray:
         """Distance [m] from each free cell to the nearest obstacle or wall (0 on obstacles)."""
         padded = np.pad(~self.occupied, 1, constant_values=False)
-        dist = ndimage.distance_transform_edt(padded)[1:-1, 1:-1] * self.cell
+        dist = exact_edt(padded)[1:-1, 1:-1] * self.cell
         # Cell centres lie half a cell inside a free cell: subtract it so that a gap is never
         # judged wider than it is.
         return np.maximum(dist - 0.5 * self.cell, 0.0)
@@ -90,6 +90,21 @@ class OccupancyGrid:
     def outside_circle(self, center, radius: float) -> np.ndarray:
         c = self.centres()
         return np.hypot(c[..., 0] - center[0], c[..., 1] - center[1]) > radius
+
+
+def exact_edt(free: np.ndarray) -> np.ndarray:
+    """Euclidean distance [cells] from each True cell to the nearest False one (the border counts as
+    False), bit for bit scipy.ndimage.distance_transform_edt's. OpenCV's exact transform is about
+    20 times faster but works in float32; while distances stay below _EXACT_CELLS, its value is
+    within 0.1 of the square root of an integer squared, so the integer is recovered and its root
+    taken in float64, as scipy does. Larger grids go to scipy."""
+    if min(free.shape) // 2 + 2 >= _EXACT_CELLS:
+        return ndimage.distance_transform_edt(free)
+    d = cv2.distanceTransform(free.astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE).astype(np.float64)
+    return np.sqrt(np.round(d * d))
+
+
+_EXACT_CELLS = 512  # float32 keeps d * d within 0.25 of an integer below this distance
 
 
 MAX_GRID_SIDE = 2048  # cells; reached only by arenas over about 80 m at the finest cell
