@@ -464,6 +464,8 @@ def _command() -> str:
     if not argv or not argv[0]:
         return "python -c ..."
     head = argv[0]
+    if Path(head).name == "__main__.py" and Path(head).parent.name == "boxpush2d":  # python -m boxpush2d
+        return shlex.join(["boxpush2d", *argv[1:]])
     if head.endswith(".py"):
         with contextlib.suppress(ValueError):  # another drive (Windows)
             head = os.path.relpath(head)

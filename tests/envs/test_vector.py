@@ -320,3 +320,17 @@ def test_sb3_infos_answer_keys_outside_the_task_info_without_building_it(monkeyp
     assert infos[1]["goal_distance"] > 0 and built == [1]
     extra = [k for k in infos[1] if not k.startswith("reward/") and k not in ("is_success", "TimeLimit.truncated")]
     assert extra and set(extra) <= vector.TASK_INFO_KEYS
+
+
+@pytest.mark.parametrize(
+    "argv, want",
+    [
+        (["/x/boxpush2d/__main__.py", "bench", "--json", "b.json"], "boxpush2d bench --json b.json"),
+        (["/usr/bin/boxpush2d", "bench"], "boxpush2d bench"),
+    ],
+)
+def test_the_bench_records_the_command_a_user_would_type(monkeypatch, argv, want):
+    import boxpush2d.bench as bench
+
+    monkeypatch.setattr(bench.sys, "argv", argv)
+    assert bench._command() == want
