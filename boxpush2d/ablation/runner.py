@@ -4,6 +4,7 @@ finished). Rerunning the same command resumes."""
 
 from __future__ import annotations
 
+import json
 import math
 import multiprocessing
 import shutil
@@ -72,6 +73,8 @@ def _execute(config: dict[str, Any], run_dir: Path, evaluation: dict[str, Any]) 
             _, agg, _ = evaluate(cfg.env.id, kwargs, model_policy(model), evaluation["episodes"], evaluation["seed"],
                                  evaluation.get("wall"))  # fmt: skip
         metrics[scene] = agg
+    if "" in metrics:  # the run's own env holds where its curriculum ended
+        metrics[""].update(lesson_metrics(json.loads(run.summary.read_text()).get("curriculum") or {}))
     curves = []
     import csv
 
@@ -81,6 +84,17 @@ def _execute(config: dict[str, Any], run_dir: Path, evaluation: dict[str, Any]) 
                 if k in row and row[k] not in ("", None):
                     curves.append((int(row["timesteps"]), k, float(row[k])))
     return {"metrics": metrics, "curves": curves}
+
+
+def lesson_metrics(reached: dict[str, dict[str, int]]) -> dict[str, float]:
+    """From a summary's curriculum block: the lesson reached by every parameter (1-based, the lowest
+    of them) and whether each is in its last lesson; nothing for a run without lessons."""
+    if not reached:
+        return {}
+    return {
+        "lesson_reached": 1.0 + min(r["lesson"] for r in reached.values()),
+        "last_lesson_reached": float(all(r["lesson"] == r["of"] - 1 for r in reached.values())),
+    }
 
 
 class Progress:

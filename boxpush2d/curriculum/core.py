@@ -109,6 +109,12 @@ class Curriculum:
     def lesson_numbers(self) -> dict[str, int]:
         return {p: t.lesson for p, t in self.tracks.items()}
 
+    def lessons_reached(self) -> dict[str, dict[str, int]]:
+        """Per parameter with lessons (not a schedule): the lesson it is in and how many it has."""
+        return {
+            p: {"lesson": t.lesson, "of": len(t.lessons)} for p, t in self.tracks.items() if isinstance(t, LessonTrack)
+        }
+
     def state_dict(self) -> dict[str, Any]:
         """Plain JSON-serialisable data for a checkpoint."""
         return {

@@ -551,6 +551,8 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
         "train_seconds": secs[-1] if secs else None,  # every part's learning, from SB3's progress CSVs
         "final_eval": final,
     }
+    if curriculum_cb is not None:  # where training left each parameter: "did it reach the last lesson?"
+        summary["curriculum"] = curriculum_cb.curriculum.lessons_reached()
     write_text_atomic(run.summary, json.dumps(summary, indent=2, default=float))
     return run.root
 

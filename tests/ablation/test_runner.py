@@ -146,3 +146,23 @@ def test_the_ray_backend_gives_the_same_records(tiny_study, tmp_path, local_stud
         assert b.counts()["done"] == 2
         assert records(b) and records(a, seeds={0}) == records(b)
         assert [r.id for r in a.runs() if r.seed == 0] == [r.id for r in b.runs()]
+
+
+@pytest.mark.parametrize(
+    "reached, want",
+    [
+        ({}, {}),
+        (
+            {"a": {"lesson": 6, "of": 7}, "b": {"lesson": 6, "of": 7}},
+            {"lesson_reached": 7.0, "last_lesson_reached": 1.0},
+        ),
+        (
+            {"a": {"lesson": 6, "of": 7}, "b": {"lesson": 2, "of": 7}},
+            {"lesson_reached": 3.0, "last_lesson_reached": 0.0},
+        ),
+    ],
+)
+def test_a_runs_lessons_become_the_lesson_reached_and_whether_it_is_the_last(reached, want):
+    from boxpush2d.ablation.runner import lesson_metrics
+
+    assert lesson_metrics(reached) == want

@@ -196,6 +196,10 @@ def test_the_exploration_curriculum_example_runs_and_resumes_with_its_lessons(tm
     resumed = runner.invoke(app, ["train", str(cfg), "--run-dir", str(run), "--resume", "--total-timesteps", "1536",
                                   "--no-progress"])  # fmt: skip
     assert resumed.exit_code == 0, resumed.output
+    # the summary says where each parameter's lessons ended: the last change the CSV logged, of 7
+    last = {r["parameter"]: int(r["lesson"]) for r in read_csv(run / "curriculum.csv")}
+    reached = json.loads((run / "summary.json").read_text())["curriculum"]
+    assert reached == {p: {"lesson": last.get(p, 0), "of": 7} for p in curriculum["environment_parameters"]}
 
 
 def test_batched_vec_env_trains_like_the_reference(tmp_path, tiny_run):
