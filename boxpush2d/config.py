@@ -208,8 +208,9 @@ def _loc_text(loc: tuple[Any, ...], raw: Any) -> str:
                 node = None
             parts.append(label)
         else:
-            # Pydantic inserts union-member tags such as 'rect' into locations; they are not keys.
-            if isinstance(node, dict) and item not in node and parts and _is_tag(item):
+            # Pydantic inserts union-member tags such as 'rect' (or a discriminated union's `kind`
+            # value, e.g. a goal's 'box_pose') into locations; they are not keys.
+            if isinstance(node, dict) and item not in node and parts and (_is_tag(item) or node.get("kind") == item):
                 continue
             parts.append(("." if parts else "") + str(item))
             node = node.get(item) if isinstance(node, dict) else None
@@ -285,8 +286,12 @@ def _field_at(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[tuple[Any, 
     tp: Any = model
     found = None
     for i, item in enumerate(loc):
-        if get_origin(tp) in (typing.Union, types.UnionType):
-            members = [a for a in get_args(tp) if isinstance(a, type) and issubclass(a, BaseModel)]
+        members = _union_models(tp)
+        if members:
+            tagged = [m for m in members if "kind" in m.model_fields and m.model_fields["kind"].default == item]
+            if tagged:  # a discriminated union's tag: the member of that kind
+                tp = tagged[0]
+                continue
             tp = next((m for m in members if isinstance(item, str) and item in m.model_fields), tp)
         if isinstance(item, str) and isinstance(tp, type) and issubclass(tp, BaseModel):
             if item not in tp.model_fields:
@@ -301,6 +306,23 @@ def _field_at(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[tuple[Any, 
         else:
             break
     return found
+
+
+def _union_models(tp: Any) -> list[type[BaseModel]]:
+    """The model classes of a union (through Annotated and nested unions); [] if `tp` is no union."""
+    while get_origin(tp) is Annotated:
+        tp = get_args(tp)[0]
+    if get_origin(tp) not in (typing.Union, types.UnionType):
+        return []
+    out = []
+    for a in get_args(tp):
+        while get_origin(a) is Annotated:
+            a = get_args(a)[0]
+        if isinstance(a, type) and issubclass(a, BaseModel):
+            out.append(a)
+        else:
+            out += _union_models(a)
+    return out
 
 
 def form_of(info: FieldInfo) -> str:

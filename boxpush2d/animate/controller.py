@@ -42,11 +42,10 @@ from boxpush2d.animate.planner import (
 from boxpush2d.animate.scripted import box_gap
 from boxpush2d.animate.settle import SETTLE_ACTION_MODE, Rester, SettleConfig, Settler, angle_error
 from boxpush2d.config import Closed
-from boxpush2d.envs import goals as goal_measures
 from boxpush2d.envs.base import behind_box_goal
 from boxpush2d.episodes import Episode, EpisodeRecorder
 from boxpush2d.errors import BoxPushError
-from boxpush2d.scenes.spec import Goal, SceneSpec
+from boxpush2d.scenes.spec import AgentReachGoal, BoxPoseGoal, Goal, SceneSpec
 
 Policy = Callable[[np.ndarray], Any]
 PUSH_ENVS = ("boxpush2d/Push-v0", "boxpush2d/PushDense-v0")
@@ -209,7 +208,7 @@ class Animator:
         kwargs.update(
             scene=scene,
             randomize={"box_angle": False, "goal_angle": False, "agent_angle": False},
-            goal="behind_box" if kind == "navigate" and goal.kind == "box_pose" else "scene",
+            goal="behind_box" if kind == "navigate" and isinstance(goal, BoxPoseGoal) else "scene",
             max_steps=10**9,
             reward_floor=None,
         )
@@ -284,9 +283,7 @@ class Animator:
             target = behind_box_goal(spec).goal.position
             tolerance = {"position": self.config.planner.tolerance}
             for p in walk_waypoints(spec, target, self.config.planner):
-                outcome = self._phase(
-                    "navigate", box, Goal(kind="agent_reach", position=p, tolerance=tolerance), deadline, leg
-                )
+                outcome = self._phase("navigate", box, AgentReachGoal(position=p, tolerance=tolerance), deadline, leg)
                 if outcome == "budget":
                     return outcome
                 if outcome == "timeout":
@@ -383,7 +380,7 @@ class Animator:
         from boxpush2d.physics import World
 
         spec = self._now(box, goal)
-        finished = goal_measures.is_finished(spec, World(spec), spec.agent().name, False)
+        finished = spec.goal.finished(spec, World(spec), spec.agent().name, False)
         return finished or self._passed(*self.poses[box][:2], line)
 
     # --- the whole animation --------------------------------------------------------------------
@@ -481,7 +478,7 @@ class Animator:
             if free is None:
                 return f"jammed at {fmt_point(where)}"
             tried.append((where, math.atan2(free[1] - where[1], free[0] - where[0])))
-            unjam = Goal(kind="box_pose", box=box, position=free, tolerance={"position": cfg.recovery_tolerance})
+            unjam = BoxPoseGoal(box=box, position=free, tolerance={"position": cfg.recovery_tolerance})
             if self._follow(direct_plan(self._now(box, unjam), box, unjam), deadline, leg=-1) == "budget":
                 return f"timed out at {fmt_point(self.poses[box])}"
 

@@ -23,7 +23,7 @@ from boxpush2d.config import Closed
 from boxpush2d.errors import BoxPushError
 from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
 from boxpush2d.scenes.paths import shortest_path
-from boxpush2d.scenes.spec import Goal, SceneSpec
+from boxpush2d.scenes.spec import BoxPoseGoal, Goal, SceneSpec
 from boxpush2d.scenes.validation import box_clearance
 
 _GRID_SLACK = 0.98  # as in validation: a gap of exactly the clearance stays passable
@@ -71,7 +71,7 @@ class BoxPlan:
             angle = self.angles[i] if i < len(self.angles) else None
             tol = {"position": self.tolerance, "angle": self.turn_tolerance if angle is not None else 0.26}
             extra = {"angle": angle, "symmetric": True} if angle is not None else {}
-            mids.append(Goal(kind="box_pose", box=self.box, position=p, tolerance=tol, **extra))
+            mids.append(BoxPoseGoal(box=self.box, position=p, tolerance=tol, **extra))
         return [*mids, self.goal]
 
     def oriented(self, i: int) -> bool:

@@ -18,7 +18,6 @@ from gymnasium import spaces
 from pydantic import Field
 
 from boxpush2d.config import MAX_IMAGE_SIDE, Closed, parse_model, set_dotted, unknown_name_message
-from boxpush2d.envs import goals
 from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.observations import PARTS, require_parts
 from boxpush2d.errors import ConfigError
@@ -30,7 +29,7 @@ from boxpush2d.scenes import FAMILIES, resolve
 from boxpush2d.scenes.generators import family_params
 from boxpush2d.scenes.geometry import wrap_angle
 from boxpush2d.scenes.jitter import Jitter, jitter_scene
-from boxpush2d.scenes.spec import SceneSpec
+from boxpush2d.scenes.spec import AgentReachGoal, SceneSpec
 
 OBSTACLE_KINDS = ("agent-obstacle", "agent-wall", "box-obstacle", "box-wall")
 # What a curriculum may change between episodes; the rest fixes the spaces and stays.
@@ -147,7 +146,7 @@ class BoxPushEnv(gym.Env):
         if r.box_angle and spec.boxes:
             boxes = tuple(b.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))}) for b in spec.boxes)
             spec = spec.replace(boxes=boxes)
-        if r.goal_angle and spec.goal is not None and spec.goal.kind == "box_pose":
+        if r.goal_angle and spec.goal is not None and spec.goal.oriented:
             spec = spec.replace(goal=spec.goal.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))}))
         if r.agent_angle:
             agents = tuple(a.model_copy(update={"angle": float(rng.uniform(-math.pi, math.pi))}) for a in spec.agents)
@@ -165,8 +164,8 @@ class BoxPushEnv(gym.Env):
                     f"which scene '{spec.name}' cannot tunnel; lower physics_dt"
                 ]  # fmt: skip
             )
-        self.agent_name = spec.agent(spec.goal.agent).name
-        self.box_name = goals.goal_box_name(spec)
+        self.agent_name = spec.goal.agent_name(spec)
+        self.box_name = spec.goal.box_name(spec)
         self.sensors: dict[str, RaySensor] = {}
         if cfg.sensors.agent is not None:
             self.sensors["agent"] = RaySensor(cfg.sensors.agent, self.world, self.agent_name)
@@ -188,10 +187,10 @@ class BoxPushEnv(gym.Env):
 
     # --- goal measures used by observations -------------------------------------------------
     def goal_point(self) -> tuple[float, float]:
-        return goals.goal_point(self.scene)
+        return self.scene.goal.point()
 
     def orientation_error(self) -> float:
-        return goals.orientation_error(self.scene, self.world)
+        return self.scene.goal.orientation_error(self.scene, self.world)
 
     def _snap(self) -> Snapshot:
         w = self.world
@@ -200,7 +199,7 @@ class BoxPushEnv(gym.Env):
             agent_velocity=np.array([w.velocity(self.agent_name)]),
             box=np.array([w.pose(self.box_name) if self.box_name else (0.0, 0.0, 0.0)]),
             has_box=np.array([self.box_name is not None]),
-            goal_distance=np.array([goals.goal_distance(self.scene, w, self.agent_name)]),
+            goal_distance=np.array([self.scene.goal.distance(self.scene, w, self.agent_name)]),
             orientation_error=np.array([self.orientation_error()]),
         )
 
@@ -289,6 +288,7 @@ class BoxPushEnv(gym.Env):
         collisions_began = agent_began = 0
         impact = energy = 0.0
         agent_mass = self.scene.agent(self.agent_name).mass
+        target = self.scene.goal.target_square()
         for _ in range(cfg.decision_period):
             _, _, heading = self.world.pose(self.agent_name)
             c, s = math.cos(heading), math.sin(heading)
@@ -312,12 +312,12 @@ class BoxPushEnv(gym.Env):
                 if contact.began:
                     began.append(contact.kind)
             energy += sum(self.world.step_energy.values())
-            if self.scene.goal.kind == "touch_target" and self.world.touching_target(self.agent_name):
+            if target is not None and self.world.touching_target(self.agent_name):
                 touched = True
         self.steps += 1
         self.episode_collisions += agent_began
         self.episode_energy += energy
-        success = goals.is_finished(self.scene, self.world, self.agent_name, touched)
+        success = self.scene.goal.finished(self.scene, self.world, self.agent_name, touched)
         self.targets += int(touched)
         prev, cur = self._snapshot, self._snap()
         self._snapshot = cur
@@ -380,8 +380,7 @@ class BoxPushEnv(gym.Env):
             time=float(self.world.time),
             zone=self.world.zone_at(bx[0], bx[1]) if bx else None,
         )
-        if self.scene.goal.kind == "box_outside_circle":
-            info["box_outside"] = goals.box_outside(self.scene, self.world)
+        info.update(self.scene.goal.outcome(self.scene, self.world))
         return info
 
     def render(self):
@@ -414,15 +413,13 @@ def observation_value(image: np.ndarray, vector: np.ndarray) -> dict[str, np.nda
 
 def behind_box_goal(spec: SceneSpec, margin: float = 0.3) -> SceneSpec:
     """An agent_reach goal at the box's pushing side: behind it, opposite the box's goal."""
-    from boxpush2d.scenes.spec import Goal
-
-    box = spec.box(spec.goal.box if spec.goal is not None else None)
-    gx, gy = goals.goal_point(spec) if spec.goal is not None else (spec.arena.width / 2, spec.arena.height / 2)
+    box = spec.box(spec.goal.box_name(spec) if spec.goal is not None else None)
+    gx, gy = spec.goal.point() if spec.goal is not None else (spec.arena.width / 2, spec.arena.height / 2)
     ang = math.atan2(gy - box.position[1], gx - box.position[0])
     back = 0.5 * math.hypot(*box.size) + spec.agent().radius + margin
     pos = (box.position[0] - back * math.cos(ang), box.position[1] - back * math.sin(ang))
     w, h = spec.arena.width, spec.arena.height
     r = spec.agent().radius
     pos = (min(max(pos[0], r), w - r), min(max(pos[1], r), h - r))
-    goal = Goal(kind="agent_reach", position=pos, tolerance={"position": 0.5, "angle": 0.26})
+    goal = AgentReachGoal(position=pos, tolerance={"position": 0.5, "angle": 0.26})
     return spec.replace(goal=goal, meta={**spec.meta, "facing": wrap_angle(ang)})

@@ -51,13 +51,13 @@ from boxpush2d.physics.world import ITERATIONS, G, World
 from boxpush2d.rewards import StepContext
 from boxpush2d.rewards.compose import EnergyNormaliser, weighted_terms
 from boxpush2d.rewards.context import Snapshot, stack_params
+from boxpush2d.scenes.goals import BoxOutsideCircleGoal
 
 SENSOR_KEYS = ("agent", "box")
 KINDS = ("agent", "box", "obstacle", "wall")  # entity kind codes 0..3; 4: sensor shapes (no contacts)
 PAIR_KINDS = tuple(f"{a}-{b}" for a in KINDS for b in KINDS)  # code 4 * a + b
 # classify_contacts spells these codes out: agent-obstacle, agent-wall, box-obstacle, box-wall; agent-box
 assert [PAIR_KINDS.index(k) for k in OBSTACLE_KINDS] == [2, 3, 6, 7] and PAIR_KINDS.index("agent-box") == 1
-GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_in_region", "box_outside_circle")
 NO_BOX = -(1 << 40)  # an entity index no entity has
 PITCH_FACTOR, PITCH_MIN = 8.0, 400.0  # [m] worlds sit this far apart: no ray or body reaches the next
 _F = pb.BodyFields
@@ -313,7 +313,7 @@ class Core:
         self._zone_names[i, : len(zones)] = [z.name for z in zones]  # index -1 (no zone) reads the last: None
         # goal
         g = spec.goal
-        gk = GOAL_KINDS.index(g.kind)
+        k = g.kernel(spec)
         self.goal_kind = pad.get("goal_kind", (), np.int64)
         self.goal_point = pad.get("goal_point", (2,))
         self.tol = pad.get("tol", (2,))
@@ -322,26 +322,26 @@ class Core:
         self.symmetric = pad.get("symmetric", (), bool)
         self.center = pad.get("center", (2,))
         self.radius = pad.get("radius", ())
-        self.goal_kind[i] = gk
+        self.goal_kind[i] = k.code
         self.goal_point[i] = slot.goal_point()
-        self.tol[i] = (g.tolerance.position, g.tolerance.angle)
-        self.has_angle[i] = g.kind == "box_pose" and g.angle is not None
-        self.goal_angle[i] = g.angle if self.has_angle[i] else 0.0
-        self.symmetric[i] = bool(g.symmetric) if self.has_angle[i] else False
-        self.center[i] = g.center if g.center is not None else (0.0, 0.0)
-        self.radius[i] = g.radius if g.radius is not None else 0.0
-        region = np.asarray(g.polygon if g.polygon is not None else [(0.0, 0.0)], dtype=float)
+        self.tol[i] = k.tolerance
+        self.has_angle[i] = k.angle is not None
+        self.goal_angle[i] = k.angle if self.has_angle[i] else 0.0
+        self.symmetric[i] = bool(k.symmetric) if self.has_angle[i] else False
+        self.center[i] = k.center
+        self.radius[i] = k.radius
+        region = np.asarray(k.region if k.region is not None else [(0.0, 0.0)], dtype=float)
         self.region = pad.get("region", (len(region), 2))
         self.region_nv = pad.get("region_nv", (), np.int64)
         self.region[i, : len(region)] = region
-        self.region_nv[i] = len(region) if g.polygon is not None else 0
+        self.region_nv[i] = len(region) if k.region is not None else 0
         nb = len(spec.boxes)
         self.box_rows = pad.get("box_rows", (max(nb, 1),), np.int64)
         self.eligible = pad.get("eligible", (max(nb, 1),), bool)
         self.n_boxes = pad.get("n_boxes", (), np.int64)
         self.box_rows[i, :nb] = [rows[b.name] for b in spec.boxes]
-        if g.kind == "box_outside_circle":
-            allowed = set(g.boxes) if g.boxes else {b.name for b in spec.boxes}
+        if k.eligible is not None:
+            allowed = set(k.eligible)
             self.eligible[i] = False
             self.eligible[i, :nb] = [b.name in allowed for b in spec.boxes]
         self.n_boxes[i] = nb
@@ -352,12 +352,12 @@ class Core:
         self._box_names[i, :] = None
         self._box_names[i, :nb] = [b.name for b in spec.boxes]
         self.orient_row = pad.get("orient_row", (), np.int64)
-        self.orient_row[i] = rows[spec.box(g.box).name] if self.has_angle[i] else self.box_row[i]
+        self.orient_row[i] = rows[g.box_name(spec)] if self.has_angle[i] else self.box_row[i]
         self.box_size = pad.get("box_size", (2,))
         self.box_size[i] = spec.box(slot.box_name).size if slot.box_name is not None else (0.0, 0.0)
         self.diag = pad.get("diag", (), float, 1.0)
         self.diag[i] = slot.diagonal
-        target = g.target if g.kind == "touch_target" else None
+        target = g.target_square()
         tv = np.asarray(goals_target_polygon(target), dtype=float)
         self.t_verts = pad.get("t_verts", (len(tv), 2))
         self.t_norms = pad.get("t_norms", (len(tv), 2))
@@ -685,7 +685,7 @@ class Core:
                                     "touching", "events")}  # fmt: skip
         cap.update(episode_energy=self.episode_energy.copy(), collisions=self.episode_collisions.copy(),
                    targets=self.targets.copy(), time=self.time.copy(), weights=list(self.weights),
-                   outside_goal=self.goal_kind == GOAL_KINDS.index("box_outside_circle"),
+                   outside_goal=self.goal_kind == BoxOutsideCircleGoal.code,
                    zone_names=self._zone_names, box_names=self._box_names)  # fmt: skip
         zone = np.full(self.n, -1, dtype=np.int64)
         if self.n_zones.max(initial=0) > 0:
@@ -762,4 +762,4 @@ def goals_target_polygon(target) -> list:
     return [tuple(p) for p in target_polygon(target)]
 
 
-__all__ = ["GOAL_KINDS", "PAIR_KINDS", "Core", "assemble", "slot_class", "task_class"]
+__all__ = ["PAIR_KINDS", "Core", "assemble", "slot_class", "task_class"]

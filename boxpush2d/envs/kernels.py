@@ -25,7 +25,7 @@ def _wrap(a):
 
 @njit(cache=True)
 def _inside(x, y, verts, n):
-    """boxpush2d.physics.world.point_in_polygon over the first n vertices."""
+    """boxpush2d.scenes.geometry.point_in_polygon over the first n vertices."""
     inside = False
     for i in range(n):
         x1 = verts[i, 0]
@@ -169,7 +169,8 @@ def guard_bodies(rec, body_world, body_rec, active, offset, arena):
 def goal_tests(state, agent_row, box_row, kind, point, tol_pos, tol_ang, has_angle, angle, symmetric, center,
                radius, region, region_nv, eligible, n_boxes, box_rows, touched, dist, phi, success,
                outside):  # fmt: skip
-    """boxpush2d.envs.goals for every world: d^t, phi, finished, and the first box out of the circle."""
+    """The goal classes' measures (scenes/goals.py) for every world: d^t, phi, finished, and the first box
+    out of the circle. `kind` holds each class's `code`."""
     for i in range(kind.shape[0]):
         k = kind[i]
         ax = state[i, agent_row[i], 0]

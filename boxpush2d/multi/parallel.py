@@ -44,11 +44,13 @@ from boxpush2d.errors import ConfigError
 from boxpush2d.multi.scene import CollabParams, collab_scene
 from boxpush2d.physics import RaySensor, RaySensorConfig, World
 from boxpush2d.physics.raycast import BodyStates, RayBatch
-from boxpush2d.physics.world import G, point_in_polygon
+from boxpush2d.physics.world import G
 from boxpush2d.rewards import RewardParams, Snapshot, StepContext, resolve_weights
 from boxpush2d.rewards.compose import EnergyNormaliser, weighted_terms
 from boxpush2d.rewards.context import stack_params
 from boxpush2d.scenes import resolve
+from boxpush2d.scenes.geometry import point_in_polygon
+from boxpush2d.scenes.goals import BoxInRegionGoal
 from boxpush2d.scenes.spec import SceneSpec
 
 TAGS = ("obstacle", "wall", "box", "agent")
@@ -130,7 +132,7 @@ class MultiPushEnv(ParallelEnv):
             spec = collab_scene(rng, parse_model(CollabParams, cfg.scene_params, "scene_params"))
         else:
             spec = resolve(cfg.scene, rng, cfg.scene_params or None)
-        if spec.goal is None or spec.goal.kind != "box_in_region" or not spec.boxes:
+        if not isinstance(spec.goal, BoxInRegionGoal) or not spec.boxes:
             raise ConfigError([f"scene: '{spec.name}' has no boxes or no box_in_region goal; the multi-agent push "
                                "needs both (or use the generated 'push_collab')"])  # fmt: skip
         return spec

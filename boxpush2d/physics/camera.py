@@ -190,6 +190,7 @@ def scene_shapes(spec, names: Sequence[str]) -> list[tuple[int, int, np.ndarray,
     shape the camera draws, in the frame renderer's painting order."""
     from boxpush2d.render.frames import GOAL, REGION, TARGET, WALL, friction_shade
     from boxpush2d.scenes.geometry import obstacle_polygon, rect_polygon, target_polygon
+    from boxpush2d.scenes.goals import Disc, Region
 
     out = []
 
@@ -204,12 +205,13 @@ def scene_shapes(spec, names: Sequence[str]) -> list[tuple[int, int, np.ndarray,
         poly(z.polygon, None, friction_shade(z.friction))
     g = spec.goal
     if g is not None:
-        if g.kind in ("box_pose", "agent_reach"):
-            out.append((KIND_CIRCLE, -1, np.array([g.position], dtype=float), g.tolerance.position, "goal", GOAL))
-        elif g.kind == "box_in_region":
-            poly(g.polygon, "goal", REGION)
-        if g.target is not None:
-            poly(target_polygon(g.target), g.target.tag, TARGET)
+        region, target = g.sensor_region(), g.target_square()
+        if isinstance(region, Disc):
+            out.append((KIND_CIRCLE, -1, np.array([region.center], dtype=float), region.radius, "goal", GOAL))
+        elif isinstance(region, Region):
+            poly(region.polygon, "goal", REGION)
+        if target is not None:
+            poly(target_polygon(target), target.tag, TARGET)
     for ob in spec.obstacles:
         poly(obstacle_polygon(ob), ob.tag, ob.color)
     for b in spec.boxes:

@@ -18,7 +18,8 @@ import pymunk
 from boxpush2d.errors import PhysicsGuardError
 from boxpush2d.physics import categories as cat
 from boxpush2d.physics.contacts import Contact, ContactLedger, pair_key
-from boxpush2d.scenes.geometry import obstacle_polygon, rect_polygon, target_polygon
+from boxpush2d.scenes.geometry import obstacle_polygon, point_in_polygon, rect_polygon, target_polygon
+from boxpush2d.scenes.goals import Disc, Region
 from boxpush2d.scenes.spec import SceneSpec
 
 G = 9.81  # [m/s^2] gravity, acting only through the floor's normal force
@@ -122,12 +123,14 @@ class World:
         g = self.spec.goal
         if g is None:
             return
-        if g.target is not None:
-            self._static_poly(target_polygon(g.target), "target", "target", g.target.tag, sensor=True)
-        if g.kind in ("box_pose", "agent_reach"):
-            shape = pymunk.Circle(self._static_body("goal"), g.tolerance.position, self._shift([g.position])[0])
-        elif g.kind == "box_in_region":
-            shape = pymunk.Poly(self._static_body("goal"), self._shift(g.polygon))
+        target = g.target_square()
+        if target is not None:
+            self._static_poly(target_polygon(target), "target", "target", target.tag, sensor=True)
+        region = g.sensor_region()
+        if isinstance(region, Disc):
+            shape = pymunk.Circle(self._static_body("goal"), region.radius, self._shift([region.center])[0])
+        elif isinstance(region, Region):
+            shape = pymunk.Poly(self._static_body("goal"), self._shift(region.polygon))
         else:
             return
         shape.sensor = True
@@ -362,17 +365,6 @@ class World:
             a = rec.body.angle
             if not (0.0 <= x <= w and 0.0 <= y <= h and a - a == 0.0):
                 raise PhysicsGuardError("; ".join(self.problems()))
-
-
-def point_in_polygon(x: float, y: float, poly) -> bool:
-    inside = False
-    n = len(poly)
-    for i in range(n):
-        x1, y1 = poly[i]
-        x2, y2 = poly[(i + 1) % n]
-        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
-            inside = not inside
-    return inside
 
 
 def box_footprint(world: World, name: str) -> np.ndarray:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from boxpush2d.scenes.geometry import obstacle_polygon, rect_polygon, target_polygon
+from boxpush2d.scenes.geometry import obstacle_polygon, rect_polygon
 from boxpush2d.scenes.spec import SceneSpec
 
 _SHIFT = 4
@@ -165,10 +165,10 @@ class FrameRenderer:
         _poly(img, view, [(0, 0), (w, 0), (w, h), (0, h)], friction_shade(spec.floor.friction))
         for z in spec.floor.zones:
             _poly(img, view, z.polygon, friction_shade(z.friction))
-        if spec.goal is not None:
-            _draw_goal(img, view, spec)
-        for g in spec.goals:  # the further box goals (the animation delivers them in turn)
-            _draw_box_pose(img, view, spec, g)
+        painter = _GoalPainter(img, view)
+        # the goal, then the further box goals of `goals` (the animation delivers them in turn)
+        for g in ((spec.goal,) if spec.goal is not None else ()) + spec.goals:
+            g.draw(painter, spec)
         for ob in spec.obstacles:
             _poly(img, view, obstacle_polygon(ob), ob.color)
         if self.look.scale_bar:
@@ -297,33 +297,30 @@ def render_scene(
     return FrameRenderer(spec, size, look).draw(poses, rays, trails, hud, title)
 
 
-def _tolerance_circle(img, view: View, goal, thickness: int) -> None:
-    # a tolerance wider than the frame is drawn as a circle just past it (cv2 takes C ints only)
-    radius = max(2, min(round(goal.tolerance.position * view.scale), 4 * max(img.shape[:2])))
-    cv2.circle(img, view.pt(goal.position), radius, GOAL, thickness, cv2.LINE_AA)
+class _GoalPainter:
+    """The goal marks (scenes.goals.GoalCanvas) drawn into a frame."""
 
+    def __init__(self, img: np.ndarray, view: View):
+        self.img, self.view = img, view
 
-def _draw_box_pose(img, view: View, spec: SceneSpec, g) -> None:
-    box = spec.box(g.box)
-    _tolerance_circle(img, view, g, 1)
-    if g.angle is not None:
-        _poly(img, view, rect_polygon(g.position, box.size, g.angle), GOAL, filled=False, thickness=2)
-        _arrow(img, view, *g.position, g.angle, 0.6 * box.size[0], GOAL)
+    def tolerance(self, center, radius: float, bold: bool) -> None:
+        # a tolerance wider than the frame is drawn as a circle just past it (cv2 takes C ints only)
+        px = max(2, min(round(radius * self.view.scale), 4 * max(self.img.shape[:2])))
+        cv2.circle(self.img, self.view.pt(center), px, GOAL, 2 if bold else 1, cv2.LINE_AA)
 
+    def pose(self, outline: np.ndarray, position, angle: float, arrow: float) -> None:
+        _poly(self.img, self.view, outline, GOAL, filled=False, thickness=2)
+        _arrow(self.img, self.view, *position, angle, arrow, GOAL)
 
-def _draw_goal(img, view: View, spec: SceneSpec) -> None:
-    g = spec.goal
-    if g.kind == "box_pose":
-        _draw_box_pose(img, view, spec, g)
-    elif g.kind == "agent_reach":
-        _tolerance_circle(img, view, g, 2)
-    elif g.kind == "touch_target":
-        _poly(img, view, target_polygon(g.target), TARGET)
-    elif g.kind == "box_in_region":
-        _poly(img, view, g.polygon, REGION)
-        _poly(img, view, g.polygon, GOAL, filled=False, thickness=2)
-    elif g.kind == "box_outside_circle":
-        cv2.circle(img, view.pt(g.center), round(g.radius * view.scale), GOAL, 2, cv2.LINE_AA)
+    def target(self, polygon: np.ndarray) -> None:
+        _poly(self.img, self.view, polygon, TARGET)
+
+    def region(self, polygon) -> None:
+        _poly(self.img, self.view, polygon, REGION)
+        _poly(self.img, self.view, polygon, GOAL, filled=False, thickness=2)
+
+    def circle(self, center, radius: float) -> None:
+        cv2.circle(self.img, self.view.pt(center), round(radius * self.view.scale), GOAL, 2, cv2.LINE_AA)
 
 
 def sheet(images: Sequence[np.ndarray], cols: int = 4, pad: int = 4) -> np.ndarray:

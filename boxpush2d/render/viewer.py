@@ -37,7 +37,7 @@ from boxpush2d.render.meshes import (
     flat,
     prism,
 )
-from boxpush2d.scenes.geometry import ccw, obstacle_polygon, rect_polygon, target_polygon
+from boxpush2d.scenes.geometry import ccw, obstacle_polygon, rect_polygon
 from boxpush2d.scenes.spec import SceneSpec
 
 PATH_Z = 0.04  # [m] lines drawn on the floor sit just above the zones
@@ -209,26 +209,8 @@ class SceneDrawer:
         }
 
     def _draw_goal(self, spec: SceneSpec) -> None:
-        g = spec.goal
-        if g is None:
-            return
-        z = PATH_Z
-        if g.kind in ("box_pose", "agent_reach"):
-            self._lines("/scene/goal/tolerance", loop_segments(circle(g.position, g.tolerance.position), z), GOAL)
-        if g.kind == "box_pose" and g.angle is not None:
-            box = spec.box(g.box)
-            outline = rect_polygon(g.position, box.size, g.angle)
-            self._mesh("/scene/goal/ghost", prism(outline, 0, 0.3 * BOX_HEIGHT), GOAL, opacity=0.25)
-            tip = np.array(g.position) + 0.6 * box.size[0] * np.array([math.cos(g.angle), math.sin(g.angle)])
-            arrow = np.array([[[*g.position, z], [*tip, z]]], dtype=np.float32)
-            self._lines("/scene/goal/outline", np.concatenate([loop_segments(outline, z), arrow]), GOAL)
-        elif g.kind == "touch_target":
-            self._mesh("/scene/goal/target", prism(target_polygon(g.target), 0, TARGET_HEIGHT), TARGET)
-        elif g.kind == "box_in_region":
-            self._mesh("/scene/goal/region", flat(g.polygon, 0.02), (200, 235, 200))
-            self._lines("/scene/goal/outline", loop_segments(ccw(g.polygon), z), GOAL)
-        elif g.kind == "box_outside_circle":
-            self._lines("/scene/goal/circle", loop_segments(circle(g.center, g.radius), z), GOAL)
+        if spec.goal is not None:
+            spec.goal.draw(_GoalMarks(self), spec)
 
     def _draw_body(self, spec: SceneSpec, name: str) -> None:
         frame = self.scene.add_frame(f"/bodies/{name}", show_axes=False)
@@ -266,6 +248,33 @@ class SceneDrawer:
 
 # --- the live viewer ------------------------------------------------------------------------------
 @dataclass
+class _GoalMarks:
+    """The goal marks (scenes.goals.GoalCanvas) as scene nodes of a SceneDrawer."""
+
+    def __init__(self, drawer: SceneDrawer):
+        self.drawer = drawer
+
+    def tolerance(self, center, radius: float, bold: bool) -> None:
+        self.drawer._lines("/scene/goal/tolerance", loop_segments(circle(center, radius), PATH_Z), GOAL)
+
+    def pose(self, outline: np.ndarray, position, angle: float, arrow: float) -> None:
+        z = PATH_Z
+        self.drawer._mesh("/scene/goal/ghost", prism(outline, 0, 0.3 * BOX_HEIGHT), GOAL, opacity=0.25)
+        tip = np.array(position) + arrow * np.array([math.cos(angle), math.sin(angle)])
+        shaft = np.array([[[*position, z], [*tip, z]]], dtype=np.float32)
+        self.drawer._lines("/scene/goal/outline", np.concatenate([loop_segments(outline, z), shaft]), GOAL)
+
+    def target(self, polygon: np.ndarray) -> None:
+        self.drawer._mesh("/scene/goal/target", prism(polygon, 0, TARGET_HEIGHT), TARGET)
+
+    def region(self, polygon) -> None:
+        self.drawer._mesh("/scene/goal/region", flat(polygon, 0.02), (200, 235, 200))
+        self.drawer._lines("/scene/goal/outline", loop_segments(ccw(polygon), PATH_Z), GOAL)
+
+    def circle(self, center, radius: float) -> None:
+        self.drawer._lines("/scene/goal/circle", loop_segments(circle(center, radius), PATH_Z), GOAL)
+
+
 class ViewerHandle:
     """A running viewer. `stop()` ends its player thread and its server."""
 

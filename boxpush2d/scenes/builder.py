@@ -15,7 +15,7 @@ from boxpush2d.scenes.geometry import (
     rect_polygon,
     target_polygon,
 )
-from boxpush2d.scenes.spec import Agent, Arena, Box, Floor, Goal, Obstacle, SceneSpec, Target, Zone
+from boxpush2d.scenes.spec import Agent, Arena, Box, Floor, Goal, Obstacle, SceneSpec, Target, Zone, make_goal
 
 
 class SceneBuilder:
@@ -63,8 +63,8 @@ class SceneBuilder:
         self.boxes.append(Box(position=_v(position), size=_v(size), angle=float(angle), **props))
 
     def set_goal(self, **fields: Any) -> None:
-        self.goal = Goal(**fields)
-        self._target = self.goal.target
+        self.goal = make_goal(fields)
+        self._target = self.goal.target_square()
 
     # --- free space -------------------------------------------------------------------------
     def _footprints(self) -> list[np.ndarray]:

@@ -7,10 +7,12 @@ overlap uses the separating-axis theorem; floor zones may be concave (point test
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from boxpush2d.scenes.spec import Box, Obstacle, SceneSpec, Target
+if TYPE_CHECKING:  # the goal kinds in the schema use this module's geometry
+    from boxpush2d.scenes.spec import Box, Obstacle, SceneSpec, Target
 
 
 def rect_polygon(center, size, angle: float = 0.0) -> np.ndarray:
@@ -112,6 +114,18 @@ def points_in_polygon(points: np.ndarray, poly) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         x_cross = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
     return np.count_nonzero(straddles & (x < x_cross), axis=1) % 2 == 1
+
+
+def point_in_polygon(x: float, y: float, poly) -> bool:
+    """Even-odd test of one point (the scalar twin of `points_in_polygon`, kept for its exact floats)."""
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        x1, y1 = poly[i]
+        x2, y2 = poly[(i + 1) % n]
+        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
+            inside = not inside
+    return inside
 
 
 def inside_arena(poly: np.ndarray, spec: SceneSpec, margin: float = 0.0) -> bool:

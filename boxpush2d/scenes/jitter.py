@@ -49,7 +49,7 @@ def jitter_scene(spec: SceneSpec, rng: np.random.Generator, j: Jitter) -> SceneS
     if not moved_names:
         return spec
     goals = {g.box if g.box is not None else spec.box(None).name: g for g in spec.box_goals()}
-    agent = spec.agent(spec.goal.agent if spec.goal is not None else None)
+    agent = spec.agent(spec.goal.agent_name(spec) if spec.goal is not None else None)
     for _ in range(j.tries):
         b = SceneBuilder.around(spec, keep_boxes=[x.name for x in spec.boxes if x.name not in moved_names])
         b.agents = [a for a in spec.agents if a.name != agent.name]  # the others stay where they are authored

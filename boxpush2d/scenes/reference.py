@@ -10,17 +10,21 @@ from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
 from boxpush2d.config import form_of
-from boxpush2d.scenes.spec import Agent, Arena, Box, Floor, Goal, Obstacle, SceneSpec, Target, Tolerance, Zone
+from boxpush2d.scenes.goals import GOAL_CLASSES, BoxPoseGoal
+from boxpush2d.scenes.spec import Agent, Arena, Box, Floor, Obstacle, SceneSpec, Target, Tolerance, Zone
 
-MODELS: tuple[type[BaseModel], ...] = (SceneSpec, Arena, Floor, Zone, Agent, Box, Obstacle, Goal, Tolerance, Target)
+MODELS: tuple[type[BaseModel], ...] = (SceneSpec, Arena, Floor, Zone, Agent, Box, Obstacle, *GOAL_CLASSES, Tolerance,
+                                       Target)  # fmt: skip
 KEYS = {SceneSpec: "the file", Arena: "arena", Floor: "floor", Zone: "floor.zones[]", Agent: "agents[]",
-        Box: "boxes[]", Obstacle: "obstacles[]", Goal: "goal, goals[]", Tolerance: "goal.tolerance",
-        Target: "goal.target"}  # fmt: skip
+        Box: "boxes[]", Obstacle: "obstacles[]", Tolerance: "goal.tolerance", Target: "goal.target",
+        **{c: f"goal with kind: {c.model_fields['kind'].default}" for c in GOAL_CLASSES}}  # fmt: skip
+KEYS[BoxPoseGoal] += "; also goals[]"
 START, END = "<!-- scene-reference:start -->", "<!-- scene-reference:end -->"
 
 
-def _default(info) -> str:
-    if info.is_required():
+def _default(info, name: str) -> str:
+    if info.is_required() or name == "kind":  # a goal's kind has a default for code only
+        return "required"
         return "required"
     value = info.default if info.default is not PydanticUndefined else info.default_factory()
     if isinstance(value, BaseModel):
@@ -40,7 +44,7 @@ def reference() -> str:
         out.append("|---|---|---|---|")
         for name, info in model.model_fields.items():
             desc = (info.description or "").replace("|", "\\|").replace("\n", " ")
-            out.append(f"| `{name}` | {form_of(info)} | {_default(info)} | {desc} |")
+            out.append(f"| `{name}` | {form_of(info)} | {_default(info, name)} | {desc} |")
         out.append("")
     return "\n".join(out).rstrip() + "\n"
 

@@ -7,35 +7,39 @@ Units are SI: metres, kilograms, seconds, radians; angles counter-clockwise from
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 import yaml
-from pydantic import Field, model_serializer, model_validator
+from pydantic import Field, model_validator
 
-from boxpush2d.config import MAX_ARENA_SIDE, Closed, unknown_name_message
-
-PosFloat = Annotated[float, Field(gt=0)]
-# Bounds that keep a user's number from deciding a huge allocation (grids and rays are sized from
-# the arena) or a meaningless one (an angle of 1e20 rad has no float resolution left).
-MAX_ANGLE = 4 * math.pi  # [rad]
-Side = Annotated[float, Field(gt=0, le=MAX_ARENA_SIDE)]
-Angle = Annotated[float, Field(ge=-MAX_ANGLE, le=MAX_ANGLE)]  # [rad]
-# Physical ranges outside which no env can simulate the scene (a 1e-9 m wall forces a 1e-10 s step).
-MIN_FEATURE = 0.01  # [m] the thinnest box side, wall, obstacle side or agent radius
-Feature = Annotated[float, Field(ge=MIN_FEATURE, le=MAX_ARENA_SIDE)]  # [m]
-Speed = Annotated[float, Field(gt=0, le=100.0)]  # [m/s] or [rad/s]
-Mass = Annotated[float, Field(gt=0, le=1e6)]  # [kg]
-Friction = Annotated[float, Field(ge=0.0, le=2.0)]  # Coulomb coefficient, dimensionless
-Vec2 = tuple[float, float]
-Size2 = tuple[Feature, Feature]
-Polygon = Annotated[tuple[Vec2, ...], Field(min_length=3)]
-Color = tuple[
-    Annotated[int, Field(ge=0, le=255)],
-    Annotated[int, Field(ge=0, le=255)],
-    Annotated[int, Field(ge=0, le=255)],
-]
-
-GOAL_KINDS = ("box_pose", "agent_reach", "touch_target", "box_outside_circle", "box_in_region")
+from boxpush2d.config import Closed
+from boxpush2d.scenes.goals import (
+    GOAL_KINDS,
+    AgentReachGoal,
+    BoxInRegionGoal,
+    BoxOutsideCircleGoal,
+    BoxPoseGoal,
+    Goal,
+    Target,
+    Tolerance,
+    TouchTargetGoal,
+    make_goal,
+)
+from boxpush2d.scenes.units import (
+    MAX_ANGLE,
+    MIN_FEATURE,
+    Angle,
+    Color,
+    Feature,
+    Friction,
+    Mass,
+    Polygon,
+    PosFloat,
+    Side,
+    Size2,
+    Speed,
+    Vec2,
+)
 
 
 class Arena(Closed):
@@ -139,89 +143,6 @@ class Obstacle(Closed):
         return self
 
 
-class Target(Closed):
-    """A square object the agent must touch (exploration); it is a sensor, not a wall."""
-
-    position: Vec2
-    """Centre [x, y] of the target square [m]."""
-    size: Size2 = (3.0, 3.0)
-    """Side lengths [along x, along y] of the target [m]."""
-    tag: str = "target"
-    """Tag that rays report when they hit the target."""
-
-
-class Tolerance(Closed):
-    position: PosFloat = 0.5  # [m] epsilon_p
-    """Distance within which a position counts as reached, epsilon_p [m]."""
-    angle: PosFloat = 0.26  # [rad] epsilon_phi
-    """Angle within which an orientation counts as reached, epsilon_phi [rad]."""
-
-
-_GOAL_FIELDS: dict[str, tuple[set[str], set[str]]] = {
-    # kind: (required, optional)
-    "box_pose": ({"position"}, {"box", "angle", "tolerance", "symmetric"}),
-    "agent_reach": ({"position"}, {"agent", "tolerance"}),
-    "touch_target": ({"target"}, {"agent"}),
-    "box_outside_circle": ({"center", "radius"}, {"boxes"}),
-    "box_in_region": ({"polygon"}, {"box"}),
-}
-
-
-class Goal(Closed):
-    kind: Literal["box_pose", "agent_reach", "touch_target", "box_outside_circle", "box_in_region"]
-    """What finishes the episode: box_pose, agent_reach, touch_target, box_outside_circle or box_in_region."""
-    box: str | None = None  # default: the first box
-    """Name of the box the goal is about (box_pose, box_in_region); default: the first box."""
-    agent: str | None = None  # default: the first agent
-    """Name of the agent the goal is about (agent_reach, touch_target); default: the first agent."""
-    boxes: tuple[str, ...] | None = None  # box_outside_circle: which boxes count (default all)
-    """box_outside_circle: the names of the boxes that count (default: all)."""
-    position: Vec2 | None = None
-    """The goal position [x, y] [m] (box_pose: of the box's centre; agent_reach: of the agent's)."""
-    angle: Angle | None = None  # omitted: orientation is ignored (epsilon_phi -> infinity)
-    """box_pose: the box's goal orientation [rad]; omitted, orientation does not count."""
-    symmetric: bool = False  # a box's pose also matches when turned by pi
-    """box_pose: the orientation also matches turned by pi (for boxes whose two ends look alike)."""
-    tolerance: Tolerance = Tolerance()
-    """How close counts as reached: position [m] and angle [rad]."""
-    target: Target | None = None
-    """touch_target: the square the agent must touch."""
-    center: Vec2 | None = None
-    """box_outside_circle: centre [x, y] of the circle [m]."""
-    radius: PosFloat | None = None
-    """box_outside_circle: radius of the circle [m]."""
-    polygon: Polygon | None = None
-    """box_in_region: the region, a list of at least 3 [x, y] points [m]."""
-
-    @model_validator(mode="before")
-    @classmethod
-    def _fields_of_kind(cls, data: Any) -> Any:
-        if not isinstance(data, dict) or "kind" not in data:
-            return data  # pydantic names what is missing or of the wrong form
-        if not isinstance(data["kind"], str) or data["kind"] not in _GOAL_FIELDS:
-            raise ValueError("kind: " + unknown_name_message("goal kind", str(data["kind"]), GOAL_KINDS))
-        required, optional = _GOAL_FIELDS[data["kind"]]
-        allowed = sorted(required | optional | {"kind"})
-        missing = sorted(k for k in required if data.get(k) is None)
-        extra = sorted(k for k in data if k in cls.model_fields and k not in allowed)
-        problems = []
-        if missing:
-            problems.append(f"kind '{data['kind']}' needs {', '.join(missing)}")
-        if extra:
-            problems.append(
-                f"kind '{data['kind']}' does not use {', '.join(extra)}; its keys are: {', '.join(allowed)}"
-            )
-        if problems:
-            raise ValueError("; ".join(problems))
-        return data
-
-    @model_serializer(mode="wrap")
-    def _only_fields_of_kind(self, handler):
-        required, optional = _GOAL_FIELDS[self.kind]
-        keep = required | optional | {"kind"}
-        return {k: v for k, v in handler(self).items() if k in keep}
-
-
 class SceneSpec(Closed):
     """A whole scene. Serialise with :meth:`to_yaml`; build physics with `physics.World(spec)`."""
 
@@ -275,11 +196,11 @@ class SceneSpec(Closed):
     def goal_box(self) -> Box | None:
         if self.goal is None or not self.boxes:
             return None
-        return self.box(self.goal.box)
+        return self.box(self.goal.box_name(self))
 
     def box_goals(self) -> tuple[Goal, ...]:
         """Every box_pose goal of the scene: `goal` (when it is one) and then `goals`."""
-        first = (self.goal,) if self.goal is not None and self.goal.kind == "box_pose" else ()
+        first = (self.goal,) if isinstance(self.goal, BoxPoseGoal) else ()
         return first + self.goals
 
     def replace(self, **changes: Any) -> SceneSpec:
@@ -306,3 +227,12 @@ def _by_name(items: tuple[Any, ...], name: str | None, kind: str) -> Any:
         if item.name == name:
             return item
     raise KeyError(f"no {kind} named '{name}'; known: {', '.join(i.name for i in items)}")
+
+
+# The schema's names, wherever they are defined, importable from here.
+__all__ = [
+    "GOAL_KINDS", "MAX_ANGLE", "MIN_FEATURE", "Agent", "AgentReachGoal", "Angle", "BoxInRegionGoal",
+    "BoxOutsideCircleGoal", "BoxPoseGoal", "TouchTargetGoal", "Arena", "Box", "Color", "Feature", "Floor",
+    "Friction", "Goal", "Mass", "Obstacle", "Polygon", "PosFloat", "SceneSpec", "Side", "Size2", "Speed",
+    "Target", "Tolerance", "Vec2", "Zone", "make_goal",
+]  # fmt: skip

@@ -18,11 +18,11 @@ from boxpush2d.scenes.geometry import (
     is_convex,
     obstacle_polygon,
     polygons_overlap,
-    rect_polygon,
     target_polygon,
 )
+from boxpush2d.scenes.goals import BoxPoseGoal
 from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
-from boxpush2d.scenes.spec import SceneSpec
+from boxpush2d.scenes.spec import Goal, SceneSpec
 
 # Clearance is judged on a grid; this slack keeps a gap of exactly the clearance acceptable.
 _GRID_SLACK = 0.98
@@ -86,16 +86,8 @@ def _placement(spec: SceneSpec) -> list[str]:
     for i, z in enumerate(spec.floor.zones):
         if not inside_arena(np.asarray(z.polygon, dtype=float), spec):
             problems.append(f"floor.zones[{i}] ({z.name}).polygon: lies outside the arena")
-    g = spec.goal
-    if g is not None:
-        for field in ("position", "center"):
-            p = getattr(g, field)
-            if p is not None and not (0 <= p[0] <= w and 0 <= p[1] <= h):
-                problems.append(f"goal.{field}: {list(p)} lies outside the arena")
-        if g.target is not None and not inside_arena(target_polygon(g.target), spec):
-            problems.append("goal.target: lies (partly) outside the arena")
-        if g.polygon is not None and not inside_arena(np.asarray(g.polygon, dtype=float), spec):
-            problems.append("goal.polygon: lies (partly) outside the arena")
+    if spec.goal is not None:
+        problems += spec.goal.placement_problems(spec)
     return problems
 
 
@@ -103,8 +95,8 @@ def _overlaps(spec: SceneSpec) -> list[str]:
     problems = []
     obstacles = [(_label("obstacles", i, o.name), obstacle_polygon(o)) for i, o in enumerate(spec.obstacles)]
     boxes = [(_label("boxes", i, b.name), box_polygon(b)) for i, b in enumerate(spec.boxes)]
-    has_target = spec.goal is not None and spec.goal.target is not None
-    solid_for_target = obstacles + boxes if has_target else []
+    target = spec.goal.target_square() if spec.goal is not None else None
+    solid_for_target = obstacles + boxes if target is not None else []
     for i, a in enumerate(spec.agents):
         where = _label("agents", i, a.name)
         for j in range(i + 1, len(spec.agents)):
@@ -114,14 +106,14 @@ def _overlaps(spec: SceneSpec) -> list[str]:
         for other, poly in boxes + obstacles:
             if circle_polygon_overlap(a.position, a.radius, poly):
                 problems.append(f"{where}: overlaps {other}")
-        if solid_for_target and circle_polygon_overlap(a.position, a.radius, target_polygon(spec.goal.target)):
+        if solid_for_target and circle_polygon_overlap(a.position, a.radius, target_polygon(target)):
             problems.append(f"{where}: starts on goal.target")
     for i, (where, poly) in enumerate(boxes):
         for other, opoly in boxes[i + 1 :] + obstacles:
             if polygons_overlap(poly, opoly):
                 problems.append(f"{where}: overlaps {other}")
     if solid_for_target:
-        tpoly = target_polygon(spec.goal.target)
+        tpoly = target_polygon(target)
         for other, poly in solid_for_target:
             if polygons_overlap(tpoly, poly):
                 problems.append(f"goal.target: overlaps {other}")
@@ -129,36 +121,7 @@ def _overlaps(spec: SceneSpec) -> list[str]:
 
 
 def _goal_refs(spec: SceneSpec) -> list[str]:
-    g = spec.goal
-    if g is None:
-        return []
-    problems = []
-    box_names = [b.name for b in spec.boxes]
-    agent_names = [a.name for a in spec.agents]
-    if g.kind in ("box_pose", "box_in_region", "box_outside_circle") and not box_names:
-        problems.append(f"goal.kind: '{g.kind}' needs a box, but the scene has none")
-    if g.box is not None and g.box not in box_names:
-        problems.append(f"goal.box: no box named '{g.box}'; boxes: {', '.join(box_names) or 'none'}")
-    for name in g.boxes or ():
-        if name not in box_names:
-            problems.append(f"goal.boxes: no box named '{name}'; boxes: {', '.join(box_names)}")
-    if g.agent is not None and g.agent not in agent_names:
-        problems.append(f"goal.agent: no agent named '{g.agent}'; agents: {', '.join(agent_names)}")
-    if not problems and g.kind == "box_pose":
-        problems += _pose_problems(spec, g, "goal")
-    return problems
-
-
-def _pose_problems(spec: SceneSpec, g, where: str) -> list[str]:
-    box = spec.box(g.box)
-    pose_poly = rect_polygon(g.position, box.size, g.angle if g.angle is not None else box.angle)
-    problems = []
-    if g.angle is not None and not inside_arena(pose_poly, spec):
-        problems.append(f"{where}: the box at its goal pose lies (partly) outside the arena")
-    for i, o in enumerate(spec.obstacles):
-        if g.angle is not None and polygons_overlap(pose_poly, obstacle_polygon(o)):
-            problems.append(f"{where}: the box at its goal pose overlaps {_label('obstacles', i, o.name)}")
-    return problems
+    return spec.goal.reference_problems(spec) if spec.goal is not None else []
 
 
 def _goals_refs(spec: SceneSpec) -> list[str]:
@@ -166,12 +129,12 @@ def _goals_refs(spec: SceneSpec) -> list[str]:
     box_names = [b.name for b in spec.boxes]
     owner: dict[str, str] = {}
     g = spec.goal
-    if g is not None and g.kind == "box_pose" and box_names and (g.box is None or g.box in box_names):
+    if isinstance(g, BoxPoseGoal) and box_names and (g.box is None or g.box in box_names):
         owner[g.box or box_names[0]] = "goal"
     problems = []
     for i, g in enumerate(spec.goals):
         where = f"goals[{i}]"
-        if g.kind != "box_pose":
+        if not isinstance(g, BoxPoseGoal):
             problems.append(f"{where}.kind: '{g.kind}' cannot be listed in goals; only box_pose goals can")
             continue
         if g.box is None:
@@ -190,7 +153,7 @@ def _goals_refs(spec: SceneSpec) -> list[str]:
         if not (0 <= g.position[0] <= w and 0 <= g.position[1] <= h):
             problems.append(f"{where}.position: {list(g.position)} lies outside the arena")
             continue
-        problems += _pose_problems(spec, g, where)
+        problems += g.pose_problems(spec, where)
     return problems
 
 
@@ -209,9 +172,9 @@ def dead_ends(spec: SceneSpec) -> list[str]:
     return problems
 
 
-def _dead_ends(spec: SceneSpec, g, where: str) -> list[str]:
+def _dead_ends(spec: SceneSpec, g: Goal, where: str) -> list[str]:
     cell = grid_cell(spec)
-    agent = spec.agent(g.agent)
+    agent = spec.agent(g.agent_name(spec))
     walk = OccupancyGrid.of(spec, cell, boxes=True)
     walk_labels = walk.components(agent.radius * _GRID_SLACK)
     start = _component_at(walk, walk_labels, agent.position)
@@ -219,25 +182,14 @@ def _dead_ends(spec: SceneSpec, g, where: str) -> list[str]:
         return [f"agents ({agent.name}): starts in a gap narrower than its diameter"]
     walkable = walk_labels == start
 
-    if g.kind == "agent_reach":
-        if not (walkable & walk.near(g.position, g.tolerance.position)).any():
-            return [f"{where}: dead end — agent '{agent.name}' cannot reach {list(g.position)}"]
-        return []
-    if g.kind == "touch_target":
-        t = g.target
-        grown = rect_polygon(t.position, (t.size[0] + 2 * agent.radius, t.size[1] + 2 * agent.radius))
-        if not (walkable & walk.inside(grown)).any():
-            return [f"{where}.target: dead end — agent '{agent.name}' cannot reach the target"]
-        return []
+    if g.moves_agent:
+        reached = (walkable & g.reach_cells(walk, agent.radius)).any()
+        return [] if reached else [g.unreachable(where, agent.name)]
 
     static = OccupancyGrid.of(spec, cell, boxes=False)
     cmap = static.clearance()
-    if g.kind == "box_outside_circle":
-        candidates = list(g.boxes) if g.boxes else [b.name for b in spec.boxes]
-    else:
-        candidates = [spec.box(g.box).name]  # noqa: SIM108 (reads better as two cases)
     reasons = []
-    for name in candidates:
+    for name in g.moved_boxes(spec):
         box = spec.box(name)
         reach = 0.5 * math.hypot(*box.size) + agent.radius + 2 * cell
         if not (walkable & walk.near(box.position, reach)).any():
@@ -249,13 +201,7 @@ def _dead_ends(spec: SceneSpec, g, where: str) -> list[str]:
         if comp == 0:
             reasons.append(f"box '{name}' starts in a gap narrower than {2 * clear:.2f} m")
             continue
-        if g.kind == "box_pose":
-            region = static.near(g.position, g.tolerance.position)
-        elif g.kind == "box_in_region":
-            region = static.inside(g.polygon)
-        else:
-            region = static.outside_circle(g.center, g.radius)
-        if (labels == comp)[region].any():
+        if (labels == comp)[g.reach_cells(static, agent.radius)].any():
             return []
         reasons.append(f"box '{name}' cannot reach the goal region through gaps at least {2 * clear:.2f} m wide")
     return [f"{where}: dead end — {'; '.join(reasons)}"]

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from boxpush2d.physics.world import point_in_polygon
+from boxpush2d.scenes.geometry import point_in_polygon
 from boxpush2d.scenes.occupancy import OccupancyGrid
 from boxpush2d.scenes.paths import shortest_path_length
 from boxpush2d.scenes.spec import SceneSpec
@@ -123,26 +123,21 @@ def optimal_length(scene: SceneSpec) -> float:
     """L_optimal [m]: the shortest feasible path of the goal box (or the agent) to its goal."""
     g = scene.goal
     grid = OccupancyGrid.of(scene, _plan_cell(scene))
-    if g.kind in ("agent_reach", "touch_target"):
-        agent = scene.agent(g.agent)
-        if g.kind == "agent_reach":
-            goal = grid.near(g.position, g.tolerance.position)
-        else:
-            t = g.target
-            goal = grid.near(t.position, 0.5 * max(t.size) + agent.radius)
+    agent = scene.agent(g.agent_name(scene))
+    goal = g.planning_cells(grid, agent.radius)
+    if goal is None:
+        return math.inf  # no single optimum (any of several boxes may go); reported as NaN
+    if g.moves_agent:
         return shortest_path_length(grid, agent.radius, agent.position, goal)
-    if g.kind == "box_outside_circle":
-        return math.inf  # any box may go: no single optimum; reported as NaN
-    box = scene.box(g.box)
-    goal = grid.near(g.position, g.tolerance.position) if g.kind == "box_pose" else grid.inside(g.polygon)
-    return shortest_path_length(grid, 0.98 * box_clearance(scene, g.box, g.agent), box.position, goal)
+    box = scene.box(g.box_name(scene))
+    return shortest_path_length(grid, 0.98 * box_clearance(scene, box.name, agent.name), box.position, goal)
 
 
 def path_optimality(record: EpisodeRecord) -> float:
     """eta = L_optimal / L_actual for a successful episode (NaN otherwise)."""
     if not record.success:
         return math.nan
-    moving = record.agent if record.scene.goal.kind in ("agent_reach", "touch_target") else record.box
+    moving = record.agent if record.scene.goal.moves_agent else record.box
     actual = path_length(moving)
     best = optimal_length(record.scene)
     if not math.isfinite(best) or actual <= 0:
@@ -187,11 +182,7 @@ def episode_metrics(record: EpisodeRecord) -> dict[str, float | str | bool | Non
     }
     if record.box is not None and scene.floor.zones:
         out["low_band_fraction"] = low_band_fraction(scene, record.box)
-    if scene.goal.kind == "box_outside_circle":
-        out["box_outside"] = record.box_outside
-        if record.box_outside is not None:
-            masses = {b.name: b.mass for b in scene.boxes}
-            out["pushed_heavy"] = masses[record.box_outside] == max(masses.values())
+    out.update(scene.goal.episode_extras(scene, {"box_outside": record.box_outside}))
     return out
 
 

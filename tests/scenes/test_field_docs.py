@@ -49,7 +49,7 @@ def test_every_scene_field_has_a_json_schema_description():
                if not v.get("description")]  # fmt: skip
     assert not missing and len(models) >= 10
     assert "RGB triple 0-255" in schema["$defs"]["Box"]["properties"]["color"]["description"]
-    assert "pi" in schema["$defs"]["Goal"]["properties"]["symmetric"]["description"]
+    assert "pi" in schema["$defs"]["BoxPoseGoal"]["properties"]["symmetric"]["description"]
 
 
 def test_the_readme_reference_is_the_schema_and_stands_alone():

@@ -23,7 +23,8 @@ from boxpush2d.scenes import (
     resolve,
     save,
 )
-from boxpush2d.scenes.spec import GOAL_KINDS, Goal, Obstacle
+from boxpush2d.scenes.goals import GOAL_CLASSES
+from boxpush2d.scenes.spec import GOAL_KINDS, Obstacle
 
 runner = CliRunner()
 
@@ -167,7 +168,7 @@ def test_goal_kind_forbids_fields_of_other_kinds(kind):
 
 
 def test_goal_kind_both_missing_and_foreign_fields():
-    (problem,) = problems_of({"kind": "agent_reach", "box": "crate"}, Goal)
+    (problem,) = problems_of(raw_scene(goal={"kind": "agent_reach", "box": "crate"}))
     assert "kind 'agent_reach' needs position" in problem
     assert "does not use box" in problem
 
@@ -287,10 +288,14 @@ def _check_schema(schema: dict) -> None:
     for ref in _refs(schema):
         assert ref.startswith("#/$defs/")
         assert ref.removeprefix("#/$defs/") in defs
-    for name in ("Agent", "Box", "Obstacle", "Goal", "Arena"):
+    goal_defs = [c.__name__ for c in GOAL_CLASSES]
+    for name in ("Agent", "Box", "Obstacle", "Arena", *goal_defs):
         assert defs[name]["additionalProperties"] is False
-    kinds = defs["Goal"]["properties"]["kind"]
-    assert set(kinds.get("enum", [])) == set(GOAL_KINDS)
+    # one definition per goal kind, told apart by `kind`, which a file must give
+    assert {defs[n]["properties"]["kind"]["const"] for n in goal_defs} == set(GOAL_KINDS)
+    assert all("kind" in defs[n]["required"] for n in goal_defs)
+    union = schema["properties"]["goal"]["anyOf"][0]
+    assert union["discriminator"]["propertyName"] == "kind" and len(union["oneOf"]) == len(GOAL_KINDS)
 
 
 def test_scenes_schema_prints_json_schema():
