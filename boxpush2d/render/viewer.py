@@ -246,8 +246,6 @@ class SceneDrawer:
         self._rays.points, self._rays.colors, self._rays.visible = seg, rgb, visible
 
 
-# --- the live viewer ------------------------------------------------------------------------------
-@dataclass
 class _GoalMarks:
     """The goal marks (scenes.goals.GoalCanvas) as scene nodes of a SceneDrawer."""
 
@@ -275,6 +273,8 @@ class _GoalMarks:
         self.drawer._lines("/scene/goal/circle", loop_segments(circle(center, radius), PATH_Z), GOAL)
 
 
+# --- the live viewer ------------------------------------------------------------------------------
+@dataclass
 class ViewerHandle:
     """A running viewer. `stop()` ends its player thread and its server."""
 

@@ -544,6 +544,8 @@ GOAL_KEYS = frozenset(k for c in GOAL_CLASSES for k in c.model_fields)
 
 def _known_kind(data: Any) -> Any:
     """An unknown or missing kind names the allowed kinds (before the union picks a class by kind)."""
+    if not isinstance(data, dict | GoalBase):
+        raise ValueError(f"expected a mapping with a kind, one of: {', '.join(sorted(GOAL_KINDS))}")
     if isinstance(data, dict):
         if "kind" not in data:
             raise ValueError(f"kind: required, one of: {', '.join(sorted(GOAL_KINDS))}")
