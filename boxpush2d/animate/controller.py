@@ -245,7 +245,7 @@ class Animator:
         role = self.push if kind == "push" else self.navigate
         env, obs = self._env(role, box, goal, kind)
         start_step, start = self._begin(env)
-        watch = _Watch(cfg, 0.5 * math.hypot(*self.scene.box(box).size), goal.angle is not None)
+        watch = _Watch(cfg, 0.5 * math.hypot(*self.scene.box(box).size), goal.orientation() is not None)
         pinned = _Stall(cfg.navigate_stall_time, cfg.stall_progress)
         limit = cfg.navigate_time
         others = {b.name: self.poses[b.name][:2] for b in self.scene.boxes if b.name != box}

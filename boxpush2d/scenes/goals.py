@@ -176,11 +176,16 @@ class GoalBase(Closed):
         """d^t [m]: what forward progress shrinks."""
         raise NotImplementedError
 
+    def orientation(self) -> float | None:
+        """The goal orientation [rad] of the box; None where orientation does not count."""
+        return None
+
     def orientation_error(self, spec: SceneSpec, world: World) -> float:
         """phi(j, g) [rad]: signed angle from the box's x-axis to the goal orientation, 0 if ignored."""
         return 0.0
 
     def finished(self, spec: SceneSpec, world: World, agent: str, touched_target: bool) -> bool:
+        """Whether the episode is won; `touched_target`: the agent touched the target this step."""
         raise NotImplementedError
 
     def outcome(self, spec: SceneSpec, world: World) -> dict[str, Any]:
@@ -201,6 +206,7 @@ class GoalBase(Closed):
         return None
 
     def draw(self, canvas: GoalCanvas, spec: SceneSpec) -> None:
+        """Draw the goal's marks with a renderer's canvas."""
         raise NotImplementedError
 
     def kernel(self, spec: SceneSpec) -> KernelGoal:
@@ -260,6 +266,9 @@ class BoxPoseGoal(GoalBase):
     def distance(self, spec: SceneSpec, world: World, agent: str) -> float:
         x, y, _ = world.pose(spec.box(self.box).name)
         return math.dist((x, y), self.point())
+
+    def orientation(self) -> float | None:
+        return self.angle
 
     def orientation_error(self, spec: SceneSpec, world: World) -> float:
         if self.angle is None:

@@ -86,6 +86,7 @@ def test_each_kind_measures_its_scene(kind):
     assert g.point() == pytest.approx(point, abs=1e-12)
     assert g.distance(spec, world, "agent") == pytest.approx(dist, abs=1e-9)
     assert g.orientation_error(spec, world) == pytest.approx(phi, abs=1e-12)
+    assert g.orientation() == (0.5 if kind == "box_pose" else None)
     assert g.finished(spec, world, "agent", False) is finished
     assert g.box_name(spec) == box and g.agent_name(spec) == "agent"
     canvas = Recorder()
