@@ -80,6 +80,15 @@ def _check(space: spaces.Space, actions, who: str) -> np.ndarray:
     return a
 
 
+def check_batch(space: spaces.Space, actions, n: int, who: str = "env") -> np.ndarray:
+    """One action per env of N: the (N, ...) array, or a ValueError naming the shape or the first
+    env whose action is outside the space."""
+    a = np.asarray(actions)
+    if a.shape[:1] != (n,):
+        raise ValueError(f"expected {n} actions (one per env) of {space}, got an array of shape {a.shape}")
+    return _check(space, a, who)
+
+
 class Continuous(ActionMode):
     """(k_phi, k_v) in [-1, 1]^2: turn rate k_phi·omega_max and forward acceleration k_v·a_max,
     integrated over the decision as in the box study's Eq. 2 (v <- v + k_v dt)."""

@@ -26,7 +26,7 @@ import pymunk
 import pymunk.batch as pb
 from gymnasium.envs.registration import load_env_creator
 
-from boxpush2d.envs.actions import make_action_mode
+from boxpush2d.envs.actions import check_batch, make_action_mode
 from boxpush2d.envs.base import OBSTACLE_KINDS, BoxPushEnv, observation_value
 from boxpush2d.envs.kernels import (
     RA,
@@ -148,9 +148,19 @@ class _Grow:
 class Core:
     """N worlds of one registered task (see the module docstring)."""
 
-    def __init__(self, env_id: str, num_envs: int, env_kwargs: dict[str, Any] | None = None):
+    def __init__(
+        self,
+        env_id: str,
+        num_envs: int,
+        env_kwargs: dict[str, Any] | None = None,
+        place: tuple[int, int] | None = None,
+    ):
+        # place = (first, total): these worlds are worlds first.. of a batch of `total` split over
+        # processes (boxpush2d.envs.workers), placed where that batch's one core places them, so
+        # that the same float sums give the same results
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, got {num_envs}")
+        self.first, total = place or (0, num_envs)
         self.env_id, self.n = env_id, num_envs
         n = num_envs
         self.space = pymunk.Space()
@@ -159,7 +169,7 @@ class Core:
         self.pitch: float | None = None
         self.offsets = np.zeros((n, 2))
         self.arena = np.ones((n, 2))
-        self.grid = max(1, math.ceil(math.sqrt(n)))
+        self.grid = max(1, math.ceil(math.sqrt(total)))
         self.pad = _Grow(n)
         self._loaded = np.zeros(n, dtype=bool)
         self._dirty = True
@@ -229,7 +239,8 @@ class Core:
         if extent > self.pitch / 2:
             raise ValueError(f"scene '{spec.name}' ({extent:.0f} m) is too large for the core's grid pitch "
                              f"{self.pitch:.0f} m, fixed by the first scene")  # fmt: skip
-        self.offsets[i] = ((i % self.grid) * self.pitch, (i // self.grid) * self.pitch)
+        cell = self.first + i
+        self.offsets[i] = ((cell % self.grid) * self.pitch, (cell // self.grid) * self.pitch)
         self._loaded[i] = False
         self._dirty = True
         return World(spec, space=self.space, offset=tuple(self.offsets[i]))
@@ -584,14 +595,12 @@ class Core:
         return self.last
 
     def _checked(self, actions, active) -> np.ndarray:
-        space = self.mode.space
-        a = np.asarray(actions)
-        if a.shape[:1] != (self.n,):
-            raise ValueError(f"expected {self.n} actions (one per env) of {space}, got an array of shape {a.shape}")
-        if not active.all():  # worlds about to be reset: their actions are ignored
-            a = a.copy()
+        if active.all():
+            return check_batch(self.mode.space, actions, self.n)
+        a = np.array(actions)  # worlds about to be reset: their actions are ignored
+        if a.shape[:1] == (self.n,):
             a[~active] = 0
-        return self.mode.check(a, "env")
+        return check_batch(self.mode.space, a, self.n)
 
     def _reward(self, ctx: StepContext):
         if len(self._groups) == 1:

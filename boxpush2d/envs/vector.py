@@ -286,6 +286,18 @@ class StepInfo(dict):
             self._lazy = frozenset(filled)
         return self
 
+    def attach(self, src: StepSource, i: int) -> None:
+        """Make this (eager) info env i's of the step `src` holds."""
+        self._src, self._i, self._lazy = src, i, None
+
+    @classmethod
+    def filled(cls, data: dict[str, Any], lazy: frozenset[str], src: StepSource, i: int) -> StepInfo:
+        """Env i's info already filled: `data` (as `copy()` gives it), of which `lazy` are the task's
+        keys (the rest as `own_items()` gives them)."""
+        info = cls(data)
+        info._src, info._i, info._lazy = src, i, lazy
+        return info
+
     def own_items(self) -> list[tuple[str, Any]]:
         """The keys set eagerly or by a wrapper (not the lazily filled task info)."""
         lazy = self._lazy or ()
@@ -373,8 +385,15 @@ class BatchedVecEnv(VecEnv):
     """An SB3 VecEnv of N envs of `env_id` on the batched core, a drop-in for `make_vec_env`'s
     DummyVecEnv of Monitor-wrapped envs (see the module docstring)."""
 
-    def __init__(self, env_id: str, num_envs: int, env_kwargs: dict[str, Any] | None = None, monitor: bool = True):
-        self.core = Core(env_id, num_envs, env_kwargs)
+    def __init__(
+        self,
+        env_id: str,
+        num_envs: int,
+        env_kwargs: dict[str, Any] | None = None,
+        monitor: bool = True,
+        place: tuple[int, int] | None = None,
+    ):
+        self.core = Core(env_id, num_envs, env_kwargs, place)  # place: Core's, for a worker's shard
         self.envs = self.core.slots
         self.monitor = monitor
         super().__init__(num_envs, self.core.observation_space, self.core.action_space)
@@ -415,7 +434,7 @@ class BatchedVecEnv(VecEnv):
         eager = ({"is_success": s, "TimeLimit.truncated": c} for s, c in zip(success, cut, strict=True))
         infos = StepInfos(map(StepInfo, eager))
         for i, info in enumerate(infos):
-            info._src, info._i, info._lazy = src, i, None
+            info.attach(src, i)
         if self.monitor:  # as stable_baselines3.common.monitor.Monitor: Python floats summed in order
             self._returns += out["reward"]
             self._lengths += 1
@@ -467,10 +486,23 @@ class BatchedVecEnv(VecEnv):
 
 
 def make_batched_vec_env(
-    env_id: str, n_envs: int = 1, seed: int | None = None, env_kwargs: dict[str, Any] | None = None
-) -> BatchedVecEnv:
+    env_id: str,
+    n_envs: int = 1,
+    seed: int | None = None,
+    env_kwargs: dict[str, Any] | None = None,
+    workers: int = 1,
+) -> VecEnv:
     """`stable_baselines3.common.env_util.make_vec_env(env_id, n_envs, seed, env_kwargs=...)`, batched:
-    env i's first reset uses seed + i and its action space is seeded with seed + i."""
+    env i's first reset uses seed + i and its action space is seeded with seed + i. `workers` > 1
+    shards the N envs over that many processes (boxpush2d.envs.workers.ShardedVecEnv), with the same
+    results."""
+    if workers > 1:
+        from boxpush2d.envs.workers import ShardedVecEnv
+
+        venv = ShardedVecEnv(env_id, n_envs, workers, seed=seed, env_kwargs=env_kwargs)
+        if seed is not None:
+            venv.seed(seed)
+        return venv
     venv = BatchedVecEnv(env_id, n_envs, env_kwargs)
     if seed is not None:
         for i, env in enumerate(venv.envs):

@@ -248,6 +248,8 @@ class RunConfig(Closed):
     network: NetworkConfig = NetworkConfig()
     n_envs: Annotated[int, Field(ge=1, le=256)] = 8
     vec_env: Literal["dummy", "subproc", "batched"] = "dummy"  # batched: N worlds in one process
+    # with vec_env batched: K processes, each stepping n_envs / K of the worlds (1: in this process)
+    workers: Annotated[int, Field(ge=1)] = 1
     total_timesteps: Annotated[int, Field(ge=1)] = 1_000_000
     seed: int = 0
     eval: EvalConfig = EvalConfig()
@@ -270,6 +272,7 @@ class RunConfig(Closed):
         if bad:
             raise ValueError("hyperparameters: " + "; ".join(bad))
         problems = hyperparameter_problems(self.algo, self.hyperparameters, self.n_envs)
+        problems += self._workers_problems()
         from boxpush2d.multi import is_multi
 
         if is_multi(self.env.id):
@@ -282,6 +285,18 @@ class RunConfig(Closed):
         if problems:
             raise ValueError("; ".join(problems))
         return self
+
+    def _workers_problems(self) -> list[str]:
+        if self.workers == 1:
+            return []
+        if self.vec_env != "batched":
+            return [f"workers: {self.workers} worker processes shard the batched core; with vec_env "
+                    f"{self.vec_env} set workers: 1 (or vec_env: batched)"]  # fmt: skip
+        if self.n_envs % self.workers:
+            allowed = [k for k in range(1, self.n_envs + 1) if self.n_envs % k == 0]
+            return [f"workers: {self.workers} does not divide n_envs ({self.n_envs}) into equal slices; "
+                    f"allowed values: {', '.join(map(str, allowed))}"]  # fmt: skip
+        return []
 
     def env_kwargs(self) -> dict[str, Any]:
         kwargs = dict(self.env.kwargs)

@@ -330,7 +330,9 @@ def make_env(cfg: RunConfig):
     if cfg.vec_env == "batched":
         from boxpush2d.envs.vector import make_batched_vec_env
 
-        venv = make_batched_vec_env(cfg.env.id, cfg.n_envs, seed=cfg.seed, env_kwargs=cfg.env_kwargs())
+        venv = make_batched_vec_env(
+            cfg.env.id, cfg.n_envs, seed=cfg.seed, env_kwargs=cfg.env_kwargs(), workers=cfg.workers
+        )
     else:
         # "module:id" makes each subprocess import boxpush2d, which registers the ids there too
         env_id = f"boxpush2d:{cfg.env.id}" if cfg.env.id.startswith("boxpush2d/") else cfg.env.id

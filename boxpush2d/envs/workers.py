@@ -1,0 +1,383 @@
+"""The batched core sharded over K worker processes: `vec_env: batched` with `workers: K`.
+
+`ShardedVecEnv` is an SB3 VecEnv of N envs that K spawned processes step at once, each holding a
+:class:`boxpush2d.envs.vector.BatchedVecEnv` over a contiguous slice of the N (EnvPool/PufferLib
+style). Env i is built, seeded and reset exactly as in one BatchedVecEnv of N (its first reset uses
+seed + i, its action space is seeded with seed + i), so K workers give the observations, rewards,
+dones, infos and reward terms of K = 1 for the same actions.
+
+Actions, observations, rewards, dones and the eager info flags (`is_success`, `TimeLimit.truncated`)
+pass through `multiprocessing.shared_memory` arrays that the parent creates and unlinks; the pipes
+carry only commands, the infos of finished episodes (with their `terminal_observation` and
+`episode`), their reset infos and the step's reward terms as (values, mask) arrays per shard. The
+task keys of an unfinished env's info (contacts, energy, ...) are fetched from its worker when first
+read, as `BatchedVecEnv` fills them lazily; they can be read until the next `step_async`.
+
+Workers are forked from multiprocessing's forkserver, never from the parent (which may hold torch and
+numba threads); the server has imported this module once, so a worker starts in well under a second.
+As with SB3's SubprocVecEnv, a script that builds one needs the `if __name__ == "__main__":` guard.
+Workers exit when their pipe closes, so none outlives a parent that dies; `close` (also run at garbage collection and exit) stops
+them and frees the shared memory. An error in a worker is raised in the parent with the worker's
+traceback; actions are checked against the space in the parent first, so a refused action names the
+env's global index and leaves every worker where it was.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing as mp
+import traceback
+import weakref
+from collections.abc import Sequence
+from multiprocessing import shared_memory
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnv
+
+from boxpush2d.envs.actions import check_batch
+from boxpush2d.envs.vector import BatchedVecEnv, StepInfo, StepInfos, StepSource
+from boxpush2d.errors import ConfigError
+
+JOIN_TIMEOUT = 10.0  # [s] a worker gets to exit after "close" before it is terminated
+
+
+def shard_bounds(n: int, k: int) -> list[tuple[int, int]]:
+    """K contiguous slices [start, stop) of N envs, sizes differing by at most one."""
+    if not 1 <= k <= n:
+        raise ValueError(f"workers must be between 1 and the number of envs ({n}), got {k}")
+    edges = [round(j * n / k) for j in range(k + 1)]
+    return list(zip(edges[:-1], edges[1:], strict=True))
+
+
+def _layout(n: int, observation_space: spaces.Space, action_space: spaces.Space) -> dict[str, tuple]:
+    """The shared arrays: name -> (shape, dtype), each over all N envs."""
+    out: dict[str, tuple] = {}
+    if isinstance(observation_space, spaces.Dict):
+        for key, sub in observation_space.spaces.items():
+            out[f"obs:{key}"] = ((n, *sub.shape), sub.dtype)
+    else:
+        out["obs"] = ((n, *observation_space.shape), observation_space.dtype)
+    out["actions"] = ((n, *(action_space.shape or ())), action_space.dtype)
+    out["rewards"] = ((n,), np.float32)
+    for name in ("dones", "success", "cut"):
+        out[name] = ((n,), np.bool_)
+    return out
+
+
+def _views(blocks: dict[str, tuple[str, tuple, Any]], start: int, stop: int):
+    """Attach the named shared blocks and view rows [start, stop) of each."""
+    opened, views = [], {}
+    for name, (shm_name, shape, dtype) in blocks.items():
+        shm = shared_memory.SharedMemory(name=shm_name)
+        opened.append(shm)
+        views[name] = np.ndarray(shape, dtype=dtype, buffer=shm.buf)[start:stop]
+    return opened, views
+
+
+def _write_obs(views: dict[str, np.ndarray], obs) -> None:
+    if isinstance(obs, dict):
+        for key, value in obs.items():
+            views[f"obs:{key}"][...] = value
+    else:
+        views["obs"][...] = obs
+
+
+def _error_message(exc: BaseException) -> tuple:
+    if isinstance(exc, ConfigError):
+        return ("config_error", exc.problems, exc.source)
+    return ("error", type(exc).__name__, str(exc), traceback.format_exc())
+
+
+def _serve(conn, env_id: str, start: int, stop: int, total: int, seed: int | None, env_kwargs, monitor: bool) -> None:
+    """A worker: one BatchedVecEnv over envs [start, stop), driven by commands on `conn`."""
+    opened: list[shared_memory.SharedMemory] = []
+    try:
+        try:
+            venv = BatchedVecEnv(env_id, stop - start, env_kwargs, monitor, place=(start, total))
+            if seed is not None:  # as make_batched_vec_env: env i's action space gets seed + i
+                for j, env in enumerate(venv.envs):
+                    env.action_space.seed(seed + start + j)
+        except Exception as exc:  # noqa: BLE001 - reported to the parent, which raises it
+            conn.send(_error_message(exc))
+            return
+        conn.send(("ready", venv.observation_space, venv.action_space, venv.metadata))
+        views: dict[str, np.ndarray] = {}
+        infos = None
+        while True:
+            try:
+                cmd, arg = conn.recv()
+            except (EOFError, OSError):  # the parent is gone: no orphan
+                return
+            if cmd == "close":
+                venv.close()
+                conn.send(("closed",))
+                return
+            try:
+                if cmd == "attach":
+                    opened, views = _views(arg, start, stop)
+                    reply: tuple = ("ok",)
+                elif cmd == "step":
+                    venv.step_async(views["actions"].copy() if arg is None else arg)
+                    obs, rewards, dones, infos = venv.step_wait()
+                    _write_obs(views, obs)
+                    views["rewards"][...] = rewards
+                    views["dones"][...] = dones
+                    views["success"][...] = [info["is_success"] for info in infos]
+                    views["cut"][...] = [info["TimeLimit.truncated"] for info in infos]
+                    finished = []
+                    for j in np.flatnonzero(dones).tolist():
+                        full = infos[j].copy()
+                        own = {k for k, _ in infos[j].own_items()}
+                        finished.append((j, full, frozenset(full) - own, venv.reset_infos[j]))
+                    reply = ("stepped", finished, infos.reward_terms)
+                elif cmd == "info":  # an unfinished env's task keys, of the last step
+                    reply = ("ok", infos[arg].copy())
+                elif cmd == "reset":
+                    seeds, options = arg
+                    venv._seeds = list(seeds)  # SB3's per-env seeds for the next reset (VecEnv.seed adds i)
+                    venv.set_options(list(options))
+                    _write_obs(views, venv.reset())
+                    reply = ("ok", venv.reset_infos)
+                elif cmd == "get_attr":
+                    reply = ("ok", venv.get_attr(arg[0], arg[1]))
+                elif cmd == "set_attr":
+                    venv.set_attr(*arg)
+                    reply = ("ok", [None] * len(arg[2]))
+                elif cmd == "env_method":
+                    name, args, kwargs, indices = arg
+                    reply = ("ok", venv.env_method(name, *args, indices=indices, **kwargs))
+                elif cmd == "env_is_wrapped":
+                    reply = ("ok", venv.env_is_wrapped(*arg))
+                elif cmd == "get_images":
+                    reply = ("ok", venv.get_images())
+                else:
+                    raise ValueError(f"unknown worker command {cmd!r}")
+            except Exception as exc:  # noqa: BLE001 - reported to the parent, which raises it
+                reply = _error_message(exc)
+            conn.send(reply)
+    finally:
+        for shm in opened:
+            shm.close()
+
+
+class _RemoteInfos:
+    """`StepSource.core` for the parent's StepInfos: an unfinished env's task keys come from its
+    worker, while that worker still holds the step they belong to."""
+
+    __slots__ = ("venv",)
+
+    def __init__(self, venv: ShardedVecEnv):
+        self.venv = venv
+
+    def info_of(self, step: int, i: int) -> dict[str, Any]:
+        venv = self.venv
+        if step != venv.step_count or venv.waiting:
+            raise RuntimeError(
+                f"the info of env {i} at step {step} is no longer held by its worker (now at step "
+                f"{venv.step_count}): read task keys of an unfinished env's info before the next step"
+            )
+        k, j = venv.locate(i)
+        return venv._call(k, "info", j)
+
+
+class ShardedVecEnv(VecEnv):
+    """An SB3 VecEnv of N envs of `env_id` on K worker processes (see the module docstring)."""
+
+    def __init__(
+        self,
+        env_id: str,
+        num_envs: int,
+        workers: int,
+        seed: int | None = None,
+        env_kwargs: dict[str, Any] | None = None,
+        monitor: bool = True,
+    ):
+        self.bounds = shard_bounds(num_envs, workers)
+        self._shard = np.repeat(np.arange(workers), [b - a for a, b in self.bounds])
+        self._pipes, self._procs, self._blocks = [], [], []
+        self._closer = weakref.finalize(self, _shutdown, self._pipes, self._procs, self._blocks)
+        self.step_count, self.waiting = 0, False
+        ctx = mp.get_context("forkserver")
+        # the server imports this module (torch, numba's kernels) once per parent; each worker is a
+        # fork of it, never of the parent (which may hold torch and numba threads)
+        ctx.set_forkserver_preload([__name__])
+        try:
+            for start, stop in self.bounds:
+                parent, child = ctx.Pipe()
+                proc = ctx.Process(target=_serve, args=(child, env_id, start, stop, num_envs, seed, env_kwargs, monitor),
+                                   daemon=True, name=f"boxpush2d-worker-{start}-{stop}")  # fmt: skip
+                proc.start()
+                child.close()  # the worker's end lives in the worker only: its EOF means the parent died
+                self._pipes.append(parent)
+                self._procs.append(proc)
+            ready = self._gather()
+            _, observation_space, action_space, metadata = ready[0]
+            layout = _layout(num_envs, observation_space, action_space)
+            shared, self._arrays = {}, {}
+            for name, (shape, dtype) in layout.items():
+                size = max(1, int(np.prod(shape)) * np.dtype(dtype).itemsize)
+                shm = shared_memory.SharedMemory(create=True, size=size)
+                self._blocks.append(shm)
+                shared[name] = (shm.name, shape, dtype)
+                self._arrays[name] = np.ndarray(shape, dtype=dtype, buffer=shm.buf)
+            for pipe in self._pipes:
+                pipe.send(("attach", shared))
+            self._gather()
+            super().__init__(num_envs, observation_space, action_space)
+        except BaseException:
+            self.close()
+            raise
+        self.metadata = metadata
+        self._source = _RemoteInfos(self)
+        self._send_actions: list[np.ndarray | None] = [None] * workers
+
+    # --- plumbing --------------------------------------------------------------------------
+    def locate(self, i: int) -> tuple[int, int]:
+        """(worker, index within its slice) of env i."""
+        k = int(self._shard[i])
+        return k, i - self.bounds[k][0]
+
+    def _recv(self, k: int):
+        try:
+            msg = self._pipes[k].recv()
+        except (EOFError, OSError):
+            code = self._procs[k].exitcode
+            raise RuntimeError(f"worker {k} (envs {self.bounds[k]}) died (exit code {code})") from None
+        return msg
+
+    def _gather(self, ks: Sequence[int] | None = None) -> list[tuple]:
+        """Every addressed worker's reply (all of them read, so the pipes stay in step), then the
+        first error raised."""
+        ks = range(len(self._pipes)) if ks is None else ks
+        replies = [self._recv(k) for k in ks]
+        for k, msg in zip(ks, replies, strict=True):
+            if msg[0] == "config_error":
+                raise ConfigError(msg[1], msg[2])
+            if msg[0] == "error":
+                raise RuntimeError(f"worker {k} (envs {self.bounds[k]}): {msg[1]}: {msg[2]}\n{msg[3]}")
+        return replies
+
+    def _call(self, k: int, cmd: str, arg: Any = None) -> Any:
+        self._pipes[k].send((cmd, arg))
+        return self._gather([k])[0][1]
+
+    def _by_worker(self, indices) -> dict[int, list[tuple[int, int]]]:
+        """(position in `indices`, local index) pairs per worker, in the order asked."""
+        groups: dict[int, list[tuple[int, int]]] = {}
+        for pos, i in enumerate(self._get_indices(indices)):
+            k, j = self.locate(int(i))
+            groups.setdefault(k, []).append((pos, j))
+        return groups
+
+    def _routed(self, cmd: str, make_arg, indices) -> list[Any]:
+        groups = self._by_worker(indices)
+        for k, pairs in groups.items():
+            self._pipes[k].send((cmd, make_arg([j for _, j in pairs])))
+        out: list[Any] = [None] * sum(len(p) for p in groups.values())
+        for (_, pairs), reply in zip(groups.items(), self._gather(list(groups)), strict=True):
+            for (pos, _), value in zip(pairs, reply[1], strict=True):
+                out[pos] = value
+        return out
+
+    def _observations(self):
+        if isinstance(self.observation_space, spaces.Dict):
+            return {key: self._arrays[f"obs:{key}"].copy() for key in self.observation_space.spaces}
+        return self._arrays["obs"].copy()
+
+    # --- VecEnv -----------------------------------------------------------------------------
+    def reset(self):
+        for k, (start, stop) in enumerate(self.bounds):
+            self._pipes[k].send(("reset", (self._seeds[start:stop], self._options[start:stop])))
+        for (start, _), reply in zip(self.bounds, self._gather(), strict=True):
+            self.reset_infos[start : start + len(reply[1])] = reply[1]
+        self.step_count += 1  # unfinished infos of the last step are gone
+        self._reset_seeds()
+        self._reset_options()
+        return self._observations()
+
+    def step_async(self, actions: np.ndarray) -> None:
+        a = check_batch(self.action_space, actions, self.num_envs)  # a refused action leaves every worker as it was
+        buf = self._arrays["actions"]
+        fits = a.shape == buf.shape and np.can_cast(a.dtype, buf.dtype, casting="safe")
+        if fits:
+            buf[...] = a
+        self.waiting = True
+        for k, (start, stop) in enumerate(self.bounds):
+            self._pipes[k].send(("step", None if fits else a[start:stop]))
+
+    def step_wait(self):
+        try:
+            replies = self._gather()
+        finally:
+            self.waiting = False
+            self.step_count += 1
+        arrays = self._arrays
+        rewards, dones = arrays["rewards"].copy(), arrays["dones"].copy()
+        src = StepSource(self._source, self.step_count)
+        eager = ({"is_success": s, "TimeLimit.truncated": c}
+                 for s, c in zip(arrays["success"].tolist(), arrays["cut"].tolist(), strict=True))  # fmt: skip
+        infos = StepInfos(map(StepInfo, eager))
+        for i, info in enumerate(infos):
+            info.attach(src, i)
+        for (start, _), (_, finished, _) in zip(self.bounds, replies, strict=True):
+            for j, full, lazy, reset_info in finished:
+                infos[start + j] = StepInfo.filled(full, lazy, src, start + j)
+                self.reset_infos[start + j] = reset_info
+        infos.reward_terms = self._terms([reply[2] for reply in replies])
+        return self._observations(), rewards, dones, infos
+
+    def _terms(self, shards: list[dict[str, tuple[np.ndarray, np.ndarray]]]) -> dict[str, tuple]:
+        """The shards' (values, mask) per term, joined over all envs (a term a shard does not weigh:
+        NaN and False there)."""
+        out = {}
+        for name in dict.fromkeys(name for terms in shards for name in terms):
+            parts = [terms.get(name, (np.full(b - a, np.nan), np.zeros(b - a, dtype=bool)))
+                     for terms, (a, b) in zip(shards, self.bounds, strict=True)]  # fmt: skip
+            out[name] = (np.concatenate([v for v, _ in parts]), np.concatenate([m for _, m in parts]))
+        return out
+
+    def close(self) -> None:
+        self._closer()  # once: later calls do nothing
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        for pipe in self._pipes:
+            pipe.send(("get_images", None))
+        return [image for reply in self._gather() for image in reply[1]]
+
+    def get_attr(self, attr_name: str, indices=None) -> list[Any]:
+        return self._routed("get_attr", lambda local: (attr_name, local), indices)
+
+    def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        self._routed("set_attr", lambda local: (attr_name, value, local), indices)
+
+    def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list[Any]:
+        return self._routed("env_method", lambda local: (method_name, method_args, method_kwargs, local), indices)
+
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices=None) -> list[bool]:
+        return self._routed("env_is_wrapped", lambda local: (wrapper_class, local), indices)
+
+
+def _shutdown(pipes: list, procs: list, blocks: list) -> None:
+    """Stop the workers (politely, then by force) and free the shared memory."""
+    for pipe in pipes:
+        with contextlib.suppress(BrokenPipeError, OSError):  # a worker already gone
+            pipe.send(("close", None))
+    for proc in procs:
+        proc.join(JOIN_TIMEOUT)
+        if proc.is_alive():
+            proc.terminate()
+            proc.join(JOIN_TIMEOUT)
+    for pipe in pipes:
+        pipe.close()
+    pipes.clear()
+    procs.clear()
+    for shm in blocks:
+        shm.close()
+        shm.unlink()
+    blocks.clear()
+
+
+__all__ = ["ShardedVecEnv", "shard_bounds"]
