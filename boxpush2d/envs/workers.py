@@ -1,8 +1,9 @@
 """The batched core sharded over K worker processes: `vec_env: batched` with `workers: K`.
 
-`ShardedVecEnv` is an SB3 VecEnv of N envs that K spawned processes step at once, each holding a
-:class:`boxpush2d.envs.vector.BatchedVecEnv` over a contiguous slice of the N (EnvPool/PufferLib
-style). Env i is built, seeded and reset exactly as in one BatchedVecEnv of N (its first reset uses
+`ShardedVecEnv` is an SB3 VecEnv of N envs that K processes step at once, each holding a `Shard`
+(a :class:`boxpush2d.envs.vector.BatchedVecEnv`) over a contiguous slice of the N (EnvPool/PufferLib
+style): the parent steps the first slice itself while K - 1 worker processes step the others (the
+parent would otherwise sit idle in `step_wait`, and on a machine of K cores K processes fit). Env i is built, seeded and reset exactly as in one BatchedVecEnv of N (its first reset uses
 seed + i, its action space is seeded with seed + i), so K workers give the observations, rewards,
 dones, infos and reward terms of K = 1 for the same actions.
 
@@ -91,76 +92,99 @@ def _error_message(exc: BaseException) -> tuple:
     return ("error", type(exc).__name__, str(exc), traceback.format_exc())
 
 
-def _serve(conn, env_id: str, start: int, stop: int, total: int, seed: int | None, env_kwargs, monitor: bool) -> None:
-    """A worker: one BatchedVecEnv over envs [start, stop), driven by commands on `conn`."""
-    opened: list[shared_memory.SharedMemory] = []
-    try:
+class Shard:
+    """One BatchedVecEnv over envs [start, stop) of a batch of `total`, answering the parent's
+    commands: in a worker process, or in the parent for its own slice."""
+
+    def __init__(self, env_id: str, start: int, stop: int, total: int, seed: int | None, env_kwargs, monitor: bool):
+        self.start, self.stop = start, stop
+        self.venv = BatchedVecEnv(env_id, stop - start, env_kwargs, monitor, place=(start, total))
+        if seed is not None:  # as make_batched_vec_env: env i's action space gets seed + i
+            for j, env in enumerate(self.venv.envs):
+                env.action_space.seed(seed + start + j)
+        self.views: dict[str, np.ndarray] = {}
+        self.opened: list[shared_memory.SharedMemory] = []
+        self.infos: StepInfos | None = None
+
+    def handle(self, cmd: str, arg: Any) -> tuple:
         try:
-            venv = BatchedVecEnv(env_id, stop - start, env_kwargs, monitor, place=(start, total))
-            if seed is not None:  # as make_batched_vec_env: env i's action space gets seed + i
-                for j, env in enumerate(venv.envs):
-                    env.action_space.seed(seed + start + j)
+            return ("ok", getattr(self, f"_{cmd}")(arg))
         except Exception as exc:  # noqa: BLE001 - reported to the parent, which raises it
-            conn.send(_error_message(exc))
-            return
-        conn.send(("ready", venv.observation_space, venv.action_space, venv.metadata))
-        views: dict[str, np.ndarray] = {}
-        infos = None
+            return _error_message(exc)
+
+    def _attach(self, blocks) -> None:
+        self.opened, self.views = _views(blocks, self.start, self.stop)
+
+    def _step(self, actions) -> tuple:
+        venv, views = self.venv, self.views
+        venv.step_async(views["actions"].copy() if actions is None else actions)
+        obs, rewards, dones, infos = venv.step_wait()
+        self.infos = infos
+        _write_obs(views, obs)
+        views["rewards"][...] = rewards
+        views["dones"][...] = dones
+        views["success"][...] = [info["is_success"] for info in infos]
+        views["cut"][...] = [info["TimeLimit.truncated"] for info in infos]
+        finished = []
+        for j in np.flatnonzero(dones).tolist():
+            full = infos[j].copy()
+            own = {k for k, _ in infos[j].own_items()}
+            finished.append((j, full, frozenset(full) - own, venv.reset_infos[j]))
+        return finished, infos.reward_terms
+
+    def _info(self, j: int) -> dict[str, Any]:  # an unfinished env's task keys, of the last step
+        return self.infos[j].copy()
+
+    def _reset(self, arg) -> list[dict[str, Any]]:
+        seeds, options = arg
+        self.venv._seeds = list(seeds)  # SB3's per-env seeds for the next reset (VecEnv.seed adds i)
+        self.venv.set_options(list(options))
+        _write_obs(self.views, self.venv.reset())
+        return self.venv.reset_infos
+
+    def _get_attr(self, arg) -> list[Any]:
+        return self.venv.get_attr(*arg)
+
+    def _set_attr(self, arg) -> list[None]:
+        self.venv.set_attr(*arg)
+        return [None] * len(arg[2])
+
+    def _env_method(self, arg) -> list[Any]:
+        name, args, kwargs, indices = arg
+        return self.venv.env_method(name, *args, indices=indices, **kwargs)
+
+    def _env_is_wrapped(self, arg) -> list[bool]:
+        return self.venv.env_is_wrapped(*arg)
+
+    def _get_images(self, _) -> Sequence[np.ndarray | None]:
+        return self.venv.get_images()
+
+    def close(self) -> None:
+        self.venv.close()
+        for shm in self.opened:
+            shm.close()
+        self.opened, self.views = [], {}
+
+
+def _serve(conn, *shard_args) -> None:
+    """A worker process: one Shard, driven by commands on `conn` until "close" or the pipe's end."""
+    try:
+        shard = Shard(*shard_args)
+    except Exception as exc:  # noqa: BLE001 - reported to the parent, which raises it
+        conn.send(_error_message(exc))
+        return
+    try:
+        conn.send(("ok", None))
         while True:
             try:
                 cmd, arg = conn.recv()
             except (EOFError, OSError):  # the parent is gone: no orphan
                 return
             if cmd == "close":
-                venv.close()
-                conn.send(("closed",))
                 return
-            try:
-                if cmd == "attach":
-                    opened, views = _views(arg, start, stop)
-                    reply: tuple = ("ok",)
-                elif cmd == "step":
-                    venv.step_async(views["actions"].copy() if arg is None else arg)
-                    obs, rewards, dones, infos = venv.step_wait()
-                    _write_obs(views, obs)
-                    views["rewards"][...] = rewards
-                    views["dones"][...] = dones
-                    views["success"][...] = [info["is_success"] for info in infos]
-                    views["cut"][...] = [info["TimeLimit.truncated"] for info in infos]
-                    finished = []
-                    for j in np.flatnonzero(dones).tolist():
-                        full = infos[j].copy()
-                        own = {k for k, _ in infos[j].own_items()}
-                        finished.append((j, full, frozenset(full) - own, venv.reset_infos[j]))
-                    reply = ("stepped", finished, infos.reward_terms)
-                elif cmd == "info":  # an unfinished env's task keys, of the last step
-                    reply = ("ok", infos[arg].copy())
-                elif cmd == "reset":
-                    seeds, options = arg
-                    venv._seeds = list(seeds)  # SB3's per-env seeds for the next reset (VecEnv.seed adds i)
-                    venv.set_options(list(options))
-                    _write_obs(views, venv.reset())
-                    reply = ("ok", venv.reset_infos)
-                elif cmd == "get_attr":
-                    reply = ("ok", venv.get_attr(arg[0], arg[1]))
-                elif cmd == "set_attr":
-                    venv.set_attr(*arg)
-                    reply = ("ok", [None] * len(arg[2]))
-                elif cmd == "env_method":
-                    name, args, kwargs, indices = arg
-                    reply = ("ok", venv.env_method(name, *args, indices=indices, **kwargs))
-                elif cmd == "env_is_wrapped":
-                    reply = ("ok", venv.env_is_wrapped(*arg))
-                elif cmd == "get_images":
-                    reply = ("ok", venv.get_images())
-                else:
-                    raise ValueError(f"unknown worker command {cmd!r}")
-            except Exception as exc:  # noqa: BLE001 - reported to the parent, which raises it
-                reply = _error_message(exc)
-            conn.send(reply)
+            conn.send(shard.handle(cmd, arg))
     finally:
-        for shm in opened:
-            shm.close()
+        shard.close()
 
 
 class _RemoteInfos:
@@ -184,7 +208,8 @@ class _RemoteInfos:
 
 
 class ShardedVecEnv(VecEnv):
-    """An SB3 VecEnv of N envs of `env_id` on K worker processes (see the module docstring)."""
+    """An SB3 VecEnv of N envs of `env_id` in K processes: this one steps the first slice, K - 1
+    workers the others (see the module docstring)."""
 
     def __init__(
         self,
@@ -197,15 +222,17 @@ class ShardedVecEnv(VecEnv):
     ):
         self.bounds = shard_bounds(num_envs, workers)
         self._shard = np.repeat(np.arange(workers), [b - a for a, b in self.bounds])
+        self._locals: list[Shard] = []
         self._pipes, self._procs, self._blocks = [], [], []
-        self._closer = weakref.finalize(self, _shutdown, self._pipes, self._procs, self._blocks)
+        self._closer = weakref.finalize(self, _shutdown, self._locals, self._pipes, self._procs, self._blocks)
         self.step_count, self.waiting = 0, False
+        self._deferred: tuple[str, Any] | None = None
         ctx = mp.get_context("forkserver")
         # the server imports this module (torch, numba's kernels) once per parent; each worker is a
         # fork of it, never of the parent (which may hold torch and numba threads)
         ctx.set_forkserver_preload([__name__])
         try:
-            for start, stop in self.bounds:
+            for start, stop in self.bounds[1:]:
                 parent, child = ctx.Pipe()
                 proc = ctx.Process(target=_serve, args=(child, env_id, start, stop, num_envs, seed, env_kwargs, monitor),
                                    daemon=True, name=f"boxpush2d-worker-{start}-{stop}")  # fmt: skip
@@ -213,9 +240,11 @@ class ShardedVecEnv(VecEnv):
                 child.close()  # the worker's end lives in the worker only: its EOF means the parent died
                 self._pipes.append(parent)
                 self._procs.append(proc)
-            ready = self._gather()
-            _, observation_space, action_space, metadata = ready[0]
-            layout = _layout(num_envs, observation_space, action_space)
+            # this process's own slice, built while the workers build theirs (an error: as one core's)
+            self._locals.append(Shard(env_id, *self.bounds[0], num_envs, seed, env_kwargs, monitor))
+            self._gather(range(1, workers))
+            local = self._locals[0].venv
+            layout = _layout(num_envs, local.observation_space, local.action_space)
             shared, self._arrays = {}, {}
             for name, (shape, dtype) in layout.items():
                 size = max(1, int(np.prod(shape)) * np.dtype(dtype).itemsize)
@@ -223,59 +252,70 @@ class ShardedVecEnv(VecEnv):
                 self._blocks.append(shm)
                 shared[name] = (shm.name, shape, dtype)
                 self._arrays[name] = np.ndarray(shape, dtype=dtype, buffer=shm.buf)
-            for pipe in self._pipes:
-                pipe.send(("attach", shared))
-            self._gather()
-            super().__init__(num_envs, observation_space, action_space)
+            self._everyone("attach", lambda k: shared)
+            super().__init__(num_envs, local.observation_space, local.action_space)
         except BaseException:
             self.close()
             raise
-        self.metadata = metadata
+        self.metadata = local.metadata
         self._source = _RemoteInfos(self)
-        self._send_actions: list[np.ndarray | None] = [None] * workers
 
-    # --- plumbing --------------------------------------------------------------------------
+    # --- plumbing: shard 0 answers in this process, when its reply is gathered --------------
     def locate(self, i: int) -> tuple[int, int]:
-        """(worker, index within its slice) of env i."""
+        """(shard, index within its slice) of env i."""
         k = int(self._shard[i])
         return k, i - self.bounds[k][0]
 
-    def _recv(self, k: int):
-        try:
-            msg = self._pipes[k].recv()
-        except (EOFError, OSError):
-            code = self._procs[k].exitcode
-            raise RuntimeError(f"worker {k} (envs {self.bounds[k]}) died (exit code {code})") from None
-        return msg
+    def _who(self, k: int) -> str:
+        return f"envs {self.bounds[k][0]}..{self.bounds[k][1] - 1} " + ("(this process)" if k == 0 else f"(worker {k})")
 
-    def _gather(self, ks: Sequence[int] | None = None) -> list[tuple]:
-        """Every addressed worker's reply (all of them read, so the pipes stay in step), then the
-        first error raised."""
-        ks = range(len(self._pipes)) if ks is None else ks
-        replies = [self._recv(k) for k in ks]
-        for k, msg in zip(ks, replies, strict=True):
+    def _send(self, k: int, cmd: str, arg: Any = None) -> None:
+        if k == 0:
+            self._deferred = (cmd, arg)
+        else:
+            self._pipes[k - 1].send((cmd, arg))
+
+    def _recv(self, k: int) -> tuple:
+        if k == 0:
+            cmd, arg = self._deferred
+            self._deferred = None
+            return self._locals[0].handle(cmd, arg)
+        try:
+            return self._pipes[k - 1].recv()
+        except (EOFError, OSError):
+            code = self._procs[k - 1].exitcode
+            raise RuntimeError(f"{self._who(k)} died (exit code {code})") from None
+
+    def _gather(self, ks: Sequence[int]) -> list[tuple]:
+        """The replies of shards `ks` (sent to already): this process's own slice is stepped first,
+        while the workers work; every reply is read, so the pipes stay in step; then the first
+        error is raised."""
+        got = {k: self._recv(k) for k in sorted(ks, key=bool)}
+        for k in ks:
+            msg = got[k]
             if msg[0] == "config_error":
                 raise ConfigError(msg[1], msg[2])
             if msg[0] == "error":
-                raise RuntimeError(f"worker {k} (envs {self.bounds[k]}): {msg[1]}: {msg[2]}\n{msg[3]}")
-        return replies
+                raise RuntimeError(f"{self._who(k)}: {msg[1]}: {msg[2]}\n{msg[3]}")
+        return [got[k] for k in ks]
+
+    def _everyone(self, cmd: str, make_arg) -> list[Any]:
+        ks = range(len(self.bounds))
+        for k in ks:
+            self._send(k, cmd, make_arg(k))
+        return [reply[1] for reply in self._gather(ks)]
 
     def _call(self, k: int, cmd: str, arg: Any = None) -> Any:
-        self._pipes[k].send((cmd, arg))
+        self._send(k, cmd, arg)
         return self._gather([k])[0][1]
 
-    def _by_worker(self, indices) -> dict[int, list[tuple[int, int]]]:
-        """(position in `indices`, local index) pairs per worker, in the order asked."""
-        groups: dict[int, list[tuple[int, int]]] = {}
+    def _routed(self, cmd: str, make_arg, indices) -> list[Any]:
+        groups: dict[int, list[tuple[int, int]]] = {}  # shard -> (position asked, index in the slice)
         for pos, i in enumerate(self._get_indices(indices)):
             k, j = self.locate(int(i))
             groups.setdefault(k, []).append((pos, j))
-        return groups
-
-    def _routed(self, cmd: str, make_arg, indices) -> list[Any]:
-        groups = self._by_worker(indices)
         for k, pairs in groups.items():
-            self._pipes[k].send((cmd, make_arg([j for _, j in pairs])))
+            self._send(k, cmd, make_arg([j for _, j in pairs]))
         out: list[Any] = [None] * sum(len(p) for p in groups.values())
         for (_, pairs), reply in zip(groups.items(), self._gather(list(groups)), strict=True):
             for (pos, _), value in zip(pairs, reply[1], strict=True):
@@ -289,28 +329,28 @@ class ShardedVecEnv(VecEnv):
 
     # --- VecEnv -----------------------------------------------------------------------------
     def reset(self):
-        for k, (start, stop) in enumerate(self.bounds):
-            self._pipes[k].send(("reset", (self._seeds[start:stop], self._options[start:stop])))
-        for (start, _), reply in zip(self.bounds, self._gather(), strict=True):
-            self.reset_infos[start : start + len(reply[1])] = reply[1]
+        seeds, options = self._seeds, self._options
+        replies = self._everyone("reset", lambda k: (seeds[slice(*self.bounds[k])], options[slice(*self.bounds[k])]))
+        for (start, _), reset_infos in zip(self.bounds, replies, strict=True):
+            self.reset_infos[start : start + len(reset_infos)] = reset_infos
         self.step_count += 1  # unfinished infos of the last step are gone
         self._reset_seeds()
         self._reset_options()
         return self._observations()
 
     def step_async(self, actions: np.ndarray) -> None:
-        a = check_batch(self.action_space, actions, self.num_envs)  # a refused action leaves every worker as it was
+        a = check_batch(self.action_space, actions, self.num_envs)  # a refused action: no worker stepped
         buf = self._arrays["actions"]
         fits = a.shape == buf.shape and np.can_cast(a.dtype, buf.dtype, casting="safe")
         if fits:
             buf[...] = a
         self.waiting = True
         for k, (start, stop) in enumerate(self.bounds):
-            self._pipes[k].send(("step", None if fits else a[start:stop]))
+            self._send(k, "step", None if fits else a[start:stop])
 
     def step_wait(self):
         try:
-            replies = self._gather()
+            replies = [reply[1] for reply in self._gather(range(len(self.bounds)))]
         finally:
             self.waiting = False
             self.step_count += 1
@@ -322,11 +362,11 @@ class ShardedVecEnv(VecEnv):
         infos = StepInfos(map(StepInfo, eager))
         for i, info in enumerate(infos):
             info.attach(src, i)
-        for (start, _), (_, finished, _) in zip(self.bounds, replies, strict=True):
+        for (start, _), (finished, _) in zip(self.bounds, replies, strict=True):
             for j, full, lazy, reset_info in finished:
                 infos[start + j] = StepInfo.filled(full, lazy, src, start + j)
                 self.reset_infos[start + j] = reset_info
-        infos.reward_terms = self._terms([reply[2] for reply in replies])
+        infos.reward_terms = self._terms([terms for _, terms in replies])
         return self._observations(), rewards, dones, infos
 
     def _terms(self, shards: list[dict[str, tuple[np.ndarray, np.ndarray]]]) -> dict[str, tuple]:
@@ -343,9 +383,7 @@ class ShardedVecEnv(VecEnv):
         self._closer()  # once: later calls do nothing
 
     def get_images(self) -> Sequence[np.ndarray | None]:
-        for pipe in self._pipes:
-            pipe.send(("get_images", None))
-        return [image for reply in self._gather() for image in reply[1]]
+        return [image for images in self._everyone("get_images", lambda k: None) for image in images]
 
     def get_attr(self, attr_name: str, indices=None) -> list[Any]:
         return self._routed("get_attr", lambda local: (attr_name, local), indices)
@@ -360,8 +398,11 @@ class ShardedVecEnv(VecEnv):
         return self._routed("env_is_wrapped", lambda local: (wrapper_class, local), indices)
 
 
-def _shutdown(pipes: list, procs: list, blocks: list) -> None:
-    """Stop the workers (politely, then by force) and free the shared memory."""
+def _shutdown(locals_: list, pipes: list, procs: list, blocks: list) -> None:
+    """Stop the workers (politely, then by force), close this process's slice and free the shared memory."""
+    for shard in locals_:
+        shard.close()
+    locals_.clear()
     for pipe in pipes:
         with contextlib.suppress(BrokenPipeError, OSError):  # a worker already gone
             pipe.send(("close", None))
@@ -380,4 +421,4 @@ def _shutdown(pipes: list, procs: list, blocks: list) -> None:
     blocks.clear()
 
 
-__all__ = ["ShardedVecEnv", "shard_bounds"]
+__all__ = ["Shard", "ShardedVecEnv", "shard_bounds"]

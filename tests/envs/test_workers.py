@@ -20,7 +20,8 @@ from stable_baselines3.common.monitor import Monitor
 from boxpush2d.envs.vector import BatchedVecEnv, make_batched_vec_env
 from boxpush2d.envs.workers import ShardedVecEnv, shard_bounds
 from boxpush2d.errors import ConfigError
-from boxpush2d.training.train import TermStats
+from boxpush2d.training.config import RunConfig
+from boxpush2d.training.train import TermStats, make_env
 
 torch.set_num_threads(1)
 ENV_ID = "boxpush2d/Push-v0"
@@ -139,7 +140,9 @@ class Records(KVWriter):
 def test_ppo_learns_the_same_with_two_workers():
     runs = {}
     for k in (1, 2):
-        venv = make_batched_vec_env(ENV_ID, N, seed=0, env_kwargs=SHORT, workers=k)
+        cfg = RunConfig(env={"id": ENV_ID, "kwargs": SHORT}, n_envs=N, vec_env="batched", workers=k, seed=0)
+        venv = make_env(cfg)  # as the trainer builds it
+        assert isinstance(venv, ShardedVecEnv if k > 1 else BatchedVecEnv)
         model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=2, seed=0, verbose=0, device="cpu")
         records = Records()
         model.set_logger(Logger(None, [records]))
@@ -158,7 +161,8 @@ def test_close_leaves_no_process_and_no_shared_memory():
     assert all(p.is_alive() for p in procs)
     venv.close()
     venv.close()  # twice: nothing more
-    assert not any(p.is_alive() for p in procs) and [p.exitcode for p in procs] == [0, 0]
+    assert len(procs) == 1  # and this process steps the first slice
+    assert not any(p.is_alive() for p in procs) and [p.exitcode for p in procs] == [0]
     assert not set(procs) & set(mp.active_children())
     for name in names:
         with pytest.raises(FileNotFoundError):
@@ -172,7 +176,7 @@ def test_workers_exit_when_their_parent_is_gone():
         pipe.close()
     for p in procs:
         p.join(20)
-    assert [p.exitcode for p in procs] == [0, 0]
+    assert [p.exitcode for p in procs] == [0]
     venv._pipes.clear()
     venv.close()
 

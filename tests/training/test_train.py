@@ -129,6 +129,19 @@ def test_run_config_errors_name_the_field():
         load_run_config_from({"algo": "a2c"})
 
 
+def test_workers_need_the_batched_core_and_equal_slices():
+    assert load_run_config_from({"vec_env": "batched", "n_envs": 8, "workers": 2}).workers == 2
+    assert load_run_config_from({}).workers == 1  # the core in this process
+    with pytest.raises(ConfigError, match="workers: 3 does not divide n_envs \\(8\\).*allowed values: 1, 2, 4, 8"):
+        load_run_config_from({"vec_env": "batched", "n_envs": 8, "workers": 3})
+    with pytest.raises(ConfigError, match="workers: 16 does not divide n_envs \\(8\\)"):
+        load_run_config_from({"vec_env": "batched", "n_envs": 8, "workers": 16})
+    with pytest.raises(ConfigError, match="workers: 2 worker processes shard the batched core; with vec_env subproc"):
+        load_run_config_from({"vec_env": "subproc", "workers": 2})
+    with pytest.raises(ConfigError, match="workers"):
+        load_run_config_from({"vec_env": "batched", "workers": 0})
+
+
 def load_run_config_from(raw):
     import tempfile
 
