@@ -13,6 +13,7 @@ from multiprocessing import shared_memory
 import numpy as np
 import pytest
 import torch
+from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.logger import KVWriter, Logger
 from stable_baselines3.common.monitor import Monitor
@@ -101,6 +102,28 @@ def test_two_workers_step_exactly_as_one_core(pair):
     two.set_attr("marker", 7, indices=[1, 3])
     assert two.get_attr("marker", indices=[3, 1]) == [7, 7]
     assert two.env_is_wrapped(Monitor) == [True] * N
+
+
+def test_a_camera_observation_passes_through_shared_memory_as_one_core_gives_it():
+    kw = {"max_steps": 4, "sensors": {"camera": {"size": (16, 16), "fov": 12.0, "tags": ["box", "goal"]}}}
+    one = make_batched_vec_env(ENV_ID, 2, seed=1, env_kwargs=kw)
+    two = make_batched_vec_env(ENV_ID, 2, seed=1, env_kwargs=kw, workers=2)
+    try:
+        assert isinstance(one.observation_space, spaces.Dict) and two.observation_space == one.observation_space
+        same(two.reset(), one.reset(), "reset")
+        one.action_space.seed(1)
+        ended = 0
+        for t in range(6):  # episode ends and their autoresets
+            a = np.stack([one.action_space.sample() for _ in range(2)])
+            (o1, r1, d1, i1), (o2, r2, d2, i2) = one.step(a), two.step(a)
+            same(o2, o1, f"obs {t}")
+            same((r2, d2), (r1, d1), f"rewards, dones {t}")
+            same([without_wall_time(x) for x in i2], [without_wall_time(x) for x in i1], f"infos {t}")
+            ended += int(d1.sum())
+        assert ended == 2  # both envs' terminal observations (dicts) were compared
+    finally:
+        one.close()
+        two.close()
 
 
 def test_a_refused_action_names_the_env_and_leaves_every_worker_as_it_was(pair):
