@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing as mp
+import signal
 import traceback
 import weakref
 from collections.abc import Sequence
@@ -168,6 +169,7 @@ class Shard:
 
 def _serve(conn, *shard_args) -> None:
     """A worker process: one Shard, driven by commands on `conn` until "close" or the pipe's end."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle; it closes us
     try:
         shard = Shard(*shard_args)
     except Exception as exc:  # noqa: BLE001 - reported to the parent, which raises it
@@ -270,6 +272,8 @@ class ShardedVecEnv(VecEnv):
         return f"envs {self.bounds[k][0]}..{self.bounds[k][1] - 1} " + ("(this process)" if k == 0 else f"(worker {k})")
 
     def _send(self, k: int, cmd: str, arg: Any = None) -> None:
+        if not self._locals:
+            raise RuntimeError(f"this ShardedVecEnv is closed (its {len(self.bounds)} shards stopped)")
         if k == 0:
             self._deferred = (cmd, arg)
         else:

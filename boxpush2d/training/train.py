@@ -536,11 +536,11 @@ def _train(cfg: RunConfig, run: RunDir, venv, checkpoint: Path | None, progress:
         started = time.perf_counter()
         remaining = max(0, cfg.total_timesteps - model.num_timesteps)
         model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=checkpoint is None)
+        saver.save()  # before the envs close: it reads their RNGs (from worker processes with `workers`)
     finally:
         venv.close()
         if logger is not None:  # progress.csv and the event file closed here, not whenever the GC gets to them
             logger.close()
-    saver.save()
     _save_model(model, run)
     final = evaluator.run(rays=True)
     write_csv(run.final_episodes, evaluator.last_episodes)

@@ -184,6 +184,8 @@ def test_close_leaves_no_process_and_no_shared_memory():
     assert all(p.is_alive() for p in procs)
     venv.close()
     venv.close()  # twice: nothing more
+    with pytest.raises(RuntimeError, match="this ShardedVecEnv is closed"):
+        venv.get_attr("np_random")
     assert len(procs) == 1  # and this process steps the first slice
     assert not any(p.is_alive() for p in procs) and [p.exitcode for p in procs] == [0]
     assert not set(procs) & set(mp.active_children())
