@@ -1,26 +1,32 @@
-"""The batched core sharded over K worker processes: `vec_env: batched` with `workers: K`.
+"""The batched core sharded over K processes: `vec_env: batched` with `workers: K`.
 
 `ShardedVecEnv` is an SB3 VecEnv of N envs that K processes step at once, each holding a `Shard`
 (a :class:`boxpush2d.envs.vector.BatchedVecEnv`) over a contiguous slice of the N (EnvPool/PufferLib
 style): the parent steps the first slice itself while K - 1 worker processes step the others (the
-parent would otherwise sit idle in `step_wait`, and on a machine of K cores K processes fit). Env i is built, seeded and reset exactly as in one BatchedVecEnv of N (its first reset uses
-seed + i, its action space is seeded with seed + i), so K workers give the observations, rewards,
-dones, infos and reward terms of K = 1 for the same actions.
+parent would otherwise sit idle in `step_wait`; on a machine of K cores, K processes fit).
+
+Env i is built, seeded and reset as in one BatchedVecEnv of N (its first reset uses seed + i, its
+action space is seeded with seed + i) and sits where that one core would place it in the shared
+pymunk Space (Core's `place`), so K processes give bit for bit the observations, rewards, dones,
+infos and reward terms of K = 1 for the same actions. (The grid's pitch is fixed by each core's first
+scene: scenes whose arenas are drawn in different sizes may set another pitch in a shard, and then
+the results agree to float rounding only.)
 
 Actions, observations, rewards, dones and the eager info flags (`is_success`, `TimeLimit.truncated`)
 pass through `multiprocessing.shared_memory` arrays that the parent creates and unlinks; the pipes
 carry only commands, the infos of finished episodes (with their `terminal_observation` and
 `episode`), their reset infos and the step's reward terms as (values, mask) arrays per shard. The
-task keys of an unfinished env's info (contacts, energy, ...) are fetched from its worker when first
-read, as `BatchedVecEnv` fills them lazily; they can be read until the next `step_async`.
+task keys of an unfinished env's info (contacts, energy, ...) are fetched from its shard when first
+read, as `BatchedVecEnv` fills them lazily; they can be read until the next step.
 
 Workers are forked from multiprocessing's forkserver, never from the parent (which may hold torch and
-numba threads); the server has imported this module once, so a worker starts in well under a second.
-As with SB3's SubprocVecEnv, a script that builds one needs the `if __name__ == "__main__":` guard.
-Workers exit when their pipe closes, so none outlives a parent that dies; `close` (also run at garbage collection and exit) stops
-them and frees the shared memory. An error in a worker is raised in the parent with the worker's
-traceback; actions are checked against the space in the parent first, so a refused action names the
-env's global index and leaves every worker where it was.
+numba threads); the server imports this module once per parent (seconds), then a worker starts in a
+fraction of a second. As with SB3's SubprocVecEnv, a script that builds one needs the
+`if __name__ == "__main__":` guard. Workers exit when their pipe closes, so none outlives a parent
+that dies, and ignore Ctrl-C (the parent closes them); `close` (also run at garbage collection and
+exit) stops them and frees the shared memory. An error in a worker is raised in the parent with the
+worker's traceback; actions are checked against the space in the parent first, so a refused action
+names the env's global index and leaves every shard where it was.
 """
 
 from __future__ import annotations
@@ -236,8 +242,9 @@ class ShardedVecEnv(VecEnv):
         try:
             for start, stop in self.bounds[1:]:
                 parent, child = ctx.Pipe()
-                proc = ctx.Process(target=_serve, args=(child, env_id, start, stop, num_envs, seed, env_kwargs, monitor),
-                                   daemon=True, name=f"boxpush2d-worker-{start}-{stop}")  # fmt: skip
+                shard_args = (env_id, start, stop, num_envs, seed, env_kwargs, monitor)
+                proc = ctx.Process(target=_serve, args=(child, *shard_args), daemon=True,
+                                   name=f"boxpush2d-worker-{start}-{stop}")  # fmt: skip
                 proc.start()
                 child.close()  # the worker's end lives in the worker only: its EOF means the parent died
                 self._pipes.append(parent)
