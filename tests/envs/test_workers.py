@@ -128,6 +128,8 @@ def test_a_camera_observation_passes_through_shared_memory_as_one_core_gives_it(
 
 def test_a_refused_action_names_the_env_and_leaves_every_worker_as_it_was(pair):
     one, two = pair
+    for venv in pair:  # the module's envs, whatever the tests before this one left them in
+        venv.reset()
     bad = np.zeros((N, *one.action_space.shape), dtype=one.action_space.dtype)
     bad[3] = one.action_space.n if one.action_space.shape == () else 9.0
     for venv in pair:
