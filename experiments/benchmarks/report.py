@@ -83,6 +83,22 @@ def main() -> None:
             ],
         )
     lines += bench_lines(HERE / "bench.json")
+    workers = HERE / "core_workers.json"
+    if workers.exists():
+        r = json.loads(workers.read_text())
+        loads = [x["load_before"][0] for x in r["rows"]]
+        lines += section(
+            f"PPO on the batched core in one process (K = 1) and sharded over K = 2 processes, {r['config']}'s "
+            f"PPO, one torch thread, alternated in one run (`{r['command']}`; {r['machine']['cpus']} CPUs, load "
+            f"average {min(loads):.1f}-{max(loads):.1f} before the measurements):",
+            ["n_envs", "PPO steps/s K = 1", "K = 2", "K = 2 / K = 1 (median; rounds)", "env alone K = 2 / K = 1"],
+            [
+                [n, x["k1_steps_per_s_median"], x["k2_steps_per_s_median"],
+                 f"{x['ratio_k2_over_k1_median']:.2f} ({', '.join(f'{v:.2f}' for v in x['ratio_k2_over_k1_per_round'])})",
+                 f"{x['env_alone_ratio_k2_over_k1_median']:.2f}"]
+                for n, x in r["summary"].items()
+            ],
+        )  # fmt: skip
     lines += ppo_overhead_lines(HERE / "ppo_info_overhead.json")
     (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
 
