@@ -382,6 +382,36 @@ def expl_shared() -> list[str]:
                          "TPM / CPM / CPT in the study (Table 1)"], rows)  # fmt: skip
 
 
+EXPL_FULL = EXPL / "study_full"
+
+
+def expl_full() -> list[str]:
+    """The study as seed 002 sets it up (study_full.yaml): how far it has run, and the shared-env
+    numbers and lessons of the runs that finished."""
+    path = EXPL_FULL / "results.sqlite"
+    if not path.exists():
+        return [f"Written by `{COMMAND}`: `study_full.yaml` has not been run."]
+    with Store(path) as store:
+        runs = store.runs()
+    done = [r for r in runs if r.status == "done"]
+    per_run = float(np.mean([r.seconds for r in done])) if done else math.nan
+    left = len(runs) - len(done)
+    lines = [
+        source(path) + " (n = the seeds finished).",
+        f"{len(done)} of {len(runs)} runs finished"
+        + (f" (a run took {per_run:.0f} s on average, on the 2 cores shared with other work, so the {left} left "
+           f"need about {num(left * per_run / 3600)} h more at that rate)" if done and left else "")
+        + ".",
+    ]  # fmt: skip
+    if not done:
+        return lines
+    last = extra_cells(EXPL_FULL, "last_lesson_reached", "baseline")
+    rows = [[v] + [ci(cell(EXPL_FULL, v, m)) for m in EXPL_METRICS] + [ci(last.get(v)), f"{tpm} / {cpm} / {cpt}"]
+            for v, (cpm, tpm, cpt) in TABLE_1.items()]  # fmt: skip
+    return lines + [""] + table(["training", "TPM", "CPM", "CPT", "success rate", "share of runs in the last lesson",
+                                 "TPM / CPM / CPT in the study (Table 1)"], rows)  # fmt: skip
+
+
 def expl_transfer() -> list[str]:
     d = EXPL / "study"
     rows = []
@@ -501,7 +531,12 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "mass": phys_mass,
         "mass-per-configuration": phys_mass_per_configuration,
     },
-    EXPL / "README.md": {"settings": settings(EXPL), "shared": expl_shared, "transfer": expl_transfer},
+    EXPL / "README.md": {
+        "settings": settings(EXPL),
+        "full": expl_full,
+        "shared": expl_shared,
+        "transfer": expl_transfer,
+    },
 }
 
 
