@@ -323,11 +323,27 @@ class BoxPoseGoal(GoalBase):
         return grid.near(self.position, self.tolerance.position)
 
 
-class AgentReachGoal(GoalBase):
+class _AgentGoal(GoalBase):
+    """A goal the agent reaches itself: its `agent` (each kind declares the field, after `kind`)
+    is what the envs drive and what d^t measures from."""
+
+    moves_agent: ClassVar[bool] = True
+
+    def agent_name(self, spec: SceneSpec) -> str:
+        return spec.agent(self.agent).name
+
+    def distance(self, spec: SceneSpec, world: World, agent: str) -> float:
+        x, y, _ = world.pose(agent)
+        return math.dist((x, y), self.point())
+
+    def reference_problems(self, spec: SceneSpec) -> list[str]:
+        return _agent_ref(spec, self.agent)
+
+
+class AgentReachGoal(_AgentGoal):
     """Bring the agent to a position."""
 
     code: ClassVar[int] = 1
-    moves_agent: ClassVar[bool] = True
     kind: Literal["agent_reach"] = "agent_reach"
     """The goal kind: bring the agent to a position."""
     agent: str | None = None  # default: the first agent
@@ -339,13 +355,6 @@ class AgentReachGoal(GoalBase):
 
     def point(self) -> tuple[float, float]:
         return tuple(self.position)
-
-    def agent_name(self, spec: SceneSpec) -> str:
-        return spec.agent(self.agent).name
-
-    def distance(self, spec: SceneSpec, world: World, agent: str) -> float:
-        x, y, _ = world.pose(agent)
-        return math.dist((x, y), self.point())
 
     def finished(self, spec: SceneSpec, world: World, agent: str, touched_target: bool) -> bool:
         return self.distance(spec, world, agent) <= self.tolerance.position
@@ -362,9 +371,6 @@ class AgentReachGoal(GoalBase):
     def placement_problems(self, spec: SceneSpec) -> list[str]:
         return _point_problems(spec, "position", self.position)
 
-    def reference_problems(self, spec: SceneSpec) -> list[str]:
-        return _agent_ref(spec, self.agent)
-
     def reach_cells(self, grid: OccupancyGrid, agent_radius: float) -> np.ndarray:
         return grid.near(self.position, self.tolerance.position)
 
@@ -372,11 +378,10 @@ class AgentReachGoal(GoalBase):
         return f"{where}: dead end — agent '{agent}' cannot reach {list(self.position)}"
 
 
-class TouchTargetGoal(GoalBase):
+class TouchTargetGoal(_AgentGoal):
     """Touch a target square with the agent (exploration)."""
 
     code: ClassVar[int] = 2
-    moves_agent: ClassVar[bool] = True
     kind: Literal["touch_target"] = "touch_target"
     """The goal kind: touch a target square."""
     agent: str | None = None  # default: the first agent
@@ -386,13 +391,6 @@ class TouchTargetGoal(GoalBase):
 
     def point(self) -> tuple[float, float]:
         return tuple(self.target.position)
-
-    def agent_name(self, spec: SceneSpec) -> str:
-        return spec.agent(self.agent).name
-
-    def distance(self, spec: SceneSpec, world: World, agent: str) -> float:
-        x, y, _ = world.pose(agent)
-        return math.dist((x, y), self.point())
 
     def finished(self, spec: SceneSpec, world: World, agent: str, touched_target: bool) -> bool:
         return touched_target
@@ -407,9 +405,6 @@ class TouchTargetGoal(GoalBase):
         return (
             [] if inside_arena(target_polygon(self.target), spec) else ["goal.target: lies (partly) outside the arena"]
         )
-
-    def reference_problems(self, spec: SceneSpec) -> list[str]:
-        return _agent_ref(spec, self.agent)
 
     def reach_cells(self, grid: OccupancyGrid, agent_radius: float) -> np.ndarray:
         t = self.target
