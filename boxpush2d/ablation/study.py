@@ -203,7 +203,7 @@ def run_id(config: dict[str, Any]) -> str:
 
 
 def expand(spec: StudySpec, base: RunConfig) -> list[Run]:
-    """All runs: variants x seeds, each config validated (dotted paths and the env's own config)."""
+    """All runs: seeds x variants (seed-major), each config validated (dotted paths and the env's own config)."""
     variants = variant_overrides(spec, base)
     if spec.baseline not in variants:
         raise ConfigError([unknown_name_message("baseline variant", spec.baseline, list(variants))])
@@ -211,7 +211,7 @@ def expand(spec: StudySpec, base: RunConfig) -> list[Run]:
     if bad:
         raise ConfigError([f"generated variant: {why}" for why in bad])
     base_raw = base.model_dump(mode="json")
-    runs = []
+    configs = {}
     for name, overrides in variants.items():
         raw = copy.deepcopy(base_raw)
         for dotted, value in {**spec.overrides, **overrides}.items():
@@ -221,7 +221,11 @@ def expand(spec: StudySpec, base: RunConfig) -> list[Run]:
             apply_override(raw, dotted, value, f"variants.{name}")
         cfg = parse_model(RunConfig, raw, f"variant '{name}'")
         _check_env(cfg, name, spec.eval)
-        for seed in spec.seeds:
+        configs[name] = cfg
+    # Seed-major: a study stopped part-way has every variant at the same seeds, so it already compares.
+    runs = []
+    for seed in spec.seeds:
+        for name, cfg in configs.items():
             seeded = cfg.model_copy(update={"seed": seed})
             runs.append(Run(run_id(seeded.model_dump(mode="json")), name, seed, seeded))
     return runs

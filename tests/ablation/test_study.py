@@ -13,7 +13,8 @@ from boxpush2d.rewards import PRESETS
 def test_expansion_is_variants_times_seeds_with_stable_ids(tiny_study):
     spec, base, _ = load_study(tiny_study())
     runs = expand(spec, base)
-    assert [(r.variant, r.seed) for r in runs] == [("full", 0), ("full", 1), ("rays_4", 0), ("rays_4", 1)]
+    # seed-major, so a study stopped part-way has every variant at the same seeds
+    assert [(r.variant, r.seed) for r in runs] == [("full", 0), ("rays_4", 0), ("full", 1), ("rays_4", 1)]
     assert len({r.id for r in runs}) == 4
     assert [r.id for r in expand(*load_study(tiny_study())[:2])] == [r.id for r in runs]  # stable
     rays = next(r for r in runs if r.variant == "rays_4")
