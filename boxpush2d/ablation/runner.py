@@ -19,10 +19,13 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from pydantic import ValidationError
+
 from boxpush2d.ablation.store import Store
-from boxpush2d.ablation.study import Run, StudySpec, eval_env_kwargs, expand, load_study
+from boxpush2d.ablation.study import Run, StudySpec, eval_env_kwargs, expand, load_study, run_id
 from boxpush2d.errors import BoxPushError
 from boxpush2d.files import DirectoryLock
+from boxpush2d.training.config import RunConfig
 
 CURVE_METRICS = ("success_rate", "return", "collisions", "path_optimality", "energy", "time_to_goal")
 
@@ -205,7 +208,35 @@ def _register(store: Store, spec: StudySpec, runs: list[Run]) -> None:
     store.set_info("metrics", spec.metrics)
     store.set_info("eval_scenes", spec.eval.scenes or [""])
     store.set_info("spec", spec.model_dump(mode="json"))
+    _adopt_older_rows(store, runs)
     store.add_runs((r.id, r.variant, r.seed, r.config.model_dump(mode="json")) for r in runs)
+
+
+def _adopt_older_rows(store: Store, runs: list[Run]) -> None:
+    """A store written before the run config gained a field holds its runs under ids of the older
+    schema. Each row whose id is not one of this study's is re-read with today's RunConfig (the new
+    field takes its default, which keeps the old behaviour); where that gives one of the study's runs
+    for the same variant and seed, the row becomes it, so finished runs are not redone and never
+    counted twice. Finished rows go first; a later row with no results for a run already held is dropped."""
+    wanted = {r.id: r for r in runs}
+    rows = sorted(store.runs(), key=lambda row: row.status != "done")
+    held = {row.id for row in rows if row.id in wanted}
+    for row in rows:
+        if row.id in wanted:
+            continue
+        try:
+            config = RunConfig.model_validate(row.config).model_dump(mode="json")
+        except (ValidationError, ValueError):
+            continue  # not a run of today's schema: left as it is
+        new = run_id(config)
+        run = wanted.get(new)
+        if run is None or (run.variant, run.seed) != (row.variant, row.seed):
+            continue
+        if new not in held:
+            store.adopt(row.id, new, config)
+            held.add(new)
+        elif row.status != "done":
+            store.drop(row.id)
 
 
 def _record(store: Store, run: Run, result: dict[str, Any], bar: Progress) -> None:

@@ -148,6 +148,22 @@ class Store:
                 [(i, v, s, json.dumps(c, sort_keys=True)) for i, v, s, c in runs],
             )
 
+    def adopt(self, old_id: str, new_id: str, config: dict[str, Any]) -> None:
+        """A row written under an older config schema becomes the run it is today: its id (with its
+        metrics and curves) and its config restated in today's schema, in one transaction."""
+        with self.db:
+            for table in ("metrics", "curves"):
+                self.db.execute(f"UPDATE {table} SET run_id = ? WHERE run_id = ?", (new_id, old_id))
+            self.db.execute("UPDATE runs SET id = ?, config = ? WHERE id = ?",
+                            (new_id, json.dumps(config, sort_keys=True), old_id))  # fmt: skip
+
+    def drop(self, run_id: str) -> None:
+        """A row with no results that another row already stands for."""
+        with self.db:
+            for table in ("metrics", "curves"):
+                self.db.execute(f"DELETE FROM {table} WHERE run_id = ?", (run_id,))
+            self.db.execute("DELETE FROM runs WHERE id = ?", (run_id,))
+
     def recover(self) -> int:
         """Runs left 'running' by a study process that died go back to 'pending'; returns how many."""
         cur = self.db.execute("UPDATE runs SET status = 'pending' WHERE status = 'running'")

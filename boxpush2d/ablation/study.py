@@ -197,8 +197,15 @@ def variant_overrides(spec: StudySpec, base: RunConfig) -> dict[str, dict[str, A
     return out
 
 
+# Settings of how a run executes, not of what it computes: `workers` shards the same batch and gives
+# bit-identical results (tests/envs/test_workers.py), so it stays out of the run's identity and a store
+# resumes across it (and across the day the field was added).
+EXECUTION_ONLY = ("workers",)
+
+
 def run_id(config: dict[str, Any]) -> str:
-    blob = json.dumps(config, sort_keys=True, separators=(",", ":"), default=str)
+    what = {k: v for k, v in config.items() if k not in EXECUTION_ONLY}
+    blob = json.dumps(what, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
 
