@@ -18,6 +18,7 @@ Faces:
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 from typing import Any
 
 import gymnasium as gym
@@ -50,7 +51,7 @@ from boxpush2d.physics.raycast import RayBatch
 from boxpush2d.physics.world import ITERATIONS, G, World
 from boxpush2d.rewards import StepContext
 from boxpush2d.rewards.compose import EnergyNormaliser, weighted_terms
-from boxpush2d.rewards.context import Snapshot, stack_params
+from boxpush2d.rewards.context import RewardParams, Snapshot, restack_params, stack_params
 from boxpush2d.scenes.goals import BoxOutsideCircleGoal
 
 SENSOR_KEYS = ("agent", "box")
@@ -221,6 +222,14 @@ class Core:
         self.weights: list[dict[str, float]] = [{} for _ in range(n)]
         self._groups: list[tuple[dict[str, float], np.ndarray]] = []
         self._term_names: list[str] = []
+        self._weight_keys: list[tuple | None] = [None] * n  # each world's weights as _regroup keys them
+        self.params: SimpleNamespace | None = None
+        self.params_list: list[RewardParams | None] = [None] * n
+        # the flat per-box arrays, world-major (_refresh_boxes)
+        self.box_world = np.zeros(0, dtype=np.int64)
+        self._box_body_ids = np.zeros(0, dtype=np.uint64)
+        self.box_mass, self.box_k, self.box_mu = np.zeros(0), np.zeros(0), np.zeros(0)
+        self._box_list = np.empty(0, dtype=object)
         self._tick = 10
         self._buf, self._vbuf, self._abuf = pb.Buffer(), pb.Buffer(), pb.Buffer()
         self._all = np.arange(n)
@@ -389,7 +398,6 @@ class Core:
         self.weights[i] = dict(slot.weights)
         self.max_steps[i] = cfg.max_steps
         self.floor[i] = np.nan if cfg.reward_floor is None else cfg.reward_floor
-        self.params_list = getattr(self, "params_list", [None] * self.n)
         self.params_list[i] = cfg.reward_params
         # sensors
         layouts = [slot.sensors[k].layout if k in slot.sensors else None for k in self.sensor_keys]
@@ -400,8 +408,11 @@ class Core:
         self._loaded[i] = True
 
     def _refresh(self) -> None:
-        """After worlds came or went: pymunk.batch's record order, the contact entities, the groups."""
-        for i in np.flatnonzero(~self._loaded):
+        """After worlds came or went: pymunk.batch's record order, the contact entities, the boxes, the
+        reward groups. Only what the fresh worlds changed is redone in Python; the rest is whole-batch
+        array work, so that one world's reset does not cost in proportion to N."""
+        fresh = np.flatnonzero(~self._loaded)
+        for i in fresh:
             self._load(int(i))
         self._buf.clear()
         pb.get_space_bodies(self.space, _F.BODY_ID, self._buf)
@@ -427,25 +438,51 @@ class Core:
         self.ent_kind = self.e_kind[emask][eo]
         self.ent_rank = self.e_rank[emask][eo]
         self.ent_local = self.e_local[emask][eo]
-        recs = [(i, r) for i in range(self.n) for r in self._box_recs[i]]
-        self.box_world = np.array([i for i, _ in recs], dtype=np.int64)
-        self.box_rec = rec_of(np.array([r.body.id for _, r in recs], dtype=np.uint64)) if recs else np.zeros(0, int)
-        self.box_mass = np.array([r.mass for _, r in recs], dtype=float)
-        self.box_k = np.array([r.gyration for _, r in recs], dtype=float)
-        self.box_mu = np.array([r.mu for _, r in recs], dtype=float)
-        self._box_list = [r for _, r in recs]
-        self.params = stack_params(self.params_list)
-        groups: dict[tuple, list[int]] = {}
-        for i, w in enumerate(self.weights):
-            groups.setdefault(tuple(w.items()), []).append(i)
-        self._groups = [(dict(key), np.array(idx)) for key, idx in groups.items()]
-        self._term_names = list(dict.fromkeys(name for w in self.weights for name in w))
-        self.term_mask = {name: np.array([name in w for w in self.weights]) for name in self._term_names}
-        self._proximity = "proximity" in self._term_names
+        self._refresh_boxes(fresh)
+        self.box_rec = rec_of(self._box_body_ids)
+        if self.params is None:
+            self.params = stack_params(self.params_list)
+        else:
+            restack_params(self.params, self.params_list, fresh)
+        keys = [tuple(self.weights[i].items()) for i in fresh]
+        if any(self._weight_keys[i] != key for i, key in zip(fresh, keys, strict=True)):
+            for i, key in zip(fresh, keys, strict=True):
+                self._weight_keys[i] = key
+            self._regroup()
         self._targets = bool(self.has_target.any())
         tags = self.rays.tag_names[:-1]
         self._obstacle_tag = np.array([t in ("obstacle", "wall") for t in tags] + [False], dtype=bool)
         self._dirty = False
+
+    def _refresh_boxes(self, fresh: np.ndarray) -> None:
+        """The flat per-box arrays, world-major: the rows of the worlds that stayed are carried (a box's
+        `mu` is live state, set by the floor zone it is on), the fresh worlds' rows are read anew."""
+        keep = ~np.isin(self.box_world, fresh)
+        new = [(i, r) for i in fresh for r in self._box_recs[i]]
+        records = np.empty(len(new), dtype=object)
+        records[:] = [r for _, r in new]
+        world = np.concatenate([self.box_world[keep], np.array([i for i, _ in new], dtype=np.int64)])
+        by_world = np.argsort(world, kind="stable")
+        self.box_world = world[by_world]
+
+        def merged(old, values, dtype):
+            return np.concatenate([old[keep], np.array(values, dtype=dtype)])[by_world]
+
+        self._box_body_ids = merged(self._box_body_ids, [r.body.id for _, r in new], np.uint64)
+        self.box_mass = merged(self.box_mass, [r.mass for _, r in new], float)
+        self.box_k = merged(self.box_k, [r.gyration for _, r in new], float)
+        self.box_mu = merged(self.box_mu, [r.mu for _, r in new], float)
+        self._box_list = np.concatenate([self._box_list[keep], records])[by_world]
+
+    def _regroup(self) -> None:
+        """Worlds grouped by their reward weights, and each term's mask of worlds."""
+        groups: dict[tuple, list[int]] = {}
+        for i, key in enumerate(self._weight_keys):
+            groups.setdefault(key, []).append(i)
+        self._groups = [(dict(key), np.array(idx)) for key, idx in groups.items()]
+        self._term_names = list(dict.fromkeys(name for w in self.weights for name in w))
+        self.term_mask = {name: np.array([name in w for w in self.weights]) for name in self._term_names}
+        self._proximity = "proximity" in self._term_names
 
     def _read(self) -> np.ndarray:
         """Every body's record in the Space, (records, 6) as pymunk.batch packs them (columns RX, RY,

@@ -47,6 +47,14 @@ def stack_params(params: Sequence[RewardParams]) -> SimpleNamespace:
     )
 
 
+def restack_params(stacked: SimpleNamespace, params: Sequence[RewardParams], rows: Sequence[int]) -> None:
+    """`stack_params` redone only for `rows` (worlds that were reset), in place."""
+    for name in RewardParams.model_fields:
+        column = getattr(stacked, name)
+        for i in rows:
+            column[i] = getattr(params[i], name)
+
+
 def _zeros() -> np.ndarray:
     return np.zeros(1)
 
