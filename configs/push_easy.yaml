@@ -20,7 +20,7 @@ algo: ppo
 hyperparameters: {learning_rate: 1.0e-3, n_steps: 128, batch_size: 256, gamma: 0.98, ent_coef: 0.01}
 network: {hidden_units: 64, num_layers: 2, activation: tanh}
 n_envs: 4
-vec_env: dummy
+vec_env: batched  # the batched core: the same learning as dummy (tests/training/test_train.py), faster
 total_timesteps: 60000
 seed: 0
 eval: {every: 20000, episodes: 50}

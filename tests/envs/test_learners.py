@@ -76,9 +76,13 @@ def success_rate(policy, episodes: int, seed: int) -> float:
     return wins / episodes
 
 
+@pytest.mark.skipif(not FULL, reason="the long version: BOXPUSH2D_FULL=1")
 def test_short_ppo_run_learns_to_push():
-    """Measured when written: a random policy 0.00, PPO after 40k steps 0.21 (100 episodes)."""
-    steps = 150_000 if FULL else 40_000
+    """Plain SB3 on make_vec_env learns, with no boxpush2d code between them. Long-only: the plain run
+    costs about 3 min, and `make test` already checks learning through `train` on the same scene
+    (tests/training/test_train.py, success >= 0.8) and the plain SB3 path above (the learners run).
+    Measured when written: a random policy 0.00, PPO after 40k steps 0.21 (100 episodes)."""
+    steps = 150_000
     venv = make_vec_env("boxpush2d/Push-v0", n_envs=4, seed=0, env_kwargs=EASY_PUSH)
     model = PPO(
         "MlpPolicy",

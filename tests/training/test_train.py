@@ -216,12 +216,12 @@ def test_the_exploration_curriculum_example_runs_and_resumes_with_its_lessons(tm
 
 
 def test_batched_vec_env_trains_like_the_reference(tmp_path, tiny_run):
-    assert yaml.safe_load((tiny_run / "config.yaml").read_text())["vec_env"] == "dummy"  # the reference
-    runs = {"dummy": read_csv(tiny_run / "progress.csv")}
-    cfg = tiny_config(tmp_path, vec_env="batched")
-    result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(tmp_path / "batched"), "--no-progress"])
+    assert yaml.safe_load((tiny_run / "config.yaml").read_text())["vec_env"] == "batched"  # push_easy's
+    runs = {"batched": read_csv(tiny_run / "progress.csv")}
+    cfg = tiny_config(tmp_path, vec_env="dummy")  # the reference: one single env per slot
+    result = runner.invoke(app, ["train", str(cfg), "--run-dir", str(tmp_path / "dummy"), "--no-progress"])
     assert result.exit_code == 0, result.output
-    runs["batched"] = read_csv(tmp_path / "batched" / "progress.csv")
+    runs["dummy"] = read_csv(tmp_path / "dummy" / "progress.csv")
     # same seeds, same scenes, same observations: the learning curves agree
     for key in ("rollout/ep_rew_mean", "reward/forward", "train/loss"):
         a = [float(r[key]) for r in runs["dummy"] if r[key]]
