@@ -100,6 +100,7 @@ def main() -> None:
             ],
         )  # fmt: skip
     lines += ppo_overhead_lines(HERE / "ppo_info_overhead.json")
+    lines += reset_cost_lines(sorted(HERE.glob("reset_cost*.json")))
     (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
 
 
@@ -185,6 +186,22 @@ def ppo_overhead_lines(path: Path) -> list[str]:
                 for n, x in rows.items()
             ]
     return out
+
+
+def reset_cost_lines(paths: list[Path]) -> list[str]:
+    """One world's reset on cores of N worlds, one row per measured commit and N."""
+    rows = []
+    for path in paths:
+        r = json.loads(path.read_text())
+        rows += [[r["commit"], n, f"{x['reset_ms']:.1f}", f"{x['refresh_ms']:.1f}", f"{x['rest_ms']:.1f}",
+                  f"`{r['command']}`"] for n, x in r["rows"].items()]  # fmt: skip
+    if not rows:
+        return []
+    return section(
+        f"One world's reset on a core of N worlds ({r['env']}, {r['rays']} rays; median of rounds):",
+        ["code", "N", "reset ms", "of it the core's refresh ms", "the rest ms", "command"],
+        rows,
+    )
 
 
 if __name__ == "__main__":
