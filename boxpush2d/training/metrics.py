@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass, field
 
@@ -119,8 +120,24 @@ def _plan_cell(scene: SceneSpec) -> float:
     return max(PLAN_CELL, max(scene.arena.width, scene.arena.height) / 250.0)
 
 
+# L_optimal by scene content: evaluation meets the same scenes (the same seeds) at every round, and
+# the grid search is over half of an evaluation's time. Bounded, so a long run cannot grow it for ever.
+_OPTIMAL: dict[bytes, float] = {}
+_OPTIMAL_MAX = 20_000
+
+
 def optimal_length(scene: SceneSpec) -> float:
     """L_optimal [m]: the shortest feasible path of the goal box (or the agent) to its goal."""
+    key = hashlib.blake2b(scene.model_dump_json().encode(), digest_size=16).digest()
+    best = _OPTIMAL.get(key)
+    if best is None:
+        best = _optimal_length(scene)
+        if len(_OPTIMAL) < _OPTIMAL_MAX:
+            _OPTIMAL[key] = best
+    return best
+
+
+def _optimal_length(scene: SceneSpec) -> float:
     g = scene.goal
     grid = OccupancyGrid.of(scene, _plan_cell(scene))
     agent = scene.agent(g.agent_name(scene))

@@ -95,6 +95,23 @@ def test_optimal_path_goes_around_a_wall():
     assert optimal_length(scene) == pytest.approx(expected, rel=0.04)
 
 
+def test_optimal_length_is_searched_once_per_scene(monkeypatch):
+    import boxpush2d.training.metrics as metrics
+
+    searched = []
+    search = metrics._optimal_length
+    monkeypatch.setattr(metrics, "_OPTIMAL", {})
+    monkeypatch.setattr(metrics, "_optimal_length", lambda scene: searched.append(scene) or search(scene))
+    scene = open_floor()
+    walled = SceneSpec.model_validate(
+        scene.replace(obstacles=({"name": "wall", "position": (10.0, 4.0), "size": (1.0, 8.0)},)).to_dict()
+    )
+    first = [optimal_length(s) for s in (scene, walled)]
+    again = [optimal_length(SceneSpec.model_validate(s.to_dict())) for s in (scene, walled)]  # equal, not the same
+    assert again == first and first[1] > first[0] + 1.0
+    assert searched == [scene, walled]
+
+
 def test_smoothness_is_mean_absolute_heading_change():
     assert smoothness(np.zeros(10)) == 0.0
     assert smoothness(np.array([0.0, 0.1, 0.3, 0.2])) == pytest.approx((0.1 + 0.2 + 0.1) / 3)
