@@ -145,14 +145,9 @@ def play_batched(
     seed of the next episode waiting whenever its episode ends, so each episode is the one a single
     env reset with that seed plays (`policy.batched(obs, starts)` acts for all worlds at once).
     Returns the episodes in the order of `seeds`, as RecordEpisodes records them."""
-    from boxpush2d.envs.core import Core
-
     n = max(1, min(batch, len(seeds)))
-    core = Core(env_id, n, env_kwargs)
+    core = _eval_core(env_id, env_kwargs, parameters, n)
     try:
-        if parameters:
-            for slot in core.slots:
-                slot.set_parameters(parameters)
         _check_spaces(core, policy)
         played: list[Episode | None] = [None] * len(seeds)
         episode_of = np.arange(n)  # the episode each world plays (-1: none left for it)
@@ -188,9 +183,44 @@ def play_batched(
                     for k in again:
                         recorders[k] = start_recording(core.slots[k], rays)
                     starts[again] = True
-    finally:
-        core.close()
+    except BaseException:
+        _drop_eval_core()  # a core left mid-episode is not reused
+        raise
     return played  # type: ignore[return-value]
+
+
+# The last evaluation's core, kept for the next evaluation of the same task: a trainer evaluates on
+# the same config every round, and building N worlds costs about as much as playing a round of the
+# easy push. Every world is reset with its episode's seed before it plays, which leaves nothing of
+# the last evaluation in it but the per-world energy normaliser (reset here).
+_CORE: dict[str, Any] = {}
+
+
+def _eval_core(env_id: str, env_kwargs: dict[str, Any], parameters: dict[str, Any] | None, n: int):
+    import json
+
+    from boxpush2d.envs.core import Core
+    from boxpush2d.rewards.compose import EnergyNormaliser
+
+    key = json.dumps([env_id, env_kwargs, parameters or {}, n], sort_keys=True, default=str)
+    if _CORE.get("key") == key:
+        core = _CORE["core"]
+        core.energy_norm = EnergyNormaliser(core.n)
+        return core
+    _drop_eval_core()
+    core = Core(env_id, n, env_kwargs)
+    if parameters:
+        for slot in core.slots:
+            slot.set_parameters(parameters)
+    _CORE.update(key=key, core=core)
+    return core
+
+
+def _drop_eval_core() -> None:
+    core = _CORE.pop("core", None)
+    _CORE.pop("key", None)
+    if core is not None:
+        core.close()
 
 
 def format_value(v: Any) -> str:

@@ -3,9 +3,12 @@ single env: the same rows, aggregate metrics and recorded episodes for the same 
 rounding (the core's worlds sit at offsets of hundreds of metres in one Space: floats differ from
 the single env's in the last digits, 1e-12 relative)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
+import yaml
 from stable_baselines3 import PPO
 
 import boxpush2d  # noqa: F401  (registers the ids)
@@ -13,6 +16,7 @@ from boxpush2d.envs.vector import make_batched_vec_env
 from boxpush2d.training.evaluate import evaluate, model_policy
 
 torch.set_num_threads(1)
+EASY = Path(__file__).parents[2] / "configs" / "push_easy.yaml"
 
 
 def one_by_one(policy):
@@ -63,3 +67,34 @@ def test_batched_evaluation_equals_one_by_one(env_id, kw, rays, monkeypatch):
     for k, (a, b) in enumerate(zip(batched[2], single[2], strict=True)):
         assert_same_episode(a, b, f"episode {k}")
     assert max(len(e.reward) for e in batched[2]) == 30
+
+
+def test_a_repeat_evaluation_on_the_kept_core_plays_as_the_first(monkeypatch):
+    """The trainer's next evaluation reuses the last one's core; it must play exactly as a fresh core.
+    The energy term normalises by each world's running range of pushing energy: that state is what
+    reuse could carry over, so the policy pushes (the easy push, a fixed action per world)."""
+    from boxpush2d.training import evaluate as ev
+
+    env_id = "boxpush2d/Push-v0"
+    kw = {**yaml.safe_load(EASY.read_text())["env"]["kwargs"], "rewards": "friction_energy", "max_steps": 40}
+
+    def policy(obs):
+        return 0
+
+    policy.batched = lambda obs, starts: np.arange(len(obs)) % 3  # forward, and forward turning
+    monkeypatch.setattr(ev, "EVAL_BATCH", 2)
+    ev._drop_eval_core()
+    first = evaluate(env_id, kw, policy, 6, seed=300)
+    energy = first[2][0].terms.index("energy")
+    assert sum(np.count_nonzero(e.term_values[:, energy]) for e in first[2]) >= 5  # it pushes
+    core = ev._CORE["core"]
+    again = evaluate(env_id, kw, policy, 6, seed=300)
+    assert ev._CORE["core"] is core  # reused
+    other = evaluate(env_id, {"max_steps": 30}, policy, 3, seed=7)  # another task: a new core
+    assert ev._CORE["core"] is not core and len(other[0]) == 3
+    np.testing.assert_equal(again[0], first[0])  # the rows exactly (NaN where a metric has none)
+    np.testing.assert_equal(again[1], first[1])
+    for k, (a, b) in enumerate(zip(first[2], again[2], strict=True)):
+        assert_same_episode(a, b, f"episode {k}")
+        np.testing.assert_array_equal(a.term_values, b.term_values)
+    ev._drop_eval_core()
