@@ -9,6 +9,7 @@ boxpush2d.envs.observations) are the per-env reference the core is tested agains
 from __future__ import annotations
 
 import copy
+import json
 import math
 from typing import Annotated, Any, ClassVar, Literal
 
@@ -31,6 +32,9 @@ from boxpush2d.scenes.geometry import wrap_angle
 from boxpush2d.scenes.jitter import Jitter, jitter_scene
 from boxpush2d.scenes.spec import AgentReachGoal, SceneSpec
 
+# (config, task class, seed) -> (scene, RNG state after the draw): BoxPushEnv._seeded_draw. Bounded.
+_SEEDED_DRAWS: dict[tuple[str, str, int], tuple[SceneSpec, dict]] = {}
+_SEEDED_DRAWS_MAX = 4096
 OBSTACLE_KINDS = ("agent-obstacle", "agent-wall", "box-obstacle", "box-wall")
 # What a curriculum may change between episodes; the rest fixes the spaces and stays.
 TUNABLE = ("scene_params", "rewards", "reward_params", "randomize", "max_steps", "reward_floor")
@@ -137,6 +141,22 @@ class BoxPushEnv(gym.Env):
             spec = behind_box_goal(spec)
         if spec.goal is None:
             raise ConfigError([f"scene '{spec.name}' has no goal; this task needs one"])
+        return spec
+
+    def _seeded_draw(self, seed: int) -> SceneSpec:
+        """`_draw_scene` of a generated family after a reset with `seed`, remembered: evaluation resets
+        with the same seeds every round, and drawing and validating a scene is most of an evaluation
+        episode's time. The draw depends only on the config and the freshly seeded RNG, so a repeat
+        returns the same (frozen) scene and leaves the RNG where the draw left it."""
+        key = (json.dumps(self._raw_config, sort_keys=True, default=str), type(self).__name__, seed)
+        hit = _SEEDED_DRAWS.get(key)
+        if hit is not None:
+            spec, state = hit
+            self.np_random.bit_generator.state = state
+            return spec
+        spec = self._draw_scene(self.np_random)
+        if len(_SEEDED_DRAWS) < _SEEDED_DRAWS_MAX:
+            _SEEDED_DRAWS[key] = (spec, self.np_random.bit_generator.state)
         return spec
 
     def _randomize(self, spec: SceneSpec, rng: np.random.Generator) -> SceneSpec:
@@ -270,7 +290,8 @@ class BoxPushEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         self._apply_pending()
-        self._new_episode(self._draw_scene(self.np_random))
+        seeded = seed is not None and self._family
+        self._new_episode(self._seeded_draw(seed) if seeded else self._draw_scene(self.np_random))
         self.mode.reset()
         for s in self.sensors.values():
             s.reset()
