@@ -222,6 +222,9 @@ class Store:
                 "UPDATE runs SET status = 'done', finished = ?, seconds = ?, error = NULL, node = ? WHERE id = ?",
                 (time.time(), seconds, node, run_id),
             )
+        # Into the database file itself, not only its WAL: a copy of results.sqlite alone (committed,
+        # archived, mailed) then holds every finished run. PASSIVE: it waits for no reader.
+        self.db.execute("PRAGMA wal_checkpoint(PASSIVE)")
 
     def fail(self, run_id: str, seconds: float, error: str, node: str | None = None) -> None:
         """The error kept whole (a worker's full traceback)."""

@@ -68,3 +68,20 @@ def test_the_progress_line_counts_runs_per_node():
         "  node 01234567: 1 done, 0 failed",
         "  node fedcba98: 0 done, 1 failed",
     ]
+
+
+def test_a_finished_run_is_in_the_database_file_itself_while_the_study_holds_it_open(tmp_path):
+    """A copy of results.sqlite without its -wal file (what git commits) holds every finished run."""
+    import shutil
+
+    store = Store(tmp_path / "results.sqlite")
+    store.add_runs([("r1", "full", 0, {}), ("r2", "full", 1, {})])
+    store.mark_running("r1", str(tmp_path / "r1"))
+    store.finish("r1", 3.0, {"": {"success_rate": 0.5}}, [(10, "success_rate", 0.5)])
+    alone = tmp_path / "copy" / "results.sqlite"
+    alone.parent.mkdir()
+    shutil.copy(tmp_path / "results.sqlite", alone)  # the study still has it open: no close, no WAL copied
+    with Store(alone, create=False) as copy:
+        assert [(r.id, r.status) for r in copy.runs()] == [("r1", "done"), ("r2", "pending")]
+        assert copy.metrics() == [("full", 0, "", "success_rate", 0.5)]
+    store.close()
