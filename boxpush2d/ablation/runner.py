@@ -19,8 +19,6 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from pydantic import ValidationError
-
 from boxpush2d.ablation.store import Store
 from boxpush2d.ablation.study import Run, StudySpec, eval_env_kwargs, expand, load_study, run_id
 from boxpush2d.errors import BoxPushError
@@ -226,7 +224,7 @@ def _adopt_older_rows(store: Store, runs: list[Run]) -> None:
             continue
         try:
             config = RunConfig.model_validate(row.config).model_dump(mode="json")
-        except (ValidationError, ValueError):
+        except ValueError:  # pydantic's ValidationError among them
             continue  # not a run of today's schema: left as it is
         new = run_id(config)
         run = wanted.get(new)

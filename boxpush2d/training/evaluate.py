@@ -8,6 +8,7 @@ policy plays them one by one in a single env. Both record each episode with the 
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -197,8 +198,6 @@ _CORE: dict[str, Any] = {}
 
 
 def _eval_core(env_id: str, env_kwargs: dict[str, Any], parameters: dict[str, Any] | None, n: int):
-    import json
-
     from boxpush2d.envs.core import Core
     from boxpush2d.rewards.compose import EnergyNormaliser
 
