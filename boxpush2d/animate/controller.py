@@ -450,7 +450,8 @@ class Animator:
 
     def _deliver(self, goal: Goal, plans: list[BoxPlan]) -> str | None:
         """Moves one box to its pose, following a plan; a box that jams is pushed free by another face
-        (:func:`recovery_point`) and re-planned from where it is. None when delivered, else the
+        (:func:`recovery_point`) and re-planned from where it is, as is a box that has no path because
+        it stands pressed against something (`NoPathError.pinned`). None when delivered, else the
         reason it was not: "no path from (x, y)", "jammed at (x, y)" or "timed out at (x, y)"."""
         cfg = self.config
         box = goal.box
@@ -460,23 +461,27 @@ class Animator:
         while True:
             try:
                 plan = self.plan(box, goal)
-            except NoPathError:
-                return f"no path from {fmt_point(self.poses[box])}"
-            plans.append(plan)
-            outcome = self._follow(plan, deadline)
+            except NoPathError as err:
+                if not err.pinned:
+                    return f"no path from {fmt_point(self.poses[box])}"
+                plan = None  # pressed against something: pushed free first, then planned again
+            if plan is not None:
+                plans.append(plan)
+                outcome = self._follow(plan, deadline)
+                if outcome == "delivered":
+                    return None
+                if outcome == "budget":
+                    return f"timed out at {fmt_point(self.poses[box])}"
             where = (float(self.poses[box][0]), float(self.poses[box][1]))
-            if outcome == "delivered":
-                return None
-            if outcome == "budget":
-                return f"timed out at {fmt_point(where)}"
+            stuck = f"jammed at {fmt_point(where)}" if plan is not None else f"no path from {fmt_point(where)}"
             here = [p for p in jams if math.dist(p, where) < cfg.jam_radius]
             jams.append(where)
             if len(here) + 1 >= cfg.max_jams or len(jams) > cfg.max_recoveries:
-                return f"jammed at {fmt_point(where)}"
+                return stuck
             away = [a for p, a in tried if math.dist(p, where) < cfg.jam_radius]
             free = recovery_point(self._now(box, goal), box, goal, away, cfg.planner)
             if free is None:
-                return f"jammed at {fmt_point(where)}"
+                return stuck
             tried.append((where, math.atan2(free[1] - where[1], free[0] - where[0])))
             unjam = BoxPoseGoal(box=box, position=free, tolerance={"position": cfg.recovery_tolerance})
             if self._follow(direct_plan(self._now(box, unjam), box, unjam), deadline, leg=-1) == "budget":

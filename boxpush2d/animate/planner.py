@@ -31,12 +31,19 @@ WALK_MARGIN = 0.12  # [m] an agent's grid walk keeps this from what it walks rou
 
 
 class NoPathError(BoxPushError):
-    """No path exists on the grid for a box to its goal."""
+    """No path exists on the grid for a box to its goal. `pinned`: the box stands closer to something
+    than any path may go (pushed against a wall or a shelf), so pushing it free first may open one."""
+
+    def __init__(self, message: str, pinned: bool = False):
+        super().__init__(message)
+        self.pinned = pinned
 
 
 class PlannerConfig(Closed):
     cell: Annotated[float, Field(gt=0)] | None = None  # [m] grid cell; default: grid_cell(scene)
     open_weight: Annotated[float, Field(ge=0)] = 4.0  # extra cost per metre where clearance is 0
+    # extra cost per metre of a pinned box's slide (see plan_box): it leaves the wall as soon as it can
+    slide_weight: Annotated[float, Field(ge=0)] = 10.0
     max_leg: Annotated[float, Field(gt=0)] = 4.0  # [m] longest straight leg between waypoints
     min_leg: Annotated[float, Field(ge=0)] = 1.0  # [m] waypoints closer than this are dropped
     window: Annotated[float, Field(ge=0)] = 1.0  # [m] a waypoint moves back this far to a more open place
@@ -112,17 +119,33 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
     gx, gy = goal.position
     radius = min(goal.tolerance.position, 2.0 * grid.cell)
 
-    pre = _approach_point(grid, cmap, spec, b, goal, need, cfg) if goal.angle is not None else None
+    pre = None
+    if goal.angle is not None and cfg.approach > 0:
+        # the approach lines up with the way the box comes in at the end, not with the straight line
+        # from where it starts: round a rack, the two differ
+        _, way = shortest_path(grid, need, b.position, grid.near((gx, gy), radius), cost, cmap)
+        pre = _approach_point(grid, cmap, spec, b, goal, need, cfg, _arriving_from(way, cfg.approach + 1.0))
     target = pre if pre is not None else (gx, gy)
     length, path = shortest_path(grid, need, b.position, grid.near(target, radius), cost, cmap)
     if not math.isfinite(length) and pre is not None:
         pre, target = None, (gx, gy)
         length, path = shortest_path(grid, need, b.position, grid.near(target, radius), cost, cmap)
+    here = float(cmap[grid.index(b.position)])
+    if not math.isfinite(length) and here < need:
+        # Pinned: pressed against a wall or a shelf, where no path may start. The box can still slide
+        # along what it touches (the agent behind its end), so it goes with the clearance it has until
+        # it is free, then on as any path.
+        low = max(here - 0.5 * grid.cell, 0.0)
+        slide = cost + cfg.slide_weight * (cmap < need)
+        length, path = shortest_path(grid, low, b.position, grid.near(target, radius), slide, cmap)
+        if math.isfinite(length):
+            need = low  # the legs and the room behind are judged with the clearance the slide has
     if not math.isfinite(length):
         raise NoPathError(
             f"no path for box '{b.name}' from {fmt_point(b.position)} to its goal at {fmt_point(goal.position)}: no "
             f"gap at least {2 * need / _GRID_SLACK:.2f} m wide joins them (box {b.size[0]} x {b.size[1]} m, "
-            f"agent radius {agent.radius} m{', other boxes count as obstacles' if others else ''})"
+            f"agent radius {agent.radius} m{', other boxes count as obstacles' if others else ''})",
+            pinned=here < need,
         )
     path = np.vstack([np.asarray(b.position, dtype=float), path[1:-1], np.asarray(target, dtype=float)])
     if pre is not None:
@@ -274,18 +297,23 @@ def _merge(path, points, at) -> list[tuple[float, float]]:
 def _corridor_angles(grid, cmap, path, points, size) -> tuple[float | None, ...]:
     """For each inner point: the box's orientation there when the way after it is too narrow to turn
     the box in (clearance below half the box's diagonal), with the box's long side along the way (the
-    path's direction over the next 1.5 m), and the point itself open enough to turn the box; else None."""
+    path's direction over 1.5 m from where it enters the narrow part, else from the point), and the
+    point itself open enough to turn the box; else None."""
     turn = 0.5 * math.hypot(*size) * _GRID_SLACK
     steps = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))]
+    clear = _sample(grid, cmap, path)
     out: list[float | None] = []
     for k in range(1, len(points) - 1):
         p, nxt = points[k], points[k + 1]
         narrow = _segment_clearance(grid, cmap, p, nxt) < turn
         room = cmap[grid.index(p)] >= turn
         i = int(np.argmin(np.linalg.norm(path - np.asarray(p), axis=1)))
-        ahead = path[min(int(np.searchsorted(steps, steps[i] + 1.5)), len(path) - 1)]
-        way = ahead if np.linalg.norm(ahead - np.asarray(p)) > 0.3 else np.asarray(nxt)
-        heading = math.atan2(way[1] - p[1], way[0] - p[0])
+        inside = np.flatnonzero(clear[i:] < turn)
+        j = i + int(inside[0]) if inside.size else i  # the passage's direction, not the way into it
+        ahead = path[min(int(np.searchsorted(steps, steps[j] + 1.5)), len(path) - 1)]
+        start = path[j] if inside.size and np.linalg.norm(ahead - path[j]) > 0.3 else np.asarray(p)
+        way = ahead if np.linalg.norm(ahead - start) > 0.3 else np.asarray(nxt)
+        heading = math.atan2(way[1] - start[1], way[0] - start[0])
         along = heading if size[0] >= size[1] else heading + math.pi / 2  # the long axis along the leg
         out.append(round(math.atan2(math.sin(along), math.cos(along)), 4) if narrow and room else None)
     return tuple(out)
@@ -405,14 +433,22 @@ def _spaced(points, start, end, min_leg: float) -> list[tuple[float, float]]:
     return out
 
 
-def _approach_point(grid, cmap, spec: SceneSpec, box, goal: Goal, need: float, cfg: PlannerConfig):
+def _arriving_from(way: np.ndarray, back: float):
+    """The point `back` m of path length before the end of `way` (its start if shorter; None if empty)."""
+    if len(way) == 0:
+        return None
+    steps = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(way, axis=0), axis=1))]
+    return tuple(way[int(np.searchsorted(steps, max(steps[-1] - back, 0.0)))])
+
+
+def _approach_point(grid, cmap, spec: SceneSpec, box, goal: Goal, need: float, cfg: PlannerConfig, come_from=None):
     """A point `approach` m before the goal along one of the goal pose's four axis directions, with a
     free straight run to the goal and room for the agent behind it; the one most in line with the
-    box's way there (None if none fits)."""
+    box's way there, from `come_from` (default: where the box is; None if none fits)."""
     if cfg.approach <= 0:
         return None
     gx, gy = goal.position
-    bx, by = box.position
+    bx, by = box.position if come_from is None else come_from
     come = np.array([gx - bx, gy - by])
     come /= max(np.linalg.norm(come), 1e-9)
     agent_r = spec.agent().radius

@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 
 from boxpush2d.animate import Animator, ControllerConfig, RolePolicy, ScriptedPusher, plan_box
-from boxpush2d.animate.planner import recovery_point
+from boxpush2d.animate.planner import NoPathError, recovery_point
 from boxpush2d.scenes import load
 from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
-from tests.animate.conftest import corner_scene, corridor_scene, open_scene, wall_scene
+from boxpush2d.scenes.spec import Obstacle, SceneSpec
+from tests.animate.conftest import AGENT, corner_scene, corridor_scene, open_scene, wall_scene
 
 WAREHOUSE = Path(__file__).parents[2] / "experiments" / "animation" / "scenes" / "warehouse.yaml"
 
@@ -127,3 +128,55 @@ def test_a_box_is_turned_lengthwise_before_a_corridor_too_narrow_to_turn_it_in(s
     assert leg.angle == angle and leg.symmetric
     result = Animator(spec, *scripted).run()
     assert result.success, result.summary()
+
+
+def test_an_oriented_goal_is_approached_from_the_side_the_path_comes_in_from():
+    # the goal (12, 2), long side along x, behind a wall at x = 8 (y 0-7): the box comes down from
+    # the north round the wall's end, not along the straight line from its start (west)
+    spec = SceneSpec.model_validate(
+        {
+            "name": "round_the_wall",
+            "arena": {"width": 16.0, "height": 10.0},
+            "agents": [{**AGENT, "position": (2.0, 2.0)}],
+            "boxes": [{"name": "crate", "position": (4.0, 2.0), "size": (1.2, 0.8), "mass": 15.0}],
+            "obstacles": [{"name": "wall", "polygon": [(7.8, 0.0), (8.2, 0.0), (8.2, 7.0), (7.8, 7.0)]}],
+            "goal": {"kind": "box_pose", "box": "crate", "position": (12.0, 2.0), "angle": 0.0},
+        }
+    )
+    plan = plan_box(spec, "crate", spec.goal)
+    px, py = plan.waypoints[-1]  # the approach point, 2 m before the goal along one of its axes
+    assert math.isclose(px, 12.0, abs_tol=1e-6) and math.isclose(py, 4.0, abs_tol=1e-6), plan.waypoints
+
+
+def test_a_box_pressed_against_a_long_shelf_slides_along_it_to_its_end_and_is_delivered(scripted):
+    # the box flush against the shelf's south face, where no path may start; its goal north of it
+    shelf = {"name": "shelf", "polygon": [(2.0, 4.0), (10.0, 4.0), (10.0, 4.6), (2.0, 4.6)]}
+    spec = SceneSpec.model_validate(
+        {
+            "name": "pinned",
+            "arena": {"width": 14.0, "height": 9.0},
+            "agents": [{**AGENT, "position": (3.0, 1.5)}],
+            "boxes": [{"name": "crate", "position": (7.0, 3.6), "size": (1.2, 0.8), "mass": 15.0}],
+            "obstacles": [shelf],
+            "goal": {"kind": "box_pose", "box": "crate", "position": (7.0, 6.5)},
+        }
+    )
+    plan = plan_box(spec, "crate", spec.goal)
+    near_shelf = plan.path[plan.path[:, 1] < 3.7]
+    assert near_shelf[:, 0].max() > 9.5 or near_shelf[:, 0].min() < 2.5  # along the shelf to an end
+    # the shelf from wall to wall: no way north, pinned where it stands, and not pinned in open floor
+    walled = spec.replace(obstacles=(*spec.obstacles, *rects([(0.0, 4.0, 2.0, 4.6), (10.0, 4.0, 14.0, 4.6)])))
+    for where, pinned in (((7.0, 3.6), True), ((7.0, 2.0), False)):
+        moved = walled.replace(boxes=(spec.box().model_copy(update={"position": where}),))
+        with pytest.raises(NoPathError) as err:
+            plan_box(moved, "crate", spec.goal)
+        assert err.value.pinned is pinned
+    result = Animator(spec, *scripted).run()
+    assert result.success, result.summary()
+
+
+def rects(corners) -> tuple[Obstacle, ...]:
+    return tuple(
+        Obstacle.model_validate({"name": f"block_{i}", "polygon": [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]})
+        for i, (x0, y0, x1, y1) in enumerate(corners)
+    )
