@@ -74,6 +74,10 @@ class ControllerConfig(Closed):
     stall_time: Annotated[float, Field(gt=0)] = 12.0  # [s]
     stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
     pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
+    # [m] on a leg to a waypoint the push goal runs this far ahead of the box's foot on the leg's line
+    # (never past the waypoint), so a policy that heads for its goal keeps the box on the line instead
+    # of cutting the corner into the rack end; 0: the goal is the waypoint itself
+    pursuit: Annotated[float, Field(ge=0)] = 2.0
     navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway...
     # ...plus this many times the straight way's length at the agent's max speed: a walk across a big
     # room is not cut short where the agent has not yet reached the box
@@ -250,7 +254,11 @@ class Animator:
         limit = cfg.navigate_time
         others = {b.name: self.poses[b.name][:2] for b in self.scene.boxes if b.name != box}
         first = True
+        carrot = _Pursuit(line, cfg.pursuit, goal) if kind == "push" and line is not None and cfg.pursuit > 0 else None
         while True:
+            moved = carrot(env.world.pose(box)[:2]) if carrot is not None else None
+            if moved is not None:
+                obs = env.move_goal(moved)
             action = role.act(obs)
             obs, terminated, info = self._step(env, action, kind, first)
             if first and kind == "navigate":
@@ -518,6 +526,29 @@ class Animator:
             else:  # arrived
                 role = "push"
         return "delivered"
+
+
+class _Pursuit:
+    """The goal of a push along a leg: `ahead` m beyond the box's foot on the leg's line, never past
+    the leg's end (the waypoint, where it stays). A new goal only once it has moved 0.1 m."""
+
+    def __init__(self, line, ahead: float, goal: Goal):
+        (sx, sy), (wx, wy) = line
+        self.start, self.end = np.array([sx, sy], dtype=float), np.array([wx, wy], dtype=float)
+        self.length = float(np.linalg.norm(self.end - self.start))
+        self.ahead = max(ahead, goal.tolerance.position + 0.5)  # never reached before the waypoint
+        self.goal, self.last = goal, self.end
+
+    def __call__(self, xy) -> Goal | None:
+        if self.length < 1e-9:
+            return None
+        u = (self.end - self.start) / self.length
+        foot = float(np.clip((np.asarray(xy, dtype=float) - self.start) @ u, 0.0, self.length))
+        point = self.end if foot + self.ahead >= self.length else self.start + (foot + self.ahead) * u
+        if point is self.last or (point is not self.end and float(np.linalg.norm(point - self.last)) < 0.1):
+            return None
+        self.last = point
+        return self.goal.model_copy(update={"position": (float(point[0]), float(point[1]))})
 
 
 class _Stall:

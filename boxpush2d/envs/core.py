@@ -331,9 +331,46 @@ class Core:
             self._zone_names = grown
         self._zone_names[i, :] = None
         self._zone_names[i, : len(zones)] = [z.name for z in zones]  # index -1 (no zone) reads the last: None
-        # goal
-        g = spec.goal
-        k = g.kernel(spec)
+        nb = len(spec.boxes)
+        self.box_rows = pad.get("box_rows", (max(nb, 1),), np.int64)
+        self.n_boxes = pad.get("n_boxes", (), np.int64)
+        self.box_rows[i, :nb] = [rows[b.name] for b in spec.boxes]
+        self.n_boxes[i] = nb
+        self._load_goal(i)
+        if self._box_names.shape[1] < nb + 1:
+            grown = np.full((self.n, nb + 1), None, dtype=object)
+            grown[:, : self._box_names.shape[1]] = self._box_names
+            self._box_names = grown
+        self._box_names[i, :] = None
+        self._box_names[i, :nb] = [b.name for b in spec.boxes]
+        self.orient_row = pad.get("orient_row", (), np.int64)
+        self.orient_row[i] = rows[spec.goal.box_name(spec)] if self.has_angle[i] else self.box_row[i]
+        self.box_size = pad.get("box_size", (2,))
+        self.box_size[i] = spec.box(slot.box_name).size if slot.box_name is not None else (0.0, 0.0)
+        self.diag = pad.get("diag", (), float, 1.0)
+        self.diag[i] = slot.diagonal
+        self.agent_radius = pad.get("agent_radius", ())
+        self.agent_radius[i] = agent.radius
+        if "boxes_in_agent" in self.parts and nb != self.n_boxes_obs:
+            raise ValueError(f"{self.env_id}: a scene with {nb} boxes; the observation holds {self.n_boxes_obs}")
+        # reward, termination
+        self.weights[i] = dict(slot.weights)
+        self.max_steps[i] = cfg.max_steps
+        self.floor[i] = np.nan if cfg.reward_floor is None else cfg.reward_floor
+        self.params_list[i] = cfg.reward_params
+        # sensors
+        layouts = [slot.sensors[k].layout if k in slot.sensors else None for k in self.sensor_keys]
+        self.rays.load(i, world, layouts, names)
+        if self.camera is not None:
+            self.camera.load(i, spec, names, slot.agent_name)
+        self._fresh[i] = True
+        self._loaded[i] = True
+
+    def _load_goal(self, i: int) -> None:
+        """World i's goal into the arrays (at its reset, or when the goal moves: `move_goal`)."""
+        slot, pad = self.slots[i], self.pad
+        spec = slot.scene
+        k = spec.goal.kernel(spec)
         self.goal_kind = pad.get("goal_kind", (), np.int64)
         self.goal_point = pad.get("goal_point", (2,))
         self.tol = pad.get("tol", (2,))
@@ -355,57 +392,42 @@ class Core:
         self.region_nv = pad.get("region_nv", (), np.int64)
         self.region[i, : len(region)] = region
         self.region_nv[i] = len(region) if k.region is not None else 0
-        nb = len(spec.boxes)
-        self.box_rows = pad.get("box_rows", (max(nb, 1),), np.int64)
+        nb = int(self.n_boxes[i])
         self.eligible = pad.get("eligible", (max(nb, 1),), bool)
-        self.n_boxes = pad.get("n_boxes", (), np.int64)
-        self.box_rows[i, :nb] = [rows[b.name] for b in spec.boxes]
         if k.eligible is not None:
             allowed = set(k.eligible)
             self.eligible[i] = False
             self.eligible[i, :nb] = [b.name in allowed for b in spec.boxes]
-        self.n_boxes[i] = nb
-        if self._box_names.shape[1] < nb + 1:
-            grown = np.full((self.n, nb + 1), None, dtype=object)
-            grown[:, : self._box_names.shape[1]] = self._box_names
-            self._box_names = grown
-        self._box_names[i, :] = None
-        self._box_names[i, :nb] = [b.name for b in spec.boxes]
-        self.orient_row = pad.get("orient_row", (), np.int64)
-        self.orient_row[i] = rows[g.box_name(spec)] if self.has_angle[i] else self.box_row[i]
-        self.box_size = pad.get("box_size", (2,))
-        self.box_size[i] = spec.box(slot.box_name).size if slot.box_name is not None else (0.0, 0.0)
-        self.diag = pad.get("diag", (), float, 1.0)
-        self.diag[i] = slot.diagonal
-        target = g.target_square()
+        target = spec.goal.target_square()
         tv = np.asarray(goals_target_polygon(target), dtype=float)
         self.t_verts = pad.get("t_verts", (len(tv), 2))
         self.t_norms = pad.get("t_norms", (len(tv), 2))
         self.t_nv = pad.get("t_nv", (), np.int64)
         self.has_target = pad.get("has_target", (), bool)
-        self.agent_radius = pad.get("agent_radius", ())
         self.has_target[i] = target is not None
-        self.agent_radius[i] = agent.radius
         if target is not None:
             from boxpush2d.physics.raycast import edge_normals
 
             self.t_verts[i, : len(tv)] = tv
             self.t_norms[i, : len(tv)] = edge_normals(tv)
             self.t_nv[i] = len(tv)
-        if "boxes_in_agent" in self.parts and nb != self.n_boxes_obs:
-            raise ValueError(f"{self.env_id}: a scene with {nb} boxes; the observation holds {self.n_boxes_obs}")
-        # reward, termination
-        self.weights[i] = dict(slot.weights)
-        self.max_steps[i] = cfg.max_steps
-        self.floor[i] = np.nan if cfg.reward_floor is None else cfg.reward_floor
-        self.params_list[i] = cfg.reward_params
-        # sensors
-        layouts = [slot.sensors[k].layout if k in slot.sensors else None for k in self.sensor_keys]
-        self.rays.load(i, world, layouts, names)
+
+    def move_goal(self, i: int, goal) -> None:
+        """Moves world i's goal (the same box and agent) without touching its world: its arrays, its
+        previous goal measures (so the next step's progress is measured to the new goal) and its
+        observation. The animation slides a push goal along its leg with it."""
+        slot = self.slots[i]
+        if goal.box_name(slot.scene) != slot.box_name or goal.agent_name(slot.scene) != slot.agent_name:
+            raise ValueError("move_goal keeps the episode's box and agent")
+        slot.scene = slot.scene.model_copy(update={"goal": goal})
+        self._load_goal(i)
+        state = self._local_state(self._read())
+        dist, phi, _, _ = self._measure(state, np.zeros(self.n, dtype=bool))
+        self.prev.goal_distance[i], self.prev.orientation_error[i] = dist[i], phi[i]
+        idx = np.array([i])
+        self.obs[idx] = self._assemble(idx, state)
         if self.camera is not None:
-            self.camera.load(i, spec, names, slot.agent_name)
-        self._fresh[i] = True
-        self._loaded[i] = True
+            self.camera.render(idx, state)
 
     def _refresh(self) -> None:
         """After worlds came or went: pymunk.batch's record order, the contact entities, the boxes, the
@@ -679,6 +701,13 @@ class Core:
                 hist[idx[fresh]] = enc[fresh, None, :]
             hist[idx, -1] = enc
         self._fresh[idx] = False
+        self.obs[idx] = self._assemble(idx, state)
+        if self.camera is not None:
+            self.camera.render(idx, state)
+
+    def _assemble(self, idx: np.ndarray, state: np.ndarray) -> np.ndarray:
+        """The observation vectors of worlds idx: the geometric parts from `state`, the ray parts
+        from the sensors' history as it stands."""
         values = np.empty((len(idx), self.obs.shape[1]))
         assemble(idx, self._codes, self._cols, state, self.agent_row, self.box_row, self.orient_row, self.box_rows,
                  self.n_boxes_obs if "boxes_in_agent" in self.parts else 0, self.goal_point, self.diag, self.arena,
@@ -686,9 +715,7 @@ class Core:
                  self.has_angle, VELOCITY_BOUND, values)  # fmt: skip
         for key, sl in self._ray_parts:
             values[:, sl] = self.history[key][idx].reshape(len(idx), -1)
-        self.obs[idx] = np.clip(values, self.low, self.high)
-        if self.camera is not None:
-            self.camera.render(idx, state)
+        return np.clip(values, self.low, self.high)
 
     def observations(self, copy: bool = True) -> np.ndarray | dict[str, np.ndarray]:
         """Every world's observation: the (N, dim) array, or with a camera a dict of (N, ...) arrays."""

@@ -83,6 +83,12 @@ class SingleEnv(gym.Env):
             info,
         )
 
+    def move_goal(self, goal):
+        """Moves the running episode's goal (the same box and agent) without touching the world, and
+        returns the observation with it (`Core.move_goal`)."""
+        self.core.move_goal(0, goal)
+        return self.core.observation_of(0)
+
     def render(self):
         return self.slot.render()
 

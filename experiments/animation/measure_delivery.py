@@ -3,7 +3,9 @@
 Scenes, in groups: the catalog's authored rooms (living_room, library, storeroom), the box study's
 generated `dense` scenes (one per seed), the twenty held-out rooms of `heldout/` (written after the
 family and the planner, never used for training or tuning) and the two-aisle warehouse of
-`scenes/warehouse.yaml` (the planner and controller were changed to handle it: not held out). Per
+`scenes/warehouse.yaml` (the planner and controller were changed to handle it: not held out), and the
+development rooms of `dev/` (an office corridor, a shop's aisles, a server hall: written after the
+held-out rooms to find what still fails; tuned on, not held out). Per
 seed an authored room is varied as in measure_waypoints.py (the box turned at random and moved by up
 to 0.3 m, the agent placed anywhere free). Each scene is animated by each set of policies (the
 scripted stand-ins, or a style of trained policies: default, generalist, ...) with waypoints on and
@@ -33,7 +35,7 @@ sys.path.insert(0, str(HERE))
 from measure_waypoints import roles, run_each, variant, wilson, write_results  # noqa: E402  (one implementation)
 
 CATALOG = ("living_room", "library", "storeroom")
-GROUPS = ("catalog", "dense", "heldout", "warehouse")
+GROUPS = ("catalog", "dense", "heldout", "warehouse", "dev")
 REASONS = ("no path", "jammed", "timed out")
 
 
@@ -47,6 +49,8 @@ def scenes_of(group: str) -> list[str]:
         return [str(p.relative_to(HERE.parents[1])) for p in sorted((HERE / "heldout").glob("*.yaml"))]
     if group == "warehouse":
         return [str((HERE / "scenes" / "warehouse.yaml").relative_to(HERE.parents[1]))]
+    if group == "dev":  # rooms written to find what still fails, after the held-out ones; tuned on
+        return [str(p.relative_to(HERE.parents[1])) for p in sorted((HERE / "dev").glob("*.yaml"))]
     raise SystemExit(f"unknown group '{group}'; groups: {', '.join(GROUPS)}")
 
 
@@ -73,23 +77,25 @@ def available(policies: str) -> bool:
     return True
 
 
-def run_one(job: tuple[str, str, int, bool, str, bool]) -> dict:
+def run_one(job: tuple[str, str, int, bool, str, bool, float]) -> dict:
     import torch
 
     torch.set_num_threads(1)
     from boxpush2d.animate import Animator, ControllerConfig
 
-    group, scene, seed, waypoints, policies, walk = job
+    group, scene, seed, waypoints, policies, walk, pursuit = job
     spec = variant(scene, seed)
     push, navigate = roles(policies)
     t = time.perf_counter()
-    result = Animator(spec, push, navigate, ControllerConfig(waypoints=waypoints, walk=walk), seed=seed).run()
+    config = ControllerConfig(waypoints=waypoints, walk=walk, pursuit=pursuit)
+    result = Animator(spec, push, navigate, config, seed=seed).run()
     return {
         "group": group,
         "scene": scene_name(scene),
         "seed": seed,
         "waypoints": waypoints,
         "walk": walk and waypoints,  # the walk needs waypoints on
+        "pursuit": pursuit if waypoints else 0.0,  # so does the pursuit: it slides the goal along a leg
         "policies": policies,
         "boxes": len(result.boxes),
         "delivered": len(result.delivered),
@@ -116,6 +122,7 @@ def summarise(rows: list[dict]) -> dict:
         "ci95": wilson(k, n) if n else [float("nan")] * 2,
         "runs_delivered": sum(r["success"] for r in rows),
         "walk": any(r.get("walk", False) for r in rows),
+        "pursuit": max((r.get("pursuit", 0.0) for r in rows), default=0.0),
         "failures": {kind: kinds.count(kind) for kind in (*REASONS, "other") if kinds.count(kind)},
         "mean_time_success": float(np.mean(ok)) if ok else None,
         "mean_collisions": float(np.mean([r["collisions"] for r in rows])),
@@ -170,16 +177,22 @@ def aggregate(rows: list[dict]) -> dict:
 
 
 def _key(row: dict) -> tuple:
-    # rows without "walk" were measured before the controller had walk waypoints
-    return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"], row.get("walk", False))
+    # rows without "walk" (or "pursuit") were measured before the controller had walk waypoints (or
+    # slid the push goal along a leg)
+    return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"], row.get("walk", False),
+            row.get("pursuit", 0.0))  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> None:
+    from boxpush2d.animate import ControllerConfig
+
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--policies", default="scripted", help="comma-separated: scripted and/or style names")
     p.add_argument("--groups", default=",".join(GROUPS), help=f"comma-separated, of {', '.join(GROUPS)}")
     p.add_argument("--waypoints", default="on,off", help="on, off or on,off")
     p.add_argument("--walk", default="on", choices=("on", "off"), help="walk waypoints for a learned navigator")
+    p.add_argument("--pursuit", type=float, default=ControllerConfig().pursuit,
+                   help="[m] the push goal runs this far ahead of the box on a leg (0: the waypoint itself)")  # fmt: skip
     p.add_argument("--seeds", type=int, default=30)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1)
@@ -190,7 +203,7 @@ def main(argv: list[str] | None = None) -> None:
     switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
     walk = a.walk == "on"
     # the walk needs waypoints on: a run without waypoints is keyed (and recorded) walk off
-    jobs = [(g, s, seed, wp, pol, walk and wp) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
+    jobs = [(g, s, seed, wp, pol, walk and wp, a.pursuit if wp else 0.0) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
     t = time.perf_counter()
     log = a.out.with_suffix(".runs.jsonl")  # every finished run, at once: a rerun skips what is done

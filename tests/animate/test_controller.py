@@ -89,3 +89,45 @@ def test_the_navigate_time_grows_with_the_way_to_walk(scripted):
         phases[pace] = Animator(far, *scripted, config).run().phases[0]
     assert phases[0.0]["outcome"] == "timeout" and phases[0.0]["end_time"] == pytest.approx(1.0, abs=0.2)
     assert phases[2.0]["outcome"] == "arrived" and phases[2.0]["end_time"] > 2.0  # a walk of seconds, not cut at 1
+
+
+def test_the_push_goal_of_a_leg_runs_ahead_of_the_box_on_the_leg_line_and_stops_at_the_waypoint():
+    from boxpush2d.animate.controller import _Pursuit
+    from boxpush2d.scenes.spec import BoxPoseGoal
+
+    waypoint = BoxPoseGoal(box="crate", position=(8.0, 5.0), tolerance={"position": 0.6})
+    carrot = _Pursuit(((2.0, 5.0), (8.0, 5.0)), 2.0, waypoint)
+    g = carrot((3.0, 5.8))  # off the line: the goal is 2 m beyond its foot (3, 5), on the line
+    assert g.position == pytest.approx((5.0, 5.0)) and g.box == "crate" and g.tolerance == waypoint.tolerance
+    assert carrot((3.05, 5.0)) is None  # moved less than 0.1 m: the same goal
+    assert carrot((1.0, 4.0)).position == pytest.approx((4.0, 5.0))  # behind the start: from the start
+    assert carrot((6.5, 5.3)).position == pytest.approx((8.0, 5.0))  # never past the waypoint
+    assert carrot((7.0, 5.0)) is None  # and it stays there
+    assert _Pursuit(((0.0, 0.0), (4.0, 0.0)), 0.2, waypoint).ahead == pytest.approx(1.1)  # beyond the tolerance
+
+
+def test_moving_the_goal_of_a_running_episode_observes_as_a_fresh_episode_with_that_goal():
+    import gymnasium as gym
+
+    from boxpush2d.scenes.spec import BoxPoseGoal
+
+    spec = open_scene()
+    kwargs = {"scene": spec, "randomize": {"box_angle": False, "goal_angle": False, "agent_angle": False}}
+    env = gym.make("boxpush2d/Push-v0", **kwargs).unwrapped
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(0)  # the agent moves: velocities and positions are not the reset ones
+    moved = BoxPoseGoal(box="crate", position=(11.0, 7.0), tolerance={"position": 0.5})
+    obs = env.move_goal(moved)
+    now = spec.replace(
+        agents=(spec.agent().model_copy(update={"position": tuple(env.world.pose("agent")[:2]), "angle": env.world.pose("agent")[2]}),),
+        boxes=(spec.box().model_copy(update={"position": tuple(env.world.pose("crate")[:2]), "angle": env.world.pose("crate")[2]}),),
+        goal=moved,
+    )  # fmt: skip
+    fresh = gym.make("boxpush2d/Push-v0", **{**kwargs, "scene": now}).unwrapped
+    fresh.reset(seed=0)
+    for name in ("agent", "crate"):  # the same state, moving as it moves
+        body, was = fresh.world.body(name), env.world.body(name)
+        body.velocity, body.angular_velocity = was.velocity, was.angular_velocity
+    assert np.allclose(obs, fresh.move_goal(moved), atol=1e-4)
+    assert not np.allclose(obs, env.move_goal(BoxPoseGoal(box="crate", position=(3.0, 2.0))))
