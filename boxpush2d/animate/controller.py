@@ -75,9 +75,10 @@ class ControllerConfig(Closed):
     stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
     pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
     # [m] on a leg to a waypoint the push goal runs this far ahead of the box's foot on the leg's line
-    # (never past the waypoint), so a policy that heads for its goal keeps the box on the line instead
-    # of cutting the corner into the rack end; 0: the goal is the waypoint itself
-    pursuit: Annotated[float, Field(ge=0)] = 2.0
+    # (never past the waypoint), to keep a policy that heads for its goal on the line; 0 (default):
+    # the goal is the waypoint itself. 2 m was measured against 0 (experiments/animation/README.md,
+    # the `pursuit` files) and gained nothing clear, so it stays an option
+    pursuit: Annotated[float, Field(ge=0)] = 0.0
     navigate_time: Annotated[float, Field(gt=0)] = 20.0  # [s] then the push policy takes over anyway...
     # ...plus this many times the straight way's length at the agent's max speed: a walk across a big
     # room is not cut short where the agent has not yet reached the box

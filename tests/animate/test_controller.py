@@ -131,3 +131,21 @@ def test_moving_the_goal_of_a_running_episode_observes_as_a_fresh_episode_with_t
         body.velocity, body.angular_velocity = was.velocity, was.angular_velocity
     assert np.allclose(obs, fresh.move_goal(moved), atol=1e-4)
     assert not np.allclose(obs, env.move_goal(BoxPoseGoal(box="crate", position=(3.0, 2.0))))
+
+
+def test_with_pursuit_the_push_goal_slides_along_each_leg_and_the_box_is_delivered(scripted, monkeypatch):
+    from boxpush2d.animate import controller
+
+    goals = []
+    original = controller._Pursuit.__call__
+
+    def spy(self, xy):
+        goals.append(original(self, xy))
+        return goals[-1]
+
+    monkeypatch.setattr(controller._Pursuit, "__call__", spy)
+    result = Animator(wall_scene(gap=3.0), *scripted, ControllerConfig(pursuit=2.0)).run()
+    assert result.success, result.summary()
+    moved = [g.position for g in goals if g is not None]
+    waypoints = set(result.plans[0].waypoints)
+    assert moved and any(p not in waypoints for p in moved)  # goals between the waypoints, on the legs
