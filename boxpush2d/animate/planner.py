@@ -119,27 +119,32 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
     gx, gy = goal.position
     radius = min(goal.tolerance.position, 2.0 * grid.cell)
 
+    here = float(cmap[grid.index(b.position)])
+    low = max(here - 0.5 * grid.cell, 0.0)
+    slide = cost + cfg.slide_weight * (cmap < need)
+
+    def route(to) -> tuple[float, np.ndarray, bool]:
+        """The path to `to`; for a box pinned against a wall or a shelf (closer to it than any path
+        may start) the slide: it goes with the clearance it has, each metre below `need` costing
+        `slide_weight` more, along what it touches (the agent behind its end) until it is free."""
+        length, path = shortest_path(grid, need, b.position, grid.near(to, radius), cost, cmap)
+        if math.isfinite(length) or here >= need:
+            return length, path, False
+        length, path = shortest_path(grid, low, b.position, grid.near(to, radius), slide, cmap)
+        return length, path, math.isfinite(length)
+
     pre = None
     if goal.angle is not None and cfg.approach > 0:
         # the approach lines up with the way the box comes in at the end, not with the straight line
         # from where it starts: round a rack, the two differ
-        _, way = shortest_path(grid, need, b.position, grid.near((gx, gy), radius), cost, cmap)
+        way = route((gx, gy))[1]
         pre = _approach_point(grid, cmap, spec, b, goal, need, cfg, _arriving_from(way, cfg.approach + 1.0))
     target = pre if pre is not None else (gx, gy)
-    length, path = shortest_path(grid, need, b.position, grid.near(target, radius), cost, cmap)
+    length, path, slid = route(target)
     if not math.isfinite(length) and pre is not None:
         pre, target = None, (gx, gy)
-        length, path = shortest_path(grid, need, b.position, grid.near(target, radius), cost, cmap)
-    here = float(cmap[grid.index(b.position)])
-    if not math.isfinite(length) and here < need:
-        # Pinned: pressed against a wall or a shelf, where no path may start. The box can still slide
-        # along what it touches (the agent behind its end), so it goes with the clearance it has until
-        # it is free, then on as any path.
-        low = max(here - 0.5 * grid.cell, 0.0)
-        slide = cost + cfg.slide_weight * (cmap < need)
-        length, path = shortest_path(grid, low, b.position, grid.near(target, radius), slide, cmap)
-        if math.isfinite(length):
-            need = low  # the legs and the room behind are judged with the clearance the slide has
+        length, path, slid = route(target)
+    need_path = low if slid else need  # the legs and the room behind are judged with the path's clearance
     if not math.isfinite(length):
         raise NoPathError(
             f"no path for box '{b.name}' from {fmt_point(b.position)} to its goal at {fmt_point(goal.position)}: no "
@@ -158,7 +163,7 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
     points = _waypoints(grid, cmap, path[: stop + 1], clear[: stop + 1], open_enough, behind, cfg)
     points = _spaced(points, b.position, target, cfg.min_leg)
     points = _turn_points(path[: stop + 1], clear[: stop + 1], points, 0.5 * math.hypot(*b.size) * _GRID_SLACK)
-    points = _with_room_behind(grid, cmap, [tuple(b.position), *points, tuple(target)], need, behind)[1:-1]
+    points = _with_room_behind(grid, cmap, [tuple(b.position), *points, tuple(target)], need_path, behind)[1:-1]
     if pre is not None:
         points.append(tuple(pre))  # chosen with room behind it already
     angles = list(_corridor_angles(grid, cmap, path, [tuple(b.position), *points, (gx, gy)], b.size))

@@ -164,6 +164,9 @@ def test_a_box_pressed_against_a_long_shelf_slides_along_it_to_its_end_and_is_de
     plan = plan_box(spec, "crate", spec.goal)
     near_shelf = plan.path[plan.path[:, 1] < 3.7]
     assert near_shelf[:, 0].max() > 9.5 or near_shelf[:, 0].min() < 2.5  # along the shelf to an end
+    oriented = spec.goal.model_copy(update={"angle": 0.0})  # a slide keeps the approach of an oriented goal
+    ax, ay = plan_box(spec, "crate", oriented).waypoints[-1]
+    assert math.isclose(math.dist((ax, ay), (7.0, 6.5)), 2.0, abs_tol=1e-6) and min(abs(ax - 7.0), abs(ay - 6.5)) < 1e-6
     # the shelf from wall to wall: no way north, pinned where it stands, and not pinned in open floor
     walled = spec.replace(obstacles=(*spec.obstacles, *rects([(0.0, 4.0, 2.0, 4.6), (10.0, 4.0, 14.0, 4.6)])))
     for where, pinned in (((7.0, 3.6), True), ((7.0, 2.0), False)):
