@@ -537,15 +537,15 @@ class _Pursuit:
         (sx, sy), (wx, wy) = line
         self.start, self.end = np.array([sx, sy], dtype=float), np.array([wx, wy], dtype=float)
         self.length = float(np.linalg.norm(self.end - self.start))
+        self.u = (self.end - self.start) / max(self.length, 1e-9)
         self.ahead = max(ahead, goal.tolerance.position + 0.5)  # never reached before the waypoint
         self.goal, self.last = goal, self.end
 
     def __call__(self, xy) -> Goal | None:
         if self.length < 1e-9:
             return None
-        u = (self.end - self.start) / self.length
-        foot = float(np.clip((np.asarray(xy, dtype=float) - self.start) @ u, 0.0, self.length))
-        point = self.end if foot + self.ahead >= self.length else self.start + (foot + self.ahead) * u
+        foot = float(np.clip((np.asarray(xy, dtype=float) - self.start) @ self.u, 0.0, self.length))
+        point = self.end if foot + self.ahead >= self.length else self.start + (foot + self.ahead) * self.u
         if point is self.last or (point is not self.end and float(np.linalg.norm(point - self.last)) < 0.1):
             return None
         self.last = point

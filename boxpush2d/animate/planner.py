@@ -121,7 +121,6 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
 
     here = float(cmap[grid.index(b.position)])
     low = max(here - 0.5 * grid.cell, 0.0)
-    slide = cost + cfg.slide_weight * (cmap < need)
 
     def route(to) -> tuple[float, np.ndarray, bool]:
         """The path to `to`; for a box pinned against a wall or a shelf (closer to it than any path
@@ -130,20 +129,22 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
         length, path = shortest_path(grid, need, b.position, grid.near(to, radius), cost, cmap)
         if math.isfinite(length) or here >= need:
             return length, path, False
+        slide = cost + cfg.slide_weight * (cmap < need)
         length, path = shortest_path(grid, low, b.position, grid.near(to, radius), slide, cmap)
         return length, path, math.isfinite(length)
 
-    pre = None
+    pre, to_goal = None, None
     if goal.angle is not None and cfg.approach > 0:
         # the approach lines up with the way the box comes in at the end, not with the straight line
         # from where it starts: round a rack, the two differ
-        way = route((gx, gy))[1]
-        pre = _approach_point(grid, cmap, spec, b, goal, need, cfg, _arriving_from(way, cfg.approach + 1.0))
+        to_goal = route((gx, gy))
+        pre = _approach_point(grid, cmap, spec, b, goal, need, cfg, _arriving_from(to_goal[1], cfg.approach + 1.0))
+    if pre is not None:
+        length, path, slid = route(pre)
+    if pre is None or not math.isfinite(length):
+        pre = None
+        length, path, slid = to_goal if to_goal is not None else route((gx, gy))  # searched once
     target = pre if pre is not None else (gx, gy)
-    length, path, slid = route(target)
-    if not math.isfinite(length) and pre is not None:
-        pre, target = None, (gx, gy)
-        length, path, slid = route(target)
     need_path = low if slid else need  # the legs and the room behind are judged with the path's clearance
     if not math.isfinite(length):
         raise NoPathError(
