@@ -456,6 +456,13 @@ class FurnishedRoomParams(Closed):
     # [rad] half-angle of the spawn arc, centred on the side of the box away from the goal
     agent_spawn_arc: Annotated[float, Field(gt=0, le=math.pi)] = math.pi
     push_force_margin: Annotated[float, Field(ge=1)] = 1.5  # max_force >= this x mu x m_box x g
+    # chance that a room is a store room of aisles instead: long racks in parallel along its longer
+    # side, the box anywhere, as close as `aisle_box_gap` to a rack or a wall, its goal mostly along
+    # the aisle (the legs the animation planner gives in warehouses, shops and server halls)
+    aisle_room: Chance = 0.0
+    aisle_racks: Count = (2, 6)  # as many as fit across the room
+    aisle_width: Range = (1.8, 3.6)  # [m] between racks; at least the box's short side and the agent
+    aisle_box_gap: Range = (0.05, 0.5)  # [m] the box's start to the nearest rack or wall
 
 
 G = 9.81  # [m/s^2]
@@ -554,6 +561,89 @@ def _rug(b: SceneBuilder, rng, i: int, friction: tuple[float, float]) -> None:
     b.zone(f"rug_{i}", [(x0, y0), (x0 + zw, y0), (x0 + zw, y0 + zh), (x0, y0 + zh)], _draw(rng, friction))
 
 
+def _box_and_goal(b: SceneBuilder, rng, p: FurnishedRoomParams, half_diag: float, radius: float):
+    """The box's place, free by the agent's radius all round, and its goal 1-5.5 m away in any
+    direction; (None, None) when none is found."""
+    w, h = b.arena.width, b.arena.height
+    for _ in range(100):
+        at = b.sample_point(rng, (0, 0, w, h), margin=half_diag + 0.2)
+        at = at and (round(at[0], 3), round(at[1], 3))
+        if at is None or not b.circle_free(at, half_diag, gap=radius):
+            continue
+        d, a = _draw(rng, p.goal_distance), _angle(rng)
+        g = (round(at[0] + d * math.cos(a), 3), round(at[1] + d * math.sin(a), 3))
+        m = half_diag + 0.05
+        if m <= g[0] <= w - m and m <= g[1] <= h - m and b.circle_free(g, half_diag, gap=0.05):
+            return at, g
+    return None, None
+
+
+def _along(rng, axis: float) -> float:
+    """An angle along the aisles (either way, within 0.3 rad) half the time, else any angle."""
+    if rng.random() < 0.5:
+        return round(axis + float(rng.integers(2)) * math.pi + float(rng.uniform(-0.3, 0.3)), 4)
+    return _angle(rng)
+
+
+def _aisles(b: SceneBuilder, rng, p: FurnishedRoomParams, passage: float, size) -> float:
+    """Racks in parallel along the room's longer side, `aisle_width` apart, each with an open end
+    (the way round) and sometimes one end against the wall; then a pallet or column and some clutter.
+    Returns the aisles' direction [rad]."""
+    w, h = b.arena.width, b.arena.height
+    horizontal = w >= h
+    along, across = (w, h) if horizontal else (h, w)
+    narrow = max(p.aisle_width[0], passage, min(size) + 0.3)
+    wide = max(p.aisle_width[1], narrow)
+    end = (max(passage, max(size) + 0.6), 4.0)  # [m] the way round a rack's open end
+    cursor = _draw(rng, (narrow, wide))
+    for i in range(_count(rng, p.aisle_racks)):
+        t = _draw(rng, (0.6, 1.0))
+        if cursor + t + narrow > across:
+            break
+        gaps = [_draw(rng, end), _draw(rng, end)]
+        if rng.random() < 0.3:  # one end against the wall: the only way round is the other
+            gaps[int(rng.integers(2))] = 0.01  # (a hair from it: nothing passes)
+        length = along - sum(gaps)
+        a, c = gaps[0] + length / 2, cursor + t / 2
+        centre, dims = ((a, c), (length, t)) if horizontal else ((c, a), (t, length))
+        _place(b, rng, f"rack_{i}", centre, dims, 0.0, 0.0)
+        cursor += t + _draw(rng, (narrow, wide))
+    for i in range(_count(rng, (0, 2))):
+        _free_piece(b, rng, i, max(passage, min(size) + 0.2))
+    for i in range(_count(rng, (0, 3))):
+        _clutter(b, rng, i, passage)
+    return 0.0 if horizontal else math.pi / 2
+
+
+def _aisle_box_and_goal(b: SceneBuilder, rng, p: FurnishedRoomParams, size, angle: float, axis: float):
+    """The box in an aisle (within 1 m of a piece), `aisle_box_gap` from what is nearest, and its goal
+    1-5.5 m away, mostly along the aisles, with the straight way there free for the box's short side
+    (a planner's leg); (None, None) when none is found."""
+    w, h = b.arena.width, b.arena.height
+    half_diag, half_short = 0.5 * math.hypot(*size), 0.5 * min(size)
+    for _ in range(200):
+        at = b.sample_point(rng, (0, 0, w, h), margin=0.5 * max(size))
+        at = at and (round(at[0], 3), round(at[1], 3))
+        if at is None:
+            continue
+        poly = rect_polygon(at, size, angle)
+        gap = _draw(rng, p.aisle_box_gap)
+        if poly.min() < gap or poly[:, 0].max() > w - gap or poly[:, 1].max() > h - gap:
+            continue
+        if not b.rect_free(at, size, angle, gap=gap) or b.circle_free(at, half_diag + 1.0):
+            continue  # (in the open, more than 1 m from any piece: not in an aisle)
+        d = _draw(rng, p.goal_distance)
+        a = axis + float(rng.integers(2)) * math.pi + float(rng.normal(0, 0.35)) if rng.random() < 0.7 else _angle(rng)
+        g = (round(at[0] + d * math.cos(a), 3), round(at[1] + d * math.sin(a), 3))
+        m = half_diag + 0.05
+        if not (m <= g[0] <= w - m and m <= g[1] <= h - m and b.circle_free(g, half_diag, gap=0.05)):
+            continue
+        way = np.linspace(at, g, max(2, int(d / 0.25)))[1:]
+        if all(b.circle_free(tuple(q), half_short) for q in way):
+            return at, g
+    return None, None
+
+
 def furnished_room(rng: np.random.Generator, p: FurnishedRoomParams) -> SceneSpec:
     """A furnished room of random size and layout: one box, its goal pose 1-5.5 m away, an agent."""
     w, h = _draw(rng, p.width), _draw(rng, p.height)
@@ -564,26 +654,20 @@ def furnished_room(rng: np.random.Generator, p: FurnishedRoomParams) -> SceneSpe
     short = _draw(rng, p.box_short_side)
     size = (max(short, _draw(rng, p.box_long_side)), short)
     passage = 2.0 * radius + 0.3  # [m] furniture leaves room to walk between
-    for i in range(_count(rng, p.wall_pieces)):
-        _wall_piece(b, rng, i, passage)
-    for i in range(_count(rng, p.free_pieces)):
-        _free_piece(b, rng, i, max(passage, min(size) + 0.2))
-    for i in range(_count(rng, p.clutter)):
-        _clutter(b, rng, i, passage)
     half_diag = 0.5 * math.hypot(*size)
-    box_angle = _angle(rng)
-    box_at = goal_at = None
-    for _ in range(100):
-        at = b.sample_point(rng, (0, 0, w, h), margin=half_diag + 0.2)
-        at = at and (round(at[0], 3), round(at[1], 3))
-        if at is None or not b.circle_free(at, half_diag, gap=radius):
-            continue
-        d, a = _draw(rng, p.goal_distance), _angle(rng)
-        g = (round(at[0] + d * math.cos(a), 3), round(at[1] + d * math.sin(a), 3))
-        m = half_diag + 0.05
-        if m <= g[0] <= w - m and m <= g[1] <= h - m and b.circle_free(g, half_diag, gap=0.05):
-            box_at, goal_at = at, g
-            break
+    axis = _aisles(b, rng, p, passage, size) if p.aisle_room > 0 and rng.random() < p.aisle_room else None
+    if axis is None:
+        for i in range(_count(rng, p.wall_pieces)):
+            _wall_piece(b, rng, i, passage)
+        for i in range(_count(rng, p.free_pieces)):
+            _free_piece(b, rng, i, max(passage, min(size) + 0.2))
+        for i in range(_count(rng, p.clutter)):
+            _clutter(b, rng, i, passage)
+        box_angle = _angle(rng)
+        box_at, goal_at = _box_and_goal(b, rng, p, half_diag, radius)
+    else:
+        box_angle = _along(rng, axis)
+        box_at, goal_at = _aisle_box_and_goal(b, rng, p, size, box_angle, axis)
     if box_at is None:  # generate() draws another room (a box already at its goal would be a free success)
         raise _Redraw("no free place for the box and its goal")
     floor_mu = max([b.friction] + [z.friction for z in b.zones])
@@ -601,7 +685,7 @@ def furnished_room(rng: np.random.Generator, p: FurnishedRoomParams) -> SceneSpe
         kind="box_pose",
         box="box",
         position=goal_at,
-        angle=_angle(rng) if oriented else None,
+        angle=(_angle(rng) if axis is None else _along(rng, axis)) if oriented else None,
         tolerance={"position": _draw(rng, p.tolerance_position), "angle": _draw(rng, p.tolerance_angle)},
         symmetric=oriented and bool(rng.random() < p.symmetric),
     )
