@@ -343,6 +343,59 @@ def test_furnished_rooms_vary_and_cover_the_animator_legs():
     assert max(len(s.obstacles) for s in specs) >= 12
 
 
+@PARAM_SETTINGS
+@given(seed=seeds)
+def test_aisle_rooms_put_the_box_in_an_aisle_of_parallel_racks(seed, scene_file):
+    from boxpush2d.scenes.builder import SceneBuilder
+    from boxpush2d.scenes.geometry import rect_polygon
+
+    p = FurnishedRoomParams(aisle_room=1.0)
+    spec = generate("furnished_room", seed, {"aisle_room": 1.0})
+    assert_valid(spec, scene_file)
+    racks = [o for o in spec.obstacles if o.name.startswith("rack_")]
+    assert racks  # (one in a narrow room: two aisles up to 3.6 m wide fill it)
+    horizontal = spec.arena.width >= spec.arena.height
+    along = 0 if horizontal else 1
+    for r in racks:  # along the room's longer side, each leaving a way round at one end at least
+        assert r.size[along] > r.size[1 - along] and r.angle == 0.0
+        side = spec.arena.width if horizontal else spec.arena.height
+        ends = (r.position[along] - r.size[along] / 2, side - r.position[along] - r.size[along] / 2)
+        assert max(ends) >= max(spec.box().size) + 0.6 - 1e-3
+    across = sorted(r.position[1 - along] for r in racks)
+    widths = [b - a for a, b in zip(across, across[1:], strict=False)]
+    thick = max(min(r.size) for r in racks)
+    assert all(w - thick >= min(spec.box().size) + 0.3 - 1e-3 for w in widths)  # the box fits every aisle
+    box = spec.box()
+    poly = rect_polygon(box.position, box.size, box.angle)
+    b = SceneBuilder.around(spec)
+    gap = p.aisle_box_gap
+    assert b.rect_free(box.position, box.size, box.angle, gap=gap[0] - 1e-3)  # never touching
+    assert not b.circle_free(box.position, 0.5 * math.hypot(*box.size) + 1.0)  # within 1 m of a piece
+    assert poly.min() >= gap[0] - 1e-3 and _within(math.dist(box.position, spec.goal.position), p.goal_distance, 0.01)
+
+
+def test_aisle_rooms_train_pushes_along_racks_the_open_family_never_draws():
+    """The open family keeps every box the agent's radius from everything; aisle rooms put boxes
+    closer, and their goals mostly along the aisle. A room with aisle_room 0 is drawn as before."""
+    from boxpush2d.scenes.builder import SceneBuilder
+
+    def nearest_gap_below(spec, gap):
+        box = spec.box()
+        return not SceneBuilder.around(spec).rect_free(box.position, box.size, box.angle, gap=gap)
+
+    open_rooms = [generate("furnished_room", s) for s in range(30)]
+    aisles = [generate("furnished_room", s, {"aisle_room": 1.0}) for s in range(30)]
+    assert sum(nearest_gap_below(s, 0.3) for s in open_rooms) == 0
+    assert sum(nearest_gap_below(s, 0.3) for s in aisles) >= 5
+    along = []
+    for s in aisles:
+        d = np.subtract(s.goal.position, s.box().position)
+        axis = 0 if s.arena.width >= s.arena.height else 1
+        along.append(abs(d[axis]) > abs(d[1 - axis]))
+    assert np.mean(along) > 0.7
+    assert generate("furnished_room", 3, {"aisle_room": 0.0}) == open_rooms[3]
+
+
 def test_furnished_room_ranges_must_be_ordered():
     from boxpush2d.errors import ConfigError
 
