@@ -34,6 +34,12 @@ def main() -> None:
     args = ap.parse_args()
 
     cfg = load_run_config(args.config)
+    if cfg.curriculum is not None:  # model.learn here trains without the curriculum's callback
+        raise SystemExit(
+            f"{args.config}: curriculum: {cfg.curriculum}: this script trains without a curriculum, so it would "
+            "not measure this config; train it with `boxpush2d train` and write its curve and time to the target "
+            "with experiments/benchmarks/learning_curve.py (as push_sparse_seeds.sh does)"
+        )
     torch.set_num_threads(cfg.torch_threads)
     venv = make_env(cfg)
     model = _new_model(cfg, venv)

@@ -45,10 +45,26 @@ def main() -> None:
         best = max(p["success_rate"] for p in r["curve"])
         steps = r["timesteps_to_target"] if r["reached"] else f"> {r['curve'][-1]['timesteps']}"
         secs = r["train_seconds_to_target"] if r["reached"] else f"> {r['curve'][-1]['train_seconds']}"
+        config = r["config"] if name != "ppo_time_to_90_push_sparse.json" else "configs/push_sparse.yaml at f7adffb"
         lines.append(
-            f"| {name} | {r['config']} | {r['target']} | {r['reached']} | {steps} | {secs} | {r['eval_seconds']} "
+            f"| {name} | {config} | {r['target']} | {r['reached']} | {steps} | {secs} | {r['eval_seconds']} "
             f"| {best:.2f} | `{command}` |"
         )
+    curves = sorted(HERE.glob("*_curve.json"))
+    if curves:
+        lines += section(
+            "Learning curves over seeds, each run trained by `boxpush2d train` (with its config's curriculum, if any) and "
+            "evaluated on the full task (IQM of the seeds' success rates at each evaluation; the first "
+            "evaluation where it reaches the target):",
+            ["file", "seeds", "target", "IQM timesteps to target", "best IQM", "command"],
+            [
+                [c.name, r["n_seeds"], r["target"], r["iqm_timesteps_to_target"] or "not reached",
+                 f"{r['best_iqm']:.2f}", f"`{r['command']}`"]
+                for c in curves
+                for r in [json.loads(c.read_text())]
+                if "iqm_timesteps_to_target" in r
+            ],
+        )  # fmt: skip
     fps = HERE / "render_fps.json"
     if fps.exists():
         r = json.loads(fps.read_text())
