@@ -74,6 +74,11 @@ class ControllerConfig(Closed):
     stall_time: Annotated[float, Field(gt=0)] = 12.0  # [s]
     stall_progress: Annotated[float, Field(ge=0)] = 0.1  # [m] the box must gain within stall_time
     pass_radius: Annotated[float, Field(gt=0)] = 1.5  # [m] a box beyond a waypoint this close has passed it
+    # [m] a box that passes a waypoint farther from it than this has been carried off the path (a push
+    # that overshoots a turn runs it into the wall beyond): it is planned again from where it is, at
+    # most `max_replans` times per box (then the pass counts); 0: never
+    replan_distance: Annotated[float, Field(ge=0)] = 0.6
+    max_replans: Annotated[int, Field(ge=0)] = 4
     # [m] on a leg to a waypoint the push goal runs this far ahead of the box's foot on the leg's line
     # (never past the waypoint), to keep a policy that heads for its goal on the line; 0 (default):
     # the goal is the waypoint itself. 2 m was measured against 0 (experiments/animation/README.md,
@@ -194,6 +199,7 @@ class Animator:
         self.touching: set[str] = set()
         self.recorder = EpisodeRecorder([a.name for a in s.agents] + [b.name for b in s.boxes])
         self.phases: list[dict[str, Any]] = []
+        self.replans = 0
         self._checked: set[str] = set()
 
     def _now(self, box: str, goal: Goal | None) -> SceneSpec:
@@ -245,6 +251,11 @@ class Animator:
         beyond = (x - wx) * (wx - sx) + (y - wy) * (wy - sy) > 0
         return beyond and math.hypot(x - wx, y - wy) < self.config.pass_radius
 
+    def _off_course(self, xy, line) -> bool:
+        """A waypoint passed farther than replan_distance from it, while re-plans are left."""
+        d = self.config.replan_distance
+        return d > 0 and self.replans < self.config.max_replans and math.dist(xy, line[1]) > d
+
     def _phase(self, kind: str, box: str, goal: Goal, deadline: float, leg: int, line=None) -> str:
         cfg = self.config
         role = self.push if kind == "push" else self.navigate
@@ -268,6 +279,8 @@ class Animator:
             now = self.t0 + env.world.time
             if terminated or (kind == "push" and self._passed(*env.world.pose(box)[:2], line)):
                 outcome = "reached" if kind == "push" else "arrived"
+                if not terminated and self._off_course(env.world.pose(box)[:2], line):
+                    outcome = "off course"
             elif now >= deadline:
                 outcome = "budget"
             elif kind == "navigate":
@@ -466,6 +479,7 @@ class Animator:
         box = goal.box
         deadline = self.t0 + cfg.box_time
         jams: list[tuple[float, float]] = []  # where the box stuck
+        self.replans = 0  # plans made again because a push carried the box off its path
         tried: list[tuple[tuple[float, float], float]] = []  # (where, direction [rad]) of each recovery
         while True:
             try:
@@ -481,6 +495,9 @@ class Animator:
                     return None
                 if outcome == "budget":
                     return f"timed out at {fmt_point(self.poses[box])}"
+                if outcome == "off course":
+                    self.replans += 1
+                    continue
             where = (float(self.poses[box][0]), float(self.poses[box][1]))
             stuck = f"jammed at {fmt_point(where)}" if plan is not None else f"no path from {fmt_point(where)}"
             here = [p for p in jams if math.dist(p, where) < cfg.jam_radius]
@@ -498,7 +515,8 @@ class Animator:
 
     def _follow(self, plan: BoxPlan, deadline: float, leg: int = 0) -> str:
         """Runs the legs of `plan`: "delivered", "jammed" (a leg stalled, lost the box, moved another box
-        or could not be approached `strikes` times) or "budget" (the box's time ran out). `leg` -1 marks
+        or could not be approached `strikes` times), "off course" (a waypoint passed too far from it:
+        planned again) or "budget" (the box's time ran out). `leg` -1 marks
         a recovery."""
         box = plan.box
         legs = plan.legs()
@@ -517,8 +535,8 @@ class Animator:
                 outcome = self._phase(role, box, legs[k], deadline, k if leg >= 0 else leg, line)
             if outcome == "reached":
                 k, strikes = k + 1, 0
-            elif outcome == "budget":
-                return "budget"
+            elif outcome in ("budget", "off course"):
+                return outcome
             elif outcome in ("lost", "stalled", "timeout", "disturbed"):
                 strikes += 1
                 if strikes >= self.config.strikes:

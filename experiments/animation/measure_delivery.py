@@ -77,17 +77,17 @@ def available(policies: str) -> bool:
     return True
 
 
-def run_one(job: tuple[str, str, int, bool, str, bool, float]) -> dict:
+def run_one(job: tuple[str, str, int, bool, str, bool, float, float]) -> dict:
     import torch
 
     torch.set_num_threads(1)
     from boxpush2d.animate import Animator, ControllerConfig
 
-    group, scene, seed, waypoints, policies, walk, pursuit = job
+    group, scene, seed, waypoints, policies, walk, pursuit, replan = job
     spec = variant(scene, seed)
     push, navigate = roles(policies)
     t = time.perf_counter()
-    config = ControllerConfig(waypoints=waypoints, walk=walk, pursuit=pursuit)
+    config = ControllerConfig(waypoints=waypoints, walk=walk, pursuit=pursuit, replan_distance=replan)
     result = Animator(spec, push, navigate, config, seed=seed).run()
     return {
         "group": group,
@@ -96,6 +96,7 @@ def run_one(job: tuple[str, str, int, bool, str, bool, float]) -> dict:
         "waypoints": waypoints,
         "walk": walk and waypoints,  # the walk needs waypoints on
         "pursuit": pursuit if waypoints else 0.0,  # so does the pursuit: it slides the goal along a leg
+        "replan": replan if waypoints else 0.0,  # and the re-plan of a box carried off its path
         "policies": policies,
         "boxes": len(result.boxes),
         "delivered": len(result.delivered),
@@ -123,6 +124,7 @@ def summarise(rows: list[dict]) -> dict:
         "runs_delivered": sum(r["success"] for r in rows),
         "walk": any(r.get("walk", False) for r in rows),
         "pursuit": max((r.get("pursuit", 0.0) for r in rows), default=0.0),
+        "replan": max((r.get("replan", 0.0) for r in rows), default=0.0),
         "failures": {kind: kinds.count(kind) for kind in (*REASONS, "other") if kinds.count(kind)},
         "mean_time_success": float(np.mean(ok)) if ok else None,
         "mean_collisions": float(np.mean([r["collisions"] for r in rows])),
@@ -177,10 +179,10 @@ def aggregate(rows: list[dict]) -> dict:
 
 
 def _key(row: dict) -> tuple:
-    # rows without "walk" (or "pursuit") were measured before the controller had walk waypoints (or
-    # slid the push goal along a leg)
+    # rows without "walk" (or "pursuit", "replan") were measured before the controller had walk
+    # waypoints (or slid the push goal along a leg, re-planned a box carried off its path)
     return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"], row.get("walk", False),
-            row.get("pursuit", 0.0))  # fmt: skip
+            row.get("pursuit", 0.0), row.get("replan", 0.0))  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -193,6 +195,8 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--walk", default="on", choices=("on", "off"), help="walk waypoints for a learned navigator")
     p.add_argument("--pursuit", type=float, default=ControllerConfig().pursuit,
                    help="[m] the push goal runs this far ahead of the box on a leg (0: the waypoint itself)")  # fmt: skip
+    p.add_argument("--replan", type=float, default=ControllerConfig().replan_distance,
+                   help="[m] a box passing a waypoint farther than this is planned again (0: never)")  # fmt: skip
     p.add_argument("--seeds", type=int, default=30)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1)
@@ -203,7 +207,7 @@ def main(argv: list[str] | None = None) -> None:
     switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
     walk = a.walk == "on"
     # the walk needs waypoints on: a run without waypoints is keyed (and recorded) walk off
-    jobs = [(g, s, seed, wp, pol, walk and wp, a.pursuit if wp else 0.0) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
+    jobs = [(g, s, seed, wp, pol, walk and wp, a.pursuit if wp else 0.0, a.replan if wp else 0.0) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
     t = time.perf_counter()
     log = a.out.with_suffix(".runs.jsonl")  # every finished run, at once: a rerun skips what is done

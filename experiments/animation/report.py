@@ -108,7 +108,7 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
             lines.append(
                 f"| {f.stem.removeprefix('delivery_')} | {a['group']} | {scene} | {a['policies']} "
                 f"| {'on' if a['waypoints'] else 'off'}"
-                f"{' + walk' if a.get('walk') else ''}{' + pursuit' if a.get('pursuit') else ''} "
+                f"{' + walk' if a.get('walk') else ''}{' + pursuit' if a.get('pursuit') else ''}{' + re-plan' if a.get('replan') else ''} "
                 f"| {d['seeds'][0]}-{d['seeds'][1]} | {_boxes(a)} | {a['runs_delivered']}/{a['runs']} | {_why(a)} "
                 f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} | {_settled(a, d['runs'])} |"
             )

@@ -183,3 +183,38 @@ def rects(corners) -> tuple[Obstacle, ...]:
         Obstacle.model_validate({"name": f"block_{i}", "polygon": [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]})
         for i, (x0, y0, x1, y1) in enumerate(corners)
     )
+
+
+class Overshooter(ScriptedPusher):
+    """Aims 1 m past its goal and 2 m to its left (seen from the box): carries the box past every
+    waypoint on one side, as a push that overshoots a turn does."""
+
+    def __call__(self, obs):
+        env = self.env
+        aim = np.asarray(env.goal_point(), dtype=float)
+        d = aim - np.asarray(env.world.pose(env.box_name)[:2])
+        u = d / max(float(np.linalg.norm(d)), 1e-9)
+        env.goal_point = lambda: tuple(aim + u + 2 * np.array([-u[1], u[0]]))  # (the instance's, for this step)
+        try:
+            return super().__call__(obs)
+        finally:
+            del env.goal_point
+
+
+@pytest.mark.parametrize("replan", [0.6, 0.0])
+def test_a_box_carried_past_a_waypoint_off_its_path_is_planned_again_from_where_it_is(scripted, replan):
+    _, navigate = scripted
+    config = ControllerConfig(replan_distance=replan, max_replans=2, box_time=120.0)
+    result = Animator(
+        corner_scene(), RolePolicy(Overshooter(), "boxpush2d/Push-v0", {}, "over"), navigate, config
+    ).run()
+    off = [p for p in result.phases if p["outcome"] == "off course"]
+    if replan == 0:
+        assert not off and len(result.plans) == 1  # passes count however far off
+        return
+    assert len(off) == 2 and len(result.plans) == 3  # at most max_replans, each a new plan
+    for phase, before, plan in zip(off, result.plans[:-1], result.plans[1:], strict=True):
+        where = box_at(result, phase)
+        assert plan.path[0] == pytest.approx(where, abs=0.3)  # planned from where the box stood
+        assert min(math.dist(where, w) for w in before.waypoints) > replan  # off its waypoint by more
+    assert result.success  # the last pass counts: the box goes on

@@ -7,6 +7,7 @@ env:
       - 1.0
       - 2.5
       agent_spawn_arc: 1.2
+      aisle_room: 0.5
     observation:
     - goal_in_box
     - goal_in_agent
@@ -37,7 +38,8 @@ network:
   normalize_observations: true
 n_envs: 32
 vec_env: batched
-total_timesteps: 1500000
+workers: 1
+total_timesteps: 1000000
 seed: 1
 eval:
   every: 250000
@@ -50,4 +52,4 @@ checkpoint_every: 100000
 curriculum: null
 intrinsic: null
 torch_threads: 1
-init_from: experiments/animation/probes/push_generalist_5M
+init_from: experiments/animation/probes/push_generalist_ft
