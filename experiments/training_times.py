@@ -29,9 +29,14 @@ RUNS = (
         "experiments/animation/probes/push_generalist_goal_in_agent",
     ),
     (
-        "its fine-tuning (the shipped push policy is its 1M checkpoint)",
+        "its fine-tuning (the push policy shipped before is its 1M checkpoint)",
         "experiments/animation/configs/push_generalist_finetune.yaml",
         "experiments/animation/probes/push_generalist_ft",
+    ),
+    (
+        "then on aisle rooms as well (the shipped push policy is its 1M checkpoint)",
+        "experiments/animation/configs/push_generalist_aisles.yaml",
+        "experiments/animation/probes/push_generalist_aisles",
     ),
     (
         "PushCollab-v0, two agents, one shared policy",

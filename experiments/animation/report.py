@@ -26,6 +26,13 @@ HELDOUT_BEGIN, HELDOUT_END = "<!-- heldout:begin -->", "<!-- heldout:end -->"
 GEN_BEGIN, GEN_END = "<!-- generation:begin -->", "<!-- generation:end -->"
 ROOMS_BEGIN, ROOMS_END = "<!-- heldout-rooms:begin -->", "<!-- heldout-rooms:end -->"
 FIT_BEGIN, FIT_END = "<!-- fit:begin -->", "<!-- fit:end -->"
+TODAY_BEGIN, TODAY_END = "<!-- today:begin -->", "<!-- today:end -->"
+# The measurements of today's shipped policies, planner and controller, learned and scripted on the
+# same seeds: the files the headline table reads (a scene measured in two files is read from the first)
+TODAY = {
+    "generalist": ("delivery_replan_generalist.json", "delivery_replan06_generalist.json"),
+    "scripted": ("delivery_replan_scripted.json",),
+}
 
 
 def _rate(a: dict) -> str:
@@ -185,6 +192,35 @@ def policies_table() -> str:
     return "\n".join(lines) + "\n"
 
 
+def today_table() -> str:
+    """Learned against scripted per scene, waypoints on, from the files of TODAY."""
+    found: dict[str, dict[tuple[str, str], dict]] = {}
+    made = []
+    for pol, names in TODAY.items():
+        found[pol] = {}
+        for name in names:
+            path = HERE / "results" / name
+            if not path.exists():
+                continue
+            d = json.loads(path.read_text())
+            made.append(f"- `{path.relative_to(HERE.parent.parent)}`: `{d['command']}`")
+            for a in d["aggregate"].values():
+                rooms = a["group"] == "heldout" and a["scene"] != "heldout"
+                if a["waypoints"] and a["policies"] == pol and not rooms:
+                    found[pol].setdefault((a["group"], a["scene"]), a)
+    learned, scripted = found.get("generalist", {}), found.get("scripted", {})
+    lines = [
+        "| group | scene | learned (generalist): boxes delivered [95% CI] | scripted [95% CI] | learned - scripted |",
+        "|---|---|---|---|---|",
+    ]
+    for key in sorted(learned.keys() | scripted.keys(), key=lambda k: (k[0] == "heldout", k)):
+        a, b = learned.get(key), scripted.get(key)
+        scene = f"{a['scenes']} rooms, pooled" if key == ("heldout", "heldout") and a else key[1]
+        diff = f"{a['delivered'] - b['delivered']:+d}" if a and b and a["boxes"] == b["boxes"] else "-"
+        lines.append(f"| {key[0]} | {scene} | {_boxes(a) if a else '-'} | {_boxes(b) if b else '-'} | {diff} |")
+    return "\n".join(lines) + "\n\nMade by:\n\n" + "\n".join(made) + "\n"
+
+
 def _replace(text: str, begin: str, end: str, body: str) -> str:
     head, rest = text.split(begin, 1)
     _, tail = rest.split(end, 1)
@@ -200,6 +236,8 @@ def main() -> None:
         text = _replace(text, DELIVERY_BEGIN, DELIVERY_END, delivery_table(delivery))
         text = _replace(text, HELDOUT_BEGIN, HELDOUT_END, delivery_table(delivery, heldout_rooms=True))
         files = files + delivery
+    if TODAY_BEGIN in text:
+        text = _replace(text, TODAY_BEGIN, TODAY_END, today_table())
     if GEN_BEGIN in text:
         text = _replace(text, GEN_BEGIN, GEN_END, generation_line())
     if ROOMS_BEGIN in text:
