@@ -299,7 +299,7 @@ class Animator:
         """The navigation of a leg. With waypoints on, the agent first walks through the waypoints of
         its grid path round what stands in the straight way (:func:`walk_waypoints`), each a phase with
         an agent_reach goal there, then to the pushing side of the box (a walk waypoint that times out
-        is skipped). A navigator that plans its own way (`plans_its_way`) gets no walk waypoints."""
+        ends the walk: the agent goes for the pushing side from where it stands). A navigator that plans its own way (`plans_its_way`) gets no walk waypoints."""
         if self.config.walk and self.config.waypoints and not getattr(self.navigate.act, "plans_its_way", False):
             spec = self._now(box, goal)
             target = behind_box_goal(spec).goal.position

@@ -1,7 +1,7 @@
 """Write the results tables of README.md from the JSON files that measure_waypoints.py and
 measure_delivery.py wrote.
 
-    python experiments/animation/report.py
+    python experiments/animation/report.py            # --check: exit 1 if README.md is not current
 
 Replaces what lies between the `results:begin` / `results:end` and `policies:begin` / `policies:end`
 markers of README.md (and `fit:begin` / `fit:end`, from the tables measure_fit.py writes); every number comes
@@ -227,7 +227,8 @@ def _replace(text: str, begin: str, end: str, body: str) -> str:
     return head + begin + "\n" + body + end + tail
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    check = "--check" in (sys.argv[1:] if argv is None else argv)  # exit 1 when README.md is not what it writes
     files = sorted((HERE / "results").glob("waypoints_*.json"))
     delivery = sorted((HERE / "results").glob("delivery*.json"))
     readme = HERE / "README.md"
@@ -246,6 +247,10 @@ def main() -> None:
     if FIT_BEGIN in text and fits:
         text = _replace(text, FIT_BEGIN, FIT_END, "\n".join(f.read_text() for f in fits))
     text = _replace(text, POLICIES_BEGIN, POLICIES_END, policies_table())
+    if check:
+        if text != readme.read_text():
+            raise SystemExit(f"{readme} is stale: run python experiments/animation/report.py")
+        return
     readme.write_text(text)
     print(f"wrote {readme} from {len(files)} result files")
 
