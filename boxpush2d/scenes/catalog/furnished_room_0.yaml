@@ -128,3 +128,7 @@ meta:
     agent_spawn_radius: [1.2, 5.0]
     agent_spawn_arc: 3.141592653589793
     push_force_margin: 1.5
+    aisle_room: 0.0
+    aisle_racks: [2, 6]
+    aisle_width: [1.8, 3.6]
+    aisle_box_gap: [0.05, 0.5]
