@@ -394,13 +394,16 @@ def expl_full() -> list[str]:
     with Store(path) as store:
         runs = store.runs()
     done = [r for r in runs if r.status == "done"]
-    per_run = float(np.mean([r.seconds for r in done])) if done else math.nan
+    # a resumed run's seconds are its last attempt's only: the average is over runs done in one attempt
+    whole = [r.seconds for r in done if r.attempts == 1]
+    per_run = float(np.mean(whole)) if whole else math.nan
     left = len(runs) - len(done)
     lines = [
         source(path) + " (n = the seeds finished).",
         f"{len(done)} of {len(runs)} runs finished"
-        + (f" (a run took {per_run:.0f} s on average, on the 2 cores shared with other work, so the {left} left "
-           f"need about {num(left * per_run / 3600)} h more at that rate)" if done and left else "")
+        + (f" (a run done in one attempt took {per_run:.0f} s on average, on the 2 cores shared with other work, "
+           f"so the {left} left "
+           f"need about {num(left * per_run / 3600)} h more at that rate)" if whole and left else "")
         + ".",
     ]  # fmt: skip
     if not done:
