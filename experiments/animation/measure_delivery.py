@@ -70,7 +70,7 @@ def available(policies: str) -> bool:
     if policies == "scripted":
         return True
     try:
-        get_style(policies)
+        get_style(policies.partition(":push=")[0])  # (STYLE:push=RUN_DIR: the style with another push)
     except BoxPushError as err:
         print(f"skipping --policies {policies}: {err}")
         return False

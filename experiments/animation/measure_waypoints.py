@@ -48,10 +48,12 @@ def variant(scene: str, seed: int):
 
 
 def roles(policies: str):
-    """(push, navigate) of a style; a role the style leaves to the scripted stand-in gets it."""
+    """(push, navigate) of a style; a role the style leaves to the scripted stand-in gets it.
+    `STYLE:push=RUN_DIR` is the style with the push policy of RUN_DIR instead (a candidate's probe)."""
     from boxpush2d.animate.run import resolve_roles
 
-    return resolve_roles(None, None, policies)
+    style, _, push = policies.partition(":push=")
+    return resolve_roles(Path(push) if push else None, None, style)
 
 
 def run_one(job: tuple[str, int, bool, str]) -> dict:
