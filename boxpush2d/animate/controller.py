@@ -299,7 +299,8 @@ class Animator:
         """The navigation of a leg. With waypoints on, the agent first walks through the waypoints of
         its grid path round what stands in the straight way (:func:`walk_waypoints`), each a phase with
         an agent_reach goal there, then to the pushing side of the box (a walk waypoint that times out
-        ends the walk: the agent goes for the pushing side from where it stands). A navigator that plans its own way (`plans_its_way`) gets no walk waypoints."""
+        ends the walk: the agent goes for the pushing side from where it stands). A navigator that
+        plans its own way (`plans_its_way`) gets no walk waypoints."""
         if self.config.walk and self.config.waypoints and not getattr(self.navigate.act, "plans_its_way", False):
             spec = self._now(box, goal)
             target = behind_box_goal(spec).goal.position
@@ -516,8 +517,7 @@ class Animator:
     def _follow(self, plan: BoxPlan, deadline: float, leg: int = 0) -> str:
         """Runs the legs of `plan`: "delivered", "jammed" (a leg stalled, lost the box, moved another box
         or could not be approached `strikes` times), "off course" (a waypoint passed too far from it:
-        planned again) or "budget" (the box's time ran out). `leg` -1 marks
-        a recovery."""
+        planned again) or "budget" (the box's time ran out). `leg` -1 marks a recovery."""
         box = plan.box
         legs = plan.legs()
         points = [tuple(plan.path[0]), *plan.waypoints]

@@ -561,6 +561,15 @@ def _rug(b: SceneBuilder, rng, i: int, friction: tuple[float, float]) -> None:
     b.zone(f"rug_{i}", [(x0, y0), (x0 + zw, y0), (x0 + zw, y0 + zh), (x0, y0 + zh)], _draw(rng, friction))
 
 
+def _goal_point(b: SceneBuilder, at, d: float, a: float, half_diag: float) -> tuple[float, float] | None:
+    """The goal `d` m from the box at `at` in direction `a` (to the millimetre), when the box fits
+    there in the arena with a hair to spare; else None."""
+    g = (round(at[0] + d * math.cos(a), 3), round(at[1] + d * math.sin(a), 3))
+    m = half_diag + 0.05
+    inside = m <= g[0] <= b.arena.width - m and m <= g[1] <= b.arena.height - m
+    return g if inside and b.circle_free(g, half_diag, gap=0.05) else None
+
+
 def _box_and_goal(b: SceneBuilder, rng, p: FurnishedRoomParams, half_diag: float, radius: float):
     """The box's place, free by the agent's radius all round, and its goal 1-5.5 m away in any
     direction; (None, None) when none is found."""
@@ -571,9 +580,8 @@ def _box_and_goal(b: SceneBuilder, rng, p: FurnishedRoomParams, half_diag: float
         if at is None or not b.circle_free(at, half_diag, gap=radius):
             continue
         d, a = _draw(rng, p.goal_distance), _angle(rng)
-        g = (round(at[0] + d * math.cos(a), 3), round(at[1] + d * math.sin(a), 3))
-        m = half_diag + 0.05
-        if m <= g[0] <= w - m and m <= g[1] <= h - m and b.circle_free(g, half_diag, gap=0.05):
+        g = _goal_point(b, at, d, a, half_diag)
+        if g is not None:
             return at, g
     return None, None
 
@@ -634,9 +642,8 @@ def _aisle_box_and_goal(b: SceneBuilder, rng, p: FurnishedRoomParams, size, angl
             continue  # (in the open, more than 1 m from any piece: not in an aisle)
         d = _draw(rng, p.goal_distance)
         a = axis + float(rng.integers(2)) * math.pi + float(rng.normal(0, 0.35)) if rng.random() < 0.7 else _angle(rng)
-        g = (round(at[0] + d * math.cos(a), 3), round(at[1] + d * math.sin(a), 3))
-        m = half_diag + 0.05
-        if not (m <= g[0] <= w - m and m <= g[1] <= h - m and b.circle_free(g, half_diag, gap=0.05)):
+        g = _goal_point(b, at, d, a, half_diag)
+        if g is None:
             continue
         way = np.linspace(at, g, max(2, int(d / 0.25)))[1:]
         if all(b.circle_free(tuple(q), half_short) for q in way):

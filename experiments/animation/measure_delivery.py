@@ -32,7 +32,14 @@ import numpy as np
 
 HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))
-from measure_waypoints import roles, run_each, variant, wilson, write_results  # noqa: E402  (one implementation)
+from measure_waypoints import (  # noqa: E402  (one implementation)
+    roles,
+    run_each,
+    style_of,
+    variant,
+    wilson,
+    write_results,
+)
 
 CATALOG = ("living_room", "library", "storeroom")
 GROUPS = ("catalog", "dense", "heldout", "warehouse", "dev")
@@ -70,7 +77,7 @@ def available(policies: str) -> bool:
     if policies == "scripted":
         return True
     try:
-        get_style(policies.partition(":push=")[0])  # (STYLE:push=RUN_DIR: the style with another push)
+        get_style(style_of(policies)[0])
     except BoxPushError as err:
         print(f"skipping --policies {policies}: {err}")
         return False

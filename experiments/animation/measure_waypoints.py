@@ -47,13 +47,19 @@ def variant(scene: str, seed: int):
     raise RuntimeError(f"no valid variant of {scene} for seed {seed}")
 
 
+def style_of(policies: str) -> tuple[str, Path | None]:
+    """A --policies value as (style, push run folder): `STYLE:push=RUN_DIR` is the style with the push
+    policy of RUN_DIR instead (a candidate's probe); a plain style name has no push of its own."""
+    style, _, push = policies.partition(":push=")
+    return style, Path(push) if push else None
+
+
 def roles(policies: str):
-    """(push, navigate) of a style; a role the style leaves to the scripted stand-in gets it.
-    `STYLE:push=RUN_DIR` is the style with the push policy of RUN_DIR instead (a candidate's probe)."""
+    """(push, navigate) of a style (see style_of); a role the style leaves to the scripted stand-in gets it."""
     from boxpush2d.animate.run import resolve_roles
 
-    style, _, push = policies.partition(":push=")
-    return resolve_roles(Path(push) if push else None, None, style)
+    style, push = style_of(policies)
+    return resolve_roles(push, None, style)
 
 
 def run_one(job: tuple[str, int, bool, str]) -> dict:

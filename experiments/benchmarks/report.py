@@ -18,6 +18,8 @@ COMMANDS = {
     "--target 0.9 --budget 400000 --chunk 50000 --episodes 50 "
     "--out experiments/benchmarks/ppo_time_to_90_push_sparse.json",
 }
+# the config a file was made with, where its own `config` field names a file that has changed since
+MADE_WITH = {"ppo_time_to_90_push_sparse.json": "configs/push_sparse.yaml at f7adffb"}
 
 
 def section(caption: str, columns: list[str], rows: list[list]) -> list[str]:
@@ -45,7 +47,7 @@ def main() -> None:
         best = max(p["success_rate"] for p in r["curve"])
         steps = r["timesteps_to_target"] if r["reached"] else f"> {r['curve'][-1]['timesteps']}"
         secs = r["train_seconds_to_target"] if r["reached"] else f"> {r['curve'][-1]['train_seconds']}"
-        config = r["config"] if name != "ppo_time_to_90_push_sparse.json" else "configs/push_sparse.yaml at f7adffb"
+        config = MADE_WITH.get(name, r["config"])
         lines.append(
             f"| {name} | {config} | {r['target']} | {r['reached']} | {steps} | {secs} | {r['eval_seconds']} "
             f"| {best:.2f} | `{command}` |"
