@@ -303,15 +303,21 @@ def _not_settled(n: int) -> str:
     return "" if n >= 10 else f"not settled ({n} of the 10 trials run): "
 
 
+def run_times(runs) -> tuple[list, float, int]:
+    """A store's finished runs, the mean wall time of a run and how many are left. A resumed run's
+    seconds are its last attempt's only, so the mean is over the runs done in one attempt (NaN if none)."""
+    done = [r for r in runs if r.status == "done"]
+    whole = [r.seconds for r in done if r.attempts == 1]
+    return done, float(np.mean(whole)) if whole else math.nan, len(runs) - len(done)
+
+
 def phys_mass_per_configuration() -> list[str]:
     """The one-trial-per-configuration study: the seed's two Figure 7 statements and the energy per
     successful episode, from findings.json and the study's store (finished runs and their wall time)."""
     m = load(PHYS / "findings.json")["mass_per_configuration"]
     with Store(MASS_TRIALS / "results.sqlite") as store:
         runs = store.runs()
-    done = [r for r in runs if r.status == "done"]
-    per_run = float(np.mean([r.seconds for r in done])) if done else math.nan
-    left = len(runs) - len(done)
+    done, per_run, left = run_times(runs)
     b, e = m["basic"], m["energy_aware"]
 
     def trials_text(r: dict) -> str:
@@ -356,7 +362,7 @@ def phys_mass_per_configuration() -> list[str]:
         f"`{(MASS_TRIALS / 'results.sqlite').relative_to(HERE.parent)}`; mean [95% bootstrap CI] over trials "
         "(one trial per configuration; the heavy-box rate over the trials with a success).",
         f"Evaluation: `{m['command']}`.",
-        f"{len(done)} of {len(runs)} runs finished; a run took {per_run:.0f} s on average (on the 2 cores, "
+        f"{len(done)} of {len(runs)} runs finished; a run done in one attempt took {per_run:.0f} s on average (on the 2 cores, "
         "shared with other work)"
         + (f", so the {left} left need about {num(left * per_run / 3600)} h more at that rate." if left else "."),
         "",
@@ -393,17 +399,13 @@ def expl_full() -> list[str]:
         return [f"Written by `{COMMAND}`: `study_full.yaml` has not been run."]
     with Store(path) as store:
         runs = store.runs()
-    done = [r for r in runs if r.status == "done"]
-    # a resumed run's seconds are its last attempt's only: the average is over runs done in one attempt
-    whole = [r.seconds for r in done if r.attempts == 1]
-    per_run = float(np.mean(whole)) if whole else math.nan
-    left = len(runs) - len(done)
+    done, per_run, left = run_times(runs)
     lines = [
         source(path) + " (n = the seeds finished).",
         f"{len(done)} of {len(runs)} runs finished"
         + (f" (a run done in one attempt took {per_run:.0f} s on average, on the 2 cores shared with other work, "
            f"so the {left} left "
-           f"need about {num(left * per_run / 3600)} h more at that rate)" if whole and left else "")
+           f"need about {num(left * per_run / 3600)} h more at that rate)" if math.isfinite(per_run) and left else "")
         + ".",
     ]  # fmt: skip
     if not done:
