@@ -94,6 +94,10 @@ class ControllerConfig(Closed):
     # the tag the policies' sensors see on the boxes other than the one being moved: the shipped
     # policies were trained with one box in the room, so another box tagged "box" looks like theirs
     others_sensed_as: Literal["box", "obstacle"] = "obstacle"
+    # after a push on a box has stalled, the push policy's later phases on that box draw their actions
+    # from its distribution instead of taking its mode: a mode that dithers at the box (turn left, turn
+    # right, each undoing the other) stays in that loop, a draw leaves it (seeded by the run's seed)
+    stall_sampling: bool = True
     disturb_distance: Annotated[float, Field(gt=0)] = 0.3  # [m] another box moved this far ends a push phase
     strikes: Annotated[int, Field(ge=1)] = 2  # stalls, losses or failed approaches on one leg: jammed
     jam_radius: Annotated[float, Field(gt=0)] = 1.0  # [m] jams this close count as the same place
@@ -200,6 +204,8 @@ class Animator:
         self.recorder = EpisodeRecorder([a.name for a in s.agents] + [b.name for b in s.boxes])
         self.phases: list[dict[str, Any]] = []
         self.replans = 0
+        self.stalls = 0  # pushes of the current box that stalled
+        self.rng = np.random.default_rng(self.seed)  # the seeds of sampled actions
         self._checked: set[str] = set()
 
     def _now(self, box: str, goal: Goal | None) -> SceneSpec:
@@ -267,11 +273,12 @@ class Animator:
         others = {b.name: self.poses[b.name][:2] for b in self.scene.boxes if b.name != box}
         first = True
         carrot = _Pursuit(line, cfg.pursuit, goal) if kind == "push" and line is not None and cfg.pursuit > 0 else None
+        sample = getattr(role.act, "sample", None) if kind == "push" and cfg.stall_sampling and self.stalls else None
         while True:
             moved = carrot(env.world.pose(box)[:2]) if carrot is not None else None
             if moved is not None:
                 obs = env.move_goal(moved)
-            action = role.act(obs)
+            action = role.act(obs) if sample is None else sample(obs, int(self.rng.integers(2**31)))
             obs, terminated, info = self._step(env, action, kind, first)
             if first and kind == "navigate":
                 limit += cfg.navigate_pace * info["goal_distance"] / self.scene.agent().max_speed
@@ -293,6 +300,7 @@ class Animator:
             if outcome is not None:
                 break
         self._end(env, kind, box, leg, start_step, start, outcome)
+        self.stalls += kind == "push" and outcome == "stalled"
         return outcome
 
     def _walk(self, box: str, goal: Goal, deadline: float, leg: int) -> str:
@@ -481,6 +489,7 @@ class Animator:
         deadline = self.t0 + cfg.box_time
         jams: list[tuple[float, float]] = []  # where the box stuck
         self.replans = 0  # plans made again because a push carried the box off its path
+        self.stalls = 0
         tried: list[tuple[tuple[float, float], float]] = []  # (where, direction [rad]) of each recovery
         while True:
             try:

@@ -59,8 +59,21 @@ def model_policy(model, deterministic: bool = True) -> Policy:
                                             deterministic=deterministic)  # fmt: skip
         return action
 
+    def sample(obs, seed: int):
+        """An action drawn from the policy's distribution, torch's generator seeded with `seed` for
+        this draw only (the global generator is left as it was)."""
+        import torch
+
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed)
+            action, state["h"] = model.predict(obs, state=state["h"], episode_start=np.array([state["start"]]),
+                                               deterministic=False)  # fmt: skip
+        state["start"] = False
+        return action
+
     act.reset = reset  # type: ignore[attr-defined]
     act.batched = batched  # type: ignore[attr-defined]
+    act.sample = sample  # type: ignore[attr-defined]
     act.model = model  # type: ignore[attr-defined]
     return act
 

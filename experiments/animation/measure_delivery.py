@@ -84,17 +84,18 @@ def available(policies: str) -> bool:
     return True
 
 
-def run_one(job: tuple[str, str, int, bool, str, bool, float, float]) -> dict:
+def run_one(job: tuple[str, str, int, bool, str, bool, float, float, bool]) -> dict:
     import torch
 
     torch.set_num_threads(1)
     from boxpush2d.animate import Animator, ControllerConfig
 
-    group, scene, seed, waypoints, policies, walk, pursuit, replan = job
+    group, scene, seed, waypoints, policies, walk, pursuit, replan, sampling = job
     spec = variant(scene, seed)
     push, navigate = roles(policies)
     t = time.perf_counter()
-    config = ControllerConfig(waypoints=waypoints, walk=walk, pursuit=pursuit, replan_distance=replan)
+    config = ControllerConfig(waypoints=waypoints, walk=walk, pursuit=pursuit, replan_distance=replan,
+                              stall_sampling=sampling)  # fmt: skip
     result = Animator(spec, push, navigate, config, seed=seed).run()
     return {
         "group": group,
@@ -104,6 +105,7 @@ def run_one(job: tuple[str, str, int, bool, str, bool, float, float]) -> dict:
         "walk": walk and waypoints,  # the walk needs waypoints on
         "pursuit": pursuit if waypoints else 0.0,  # so does the pursuit: it slides the goal along a leg
         "replan": replan if waypoints else 0.0,  # and the re-plan of a box carried off its path
+        "sampling": sampling,  # pushes after a stall draw their actions
         "policies": policies,
         "boxes": len(result.boxes),
         "delivered": len(result.delivered),
@@ -132,6 +134,7 @@ def summarise(rows: list[dict]) -> dict:
         "walk": any(r.get("walk", False) for r in rows),
         "pursuit": max((r.get("pursuit", 0.0) for r in rows), default=0.0),
         "replan": max((r.get("replan", 0.0) for r in rows), default=0.0),
+        "sampling": any(r.get("sampling", False) for r in rows),
         "failures": {kind: kinds.count(kind) for kind in (*REASONS, "other") if kinds.count(kind)},
         "mean_time_success": float(np.mean(ok)) if ok else None,
         "mean_collisions": float(np.mean([r["collisions"] for r in rows])),
@@ -186,10 +189,11 @@ def aggregate(rows: list[dict]) -> dict:
 
 
 def _key(row: dict) -> tuple:
-    # rows without "walk" (or "pursuit", "replan") were measured before the controller had walk
-    # waypoints (or slid the push goal along a leg, re-planned a box carried off its path)
+    # rows without "walk" (or "pursuit", "replan", "sampling") were measured before the controller had
+    # walk waypoints (or slid the push goal along a leg, re-planned a box carried off its path, drew
+    # the actions of pushes after a stall)
     return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"], row.get("walk", False),
-            row.get("pursuit", 0.0), row.get("replan", 0.0))  # fmt: skip
+            row.get("pursuit", 0.0), row.get("replan", 0.0), row.get("sampling", False))  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -204,6 +208,8 @@ def main(argv: list[str] | None = None) -> None:
                    help="[m] the push goal runs this far ahead of the box on a leg (0: the waypoint itself)")  # fmt: skip
     p.add_argument("--replan", type=float, default=ControllerConfig().replan_distance,
                    help="[m] a box passing a waypoint farther than this is planned again (0: never)")  # fmt: skip
+    p.add_argument("--sampling", default="on" if ControllerConfig().stall_sampling else "off", choices=("on", "off"),
+                   help="pushes after a stall draw their actions from the policy's distribution")  # fmt: skip
     p.add_argument("--seeds", type=int, default=30)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1)
@@ -214,7 +220,8 @@ def main(argv: list[str] | None = None) -> None:
     switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
     walk = a.walk == "on"
     # the walk needs waypoints on: a run without waypoints is keyed (and recorded) walk off
-    jobs = [(g, s, seed, wp, pol, walk and wp, a.pursuit if wp else 0.0, a.replan if wp else 0.0) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
+    jobs = [(g, s, seed, wp, pol, walk and wp, a.pursuit if wp else 0.0, a.replan if wp else 0.0, a.sampling == "on")
+            for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
     t = time.perf_counter()
     log = a.out.with_suffix(".runs.jsonl")  # every finished run, at once: a rerun skips what is done

@@ -218,3 +218,40 @@ def test_a_box_carried_past_a_waypoint_off_its_path_is_planned_again_from_where_
         assert plan.path[0] == pytest.approx(where, abs=0.3)  # planned from where the box stood
         assert min(math.dist(where, w) for w in before.waypoints) > replan  # off its waypoint by more
     assert result.success  # the last pass counts: the box goes on
+
+
+class Ditherer(ScriptedPusher):
+    """A mode that turns left and right in place at the box (as an argmax policy can at a decision
+    boundary), whose distribution holds the scripted push: `sample` draws it."""
+
+    def __init__(self):
+        super().__init__()
+        self.turn, self.seeds = 4, []
+
+    def __call__(self, obs):
+        self.turn = 9 - self.turn  # 4, 5, 4, ...: each undoes the other
+        return self.turn
+
+    def sample(self, obs, seed: int):
+        self.seeds.append(seed)
+        return super().__call__(obs)
+
+
+@pytest.mark.parametrize("sampling", [True, False])
+def test_a_push_that_stalled_draws_its_actions_on_the_next_try(scripted, sampling):
+    _, navigate = scripted
+    pusher = Ditherer()
+    config = ControllerConfig(stall_sampling=sampling, max_recoveries=0)
+    result = Animator(open_scene(), RolePolicy(pusher, "boxpush2d/Push-v0"), navigate, config, seed=3).run()
+    pushes = [p for p in result.phases if p["role"] == "push"]
+    assert pushes[0]["outcome"] == "stalled"  # the mode alone never moves the box
+    if not sampling:
+        assert not result.success and pusher.seeds == []
+        return
+    assert result.success, result.summary()
+    assert pushes[1]["outcome"] == "reached"
+    steps = pushes[1]["end_step"] - pushes[1]["start_step"]
+    assert len(pusher.seeds) >= steps > 0  # every action after the stall is drawn, none before
+    again = Ditherer()  # the draws' seeds come from the run's seed
+    Animator(open_scene(), RolePolicy(again, "boxpush2d/Push-v0"), navigate, config, seed=3).run()
+    assert again.seeds == pusher.seeds

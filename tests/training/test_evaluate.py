@@ -5,6 +5,7 @@ the single env's in the last digits, 1e-12 relative)."""
 
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import pytest
 import torch
@@ -98,3 +99,18 @@ def test_a_repeat_evaluation_on_the_kept_core_plays_as_the_first(monkeypatch):
         assert_same_episode(a, b, f"episode {k}")
         np.testing.assert_array_equal(a.term_values, b.term_values)
     ev._drop_eval_core()
+
+
+def test_a_sampled_action_is_drawn_by_its_seed_and_leaves_the_global_generator_alone():
+    env = gym.make("boxpush2d/Push-v0", **yaml.safe_load(EASY.read_text())["env"]["kwargs"])
+    obs, _ = env.reset(seed=0)
+    model = PPO("MlpPolicy", env, seed=0, device="cpu", n_steps=16, batch_size=16, policy_kwargs={"net_arch": [8]})
+    policy = model_policy(model)
+    torch.manual_seed(123)
+    before = torch.random.get_rng_state()
+    draws = [int(policy.sample(obs, s)) for s in range(40)]
+    assert torch.equal(torch.random.get_rng_state(), before)
+    assert draws == [int(policy.sample(obs, s)) for s in range(40)]  # the same seeds, the same draws
+    probs = model.policy.get_distribution(model.policy.obs_to_tensor(obs)[0]).distribution.probs[0]
+    assert len(set(draws)) == int((probs > 0.05).sum()) > 1  # an untrained policy: every action is drawn
+    assert int(policy(obs)) == int(probs.argmax())  # the mode is still the default
