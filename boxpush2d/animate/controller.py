@@ -79,6 +79,9 @@ class ControllerConfig(Closed):
     # most `max_replans` times per box (then the pass counts); 0: never
     replan_distance: Annotated[float, Field(ge=0)] = 0.6
     max_replans: Annotated[int, Field(ge=0)] = 4
+    # [m] a box pushed this far to the side of its way to a waypoint (the line from where the push
+    # began) is planned again from where it is, as one of those re-plans; 0: never
+    drift_distance: Annotated[float, Field(ge=0)] = 0.0
     # [m] on a leg to a waypoint the push goal runs this far ahead of the box's foot on the leg's line
     # (never past the waypoint), to keep a policy that heads for its goal on the line; 0 (default):
     # the goal is the waypoint itself. 2 m was measured against 0 (experiments/animation/README.md,
@@ -262,6 +265,21 @@ class Animator:
         d = self.config.replan_distance
         return d > 0 and self.replans < self.config.max_replans and math.dist(xy, line[1]) > d
 
+    def _drifted(self, xy, way) -> bool:
+        """The box at xy is drift_distance or more to the side of `way` (from, to), short of its end,
+        while re-plans are left."""
+        d = self.config.drift_distance
+        if d <= 0 or way is None or self.replans >= self.config.max_replans:
+            return False
+        (sx, sy), (wx, wy) = way
+        ux, uy = wx - sx, wy - sy
+        length = math.hypot(ux, uy)
+        if length < 1e-9:
+            return False
+        along = ((xy[0] - sx) * ux + (xy[1] - sy) * uy) / length
+        side = abs((xy[0] - sx) * uy - (xy[1] - sy) * ux) / length
+        return side >= d and along < length
+
     def _phase(self, kind: str, box: str, goal: Goal, deadline: float, leg: int, line=None) -> str:
         cfg = self.config
         role = self.push if kind == "push" else self.navigate
@@ -274,6 +292,7 @@ class Animator:
         first = True
         carrot = _Pursuit(line, cfg.pursuit, goal) if kind == "push" and line is not None and cfg.pursuit > 0 else None
         sample = getattr(role.act, "sample", None) if kind == "push" and cfg.stall_sampling and self.stalls else None
+        way = (tuple(env.world.pose(box)[:2]), line[1]) if kind == "push" and line is not None else None
         while True:
             moved = carrot(env.world.pose(box)[:2]) if carrot is not None else None
             if moved is not None:
@@ -290,6 +309,8 @@ class Animator:
                     outcome = "off course"
             elif now >= deadline:
                 outcome = "budget"
+            elif self._drifted(env.world.pose(box)[:2], way):
+                outcome = "off course"
             elif kind == "navigate":
                 late = now - start > limit or pinned(now, info["goal_distance"])
                 outcome = "timeout" if late else None

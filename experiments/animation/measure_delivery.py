@@ -84,18 +84,18 @@ def available(policies: str) -> bool:
     return True
 
 
-def run_one(job: tuple[str, str, int, bool, str, bool, float, float, bool]) -> dict:
+def run_one(job: tuple[str, str, int, bool, str, bool, float, float, bool, float]) -> dict:
     import torch
 
     torch.set_num_threads(1)
     from boxpush2d.animate import Animator, ControllerConfig
 
-    group, scene, seed, waypoints, policies, walk, pursuit, replan, sampling = job
+    group, scene, seed, waypoints, policies, walk, pursuit, replan, sampling, drift = job
     spec = variant(scene, seed)
     push, navigate = roles(policies)
     t = time.perf_counter()
     config = ControllerConfig(waypoints=waypoints, walk=walk, pursuit=pursuit, replan_distance=replan,
-                              stall_sampling=sampling)  # fmt: skip
+                              stall_sampling=sampling, drift_distance=drift)  # fmt: skip
     result = Animator(spec, push, navigate, config, seed=seed).run()
     return {
         "group": group,
@@ -106,6 +106,7 @@ def run_one(job: tuple[str, str, int, bool, str, bool, float, float, bool]) -> d
         "pursuit": pursuit if waypoints else 0.0,  # so does the pursuit: it slides the goal along a leg
         "replan": replan if waypoints else 0.0,  # and the re-plan of a box carried off its path
         "sampling": sampling,  # pushes after a stall draw their actions
+        "drift": drift if waypoints else 0.0,  # a box pushed this far off its way is planned again
         "policies": policies,
         "boxes": len(result.boxes),
         "delivered": len(result.delivered),
@@ -135,6 +136,7 @@ def summarise(rows: list[dict]) -> dict:
         "pursuit": max((r.get("pursuit", 0.0) for r in rows), default=0.0),
         "replan": max((r.get("replan", 0.0) for r in rows), default=0.0),
         "sampling": any(r.get("sampling", False) for r in rows),
+        "drift": max((r.get("drift", 0.0) for r in rows), default=0.0),
         "failures": {kind: kinds.count(kind) for kind in (*REASONS, "other") if kinds.count(kind)},
         "mean_time_success": float(np.mean(ok)) if ok else None,
         "mean_collisions": float(np.mean([r["collisions"] for r in rows])),
@@ -189,11 +191,11 @@ def aggregate(rows: list[dict]) -> dict:
 
 
 def _key(row: dict) -> tuple:
-    # rows without "walk" (or "pursuit", "replan", "sampling") were measured before the controller had
-    # walk waypoints (or slid the push goal along a leg, re-planned a box carried off its path, drew
-    # the actions of pushes after a stall)
+    # rows without "walk" (or "pursuit", "replan", "sampling", "drift") were measured before the
+    # controller had walk waypoints (or slid the push goal along a leg, re-planned a box carried off
+    # its path, drew the actions of pushes after a stall, re-planned a box pushed off its way)
     return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"], row.get("walk", False),
-            row.get("pursuit", 0.0), row.get("replan", 0.0), row.get("sampling", False))  # fmt: skip
+            row.get("pursuit", 0.0), row.get("replan", 0.0), row.get("sampling", False), row.get("drift", 0.0))  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -210,6 +212,8 @@ def main(argv: list[str] | None = None) -> None:
                    help="[m] a box passing a waypoint farther than this is planned again (0: never)")  # fmt: skip
     p.add_argument("--sampling", default="on" if ControllerConfig().stall_sampling else "off", choices=("on", "off"),
                    help="pushes after a stall draw their actions from the policy's distribution")  # fmt: skip
+    p.add_argument("--drift", type=float, default=ControllerConfig().drift_distance,
+                   help="[m] a box pushed this far to the side of its way is planned again (0: never)")  # fmt: skip
     p.add_argument("--seeds", type=int, default=30)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1)
@@ -220,7 +224,8 @@ def main(argv: list[str] | None = None) -> None:
     switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
     walk = a.walk == "on"
     # the walk needs waypoints on: a run without waypoints is keyed (and recorded) walk off
-    jobs = [(g, s, seed, wp, pol, walk and wp, a.pursuit if wp else 0.0, a.replan if wp else 0.0, a.sampling == "on")
+    jobs = [(g, s, seed, wp, pol, walk and wp, a.pursuit if wp else 0.0, a.replan if wp else 0.0, a.sampling == "on",
+             a.drift if wp else 0.0)
             for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
     t = time.perf_counter()

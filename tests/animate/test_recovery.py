@@ -255,3 +255,38 @@ def test_a_push_that_stalled_draws_its_actions_on_the_next_try(scripted, samplin
     again = Ditherer()  # the draws' seeds come from the run's seed
     Animator(open_scene(), RolePolicy(again, "boxpush2d/Push-v0"), navigate, config, seed=3).run()
     assert again.seeds == pusher.seeds
+
+
+class Veerer(ScriptedPusher):
+    """Pushes its first leg towards a point 3 m north of that leg's waypoint, then as the scripted
+    pusher: a push that carries the box off to the side of its way."""
+
+    def __init__(self):
+        super().__init__()
+        self.binds = 0
+
+    def bind(self, env) -> None:
+        super().bind(env)
+        self.binds += 1
+        if self.binds == 1:
+            point = env.goal_point
+            env.goal_point = lambda: (point()[0], point()[1] + 3.0)
+
+
+@pytest.mark.parametrize("drift", [0.6, 0.0])
+def test_a_box_pushed_off_to_the_side_of_its_way_is_planned_again_from_where_it_is(scripted, drift):
+    _, navigate = scripted
+    config = ControllerConfig(drift_distance=drift)
+    result = Animator(wall_scene(gap=3.0), RolePolicy(Veerer(), "boxpush2d/Push-v0"), navigate, config).run()
+    first = next(p for p in result.phases if p["role"] == "push")
+    if drift == 0:
+        assert first["outcome"] != "off course" and len(result.plans) == 1
+        return
+    assert result.success, result.summary()
+    assert first["outcome"] == "off course" and first["leg"] == 0
+    start, way_end = np.array(result.plans[0].path[0]), np.array(result.plans[0].waypoints[0])
+    x, y = box_at(result, first)
+    u = (way_end - start) / np.linalg.norm(way_end - start)
+    side = abs((x - start[0]) * u[1] - (y - start[1]) * u[0])
+    assert 0.6 <= side < 0.8  # ended as soon as it was 0.6 m to the side
+    assert result.plans[1].path[0] == pytest.approx((x, y), abs=0.05)  # planned again from there
