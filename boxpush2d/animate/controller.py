@@ -80,8 +80,12 @@ class ControllerConfig(Closed):
     replan_distance: Annotated[float, Field(ge=0)] = 0.6
     max_replans: Annotated[int, Field(ge=0)] = 4
     # [m] a box pushed this far to the side of its way to a waypoint (the line from where the push
-    # began) is planned again from where it is, as one of those re-plans; 0: never
-    drift_distance: Annotated[float, Field(ge=0)] = 0.0
+    # began) is planned again from where it is, as one of those re-plans; 0: never. Not for a pusher
+    # that keeps its own course (`keeps_course`: the scripted one reads the state and shifts and turns
+    # the box on the way, which this would cut short). 0.6 was measured
+    # against 0 (experiments/animation/probes/delivery_aisles_2M_{sampling,drift}.json): it caught the
+    # library's cart pushed onto the south wall
+    drift_distance: Annotated[float, Field(ge=0)] = 0.6
     # [m] on a leg to a waypoint the push goal runs this far ahead of the box's foot on the leg's line
     # (never past the waypoint), to keep a policy that heads for its goal on the line; 0 (default):
     # the goal is the waypoint itself. 2 m was measured against 0 (experiments/animation/README.md,
@@ -292,7 +296,8 @@ class Animator:
         first = True
         carrot = _Pursuit(line, cfg.pursuit, goal) if kind == "push" and line is not None and cfg.pursuit > 0 else None
         sample = getattr(role.act, "sample", None) if kind == "push" and cfg.stall_sampling and self.stalls else None
-        way = (tuple(env.world.pose(box)[:2]), line[1]) if kind == "push" and line is not None else None
+        steers = getattr(role.act, "keeps_course", False)
+        way = (tuple(env.world.pose(box)[:2]), line[1]) if kind == "push" and line is not None and not steers else None
         while True:
             moved = carrot(env.world.pose(box)[:2]) if carrot is not None else None
             if moved is not None:

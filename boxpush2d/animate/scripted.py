@@ -60,6 +60,9 @@ class ScriptedPusher:
     then pushes the face that points most nearly at the goal through its middle.
     """
 
+    # it reads the state and steers the box on its way itself: the controller's drift re-plan
+    # (ControllerConfig.drift_distance) is for policies that see only their observations
+    keeps_course = True
     STEER_RANGE = 3.0  # [m] from an oriented goal, the pusher keeps the box at the goal's orientation
     ALIGN = (0.35, 0.12)  # [rad] heading error that starts / ends turning the box on the way
     LOOK = 0.5  # [m] a face is judged by the clearance this far along its push

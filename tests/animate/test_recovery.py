@@ -204,7 +204,7 @@ class Overshooter(ScriptedPusher):
 @pytest.mark.parametrize("replan", [0.6, 0.0])
 def test_a_box_carried_past_a_waypoint_off_its_path_is_planned_again_from_where_it_is(scripted, replan):
     _, navigate = scripted
-    config = ControllerConfig(replan_distance=replan, max_replans=2, box_time=120.0)
+    config = ControllerConfig(replan_distance=replan, drift_distance=0.0, max_replans=2, box_time=120.0)
     result = Animator(
         corner_scene(), RolePolicy(Overshooter(), "boxpush2d/Push-v0", {}, "over"), navigate, config
     ).run()
@@ -259,7 +259,10 @@ def test_a_push_that_stalled_draws_its_actions_on_the_next_try(scripted, samplin
 
 class Veerer(ScriptedPusher):
     """Pushes its first leg towards a point 3 m north of that leg's waypoint, then as the scripted
-    pusher: a push that carries the box off to the side of its way."""
+    pusher: a push that carries the box off to the side of its way. It does not keep its own course,
+    as a learned policy does not."""
+
+    keeps_course = False
 
     def __init__(self):
         super().__init__()

@@ -39,7 +39,7 @@ network:
 n_envs: 32
 vec_env: batched
 workers: 1
-total_timesteps: 1000000
+total_timesteps: 2000000
 seed: 1
 eval:
   every: 250000
@@ -52,4 +52,4 @@ checkpoint_every: 100000
 curriculum: null
 intrinsic: null
 torch_threads: 1
-init_from: experiments/animation/probes/push_generalist_ft
+init_from: experiments/animation/policies/generalist_push
