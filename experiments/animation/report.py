@@ -30,7 +30,7 @@ TODAY_BEGIN, TODAY_END = "<!-- today:begin -->", "<!-- today:end -->"
 # The measurements of today's shipped policies, planner and controller, learned and scripted on the
 # same seeds: the files the headline table reads (a scene measured in two files is read from the first)
 TODAY = {
-    "generalist": ("delivery_replan_generalist.json", "delivery_replan06_generalist.json"),
+    "generalist": ("delivery_s13_generalist.json",),
     "scripted": ("delivery_replan_scripted.json",),
 }
 
@@ -38,6 +38,13 @@ TODAY = {
 def _rate(a: dict) -> str:
     lo, hi = a["ci95"]
     return f"{a['successes']}/{a['runs']} = {a['success_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def _variant(a: dict) -> str:
+    """The controller's switches a measurement ran with, after waypoints on or off."""
+    names = {"walk": "walk", "pursuit": "pursuit", "replan": "re-plan", "drift": "drift re-plan",
+             "sampling": "sampled retries"}  # fmt: skip
+    return "".join(f" + {label}" for key, label in names.items() if a.get(key))
 
 
 def _num(v, fmt: str = "{:.1f}") -> str:
@@ -115,7 +122,7 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
             lines.append(
                 f"| {f.stem.removeprefix('delivery_')} | {a['group']} | {scene} | {a['policies']} "
                 f"| {'on' if a['waypoints'] else 'off'}"
-                f"{' + walk' if a.get('walk') else ''}{' + pursuit' if a.get('pursuit') else ''}{' + re-plan' if a.get('replan') else ''} "
+                f"{_variant(a)} "
                 f"| {d['seeds'][0]}-{d['seeds'][1]} | {_boxes(a)} | {a['runs_delivered']}/{a['runs']} | {_why(a)} "
                 f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} | {_settled(a, d['runs'])} |"
             )
@@ -131,7 +138,11 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
         "every face whose push would help is out of the agent's reach; moved after settling; moved off its "
         "pose, not delivered again; unknown: measured before reasons were kept); final errors and end speed: "
         "median / 90th percentile over boxes, delivered or not; '-' for files measured before the animator "
-        "settled boxes.\n"
+        "settled boxes. Waypoints: on or off, and the controller's switches: walk (walk waypoints for a learned "
+        "navigator), pursuit (the push goal slid along a leg), re-plan (a box passing a waypoint 0.6 m or more "
+        "from it), drift re-plan (a box pushed 0.6 m to the side of its way), sampled retries (a learned push "
+        "that stalled draws its actions on its next tries). Seconds: the wall time of the command's last "
+        "attempt (a resumed measurement counts only what it ran).\n"
     )
     return "\n".join(lines) + "\n" + notes + "\nMade by:\n\n" + "\n".join(commands) + "\n"
 
