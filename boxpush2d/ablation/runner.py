@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import multiprocessing
+import re
 import shutil
 import signal
 import threading
@@ -332,6 +333,19 @@ def execute_remote(run_id: str, config: dict[str, Any], run_dir: str, evaluation
     return {**result, "node": node, "token": token}
 
 
+def ray_failure(err) -> tuple[bool, str]:
+    """(lost, text) of a Ray error from a run's task. A task that raised (`RayTaskError`: the code on
+    the worker, e.g. boxpush2d not importable there) failed, and the text is the remote traceback
+    whole; any other (node or worker died, object lost) lost the attempt, and the text is its reason
+    in one line, for a retry elsewhere."""
+    import ray
+
+    if isinstance(err, ray.exceptions.RayTaskError):
+        return False, re.sub(r"\x1b\[[0-9;]*m", "", str(err))  # without the terminal's colour codes
+    first = str(err).strip().splitlines()[0] if str(err).strip() else ""
+    return True, f"{type(err).__name__}: {first}"
+
+
 def ray_init(address: str | None, workers: int) -> None:
     """--address (e.g. auto, or host:port) wins, then RAY_ADDRESS; with neither, a local Ray of
     `workers` CPUs (never a cluster that happens to be running on this machine)."""
@@ -385,8 +399,12 @@ def _run_ray(store, todo: list[Run], out_dir: Path, evaluation, workers: int, ad
             run = pending.pop(done[0])
             try:
                 result = ray.get(done[0])
-            except ray.exceptions.RayError as err:  # the node or worker died under the run
-                reason = f"{type(err).__name__}: {str(err).strip().splitlines()[0] if str(err).strip() else ''}"
+            except ray.exceptions.RayError as err:
+                lost, reason = ray_failure(err)
+                if not lost:  # the task itself raised: the run failed, its traceback whole
+                    store.fail(run.id, 0.0, reason)
+                    bar.update(store.counts(), None, node="?", status="failed")
+                    continue
                 attempts = store.lose(run.id, reason)
                 if attempts < MAX_ATTEMPTS:
                     submit(run)

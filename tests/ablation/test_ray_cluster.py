@@ -42,6 +42,8 @@ LOCAL_SEEDS = SEEDS if LONG else (0,)  # those the local backend also runs (shor
 TIMESTEPS = {"total_timesteps": 2048, "eval.every": 512, "checkpoint_every": 512} if LONG else \
     {"total_timesteps": 256, "eval.every": 256, "checkpoint_every": 256}  # fmt: skip
 WAIT = 600.0  # [s] the bound on every wait: Ray starts slowly on a busy machine
+CLUSTER_FLAGS = ("--backend", "ray", "--ray-resource", WORKER)  # as the README's cluster section has them
+README = Path(__file__).parents[2] / "README.md"
 
 
 @pytest.fixture(scope="module")
@@ -126,8 +128,8 @@ def test_archive_storage_brings_the_run_folders_back_through_the_object_store(ti
 def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, cluster):
     study = _study(tiny_study)
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "boxpush2d", "ablate", str(study), "--out", str(out), "--backend", "ray",
-           "--ray-resource", WORKER, "--no-progress"]  # fmt: skip
+    cmd = [sys.executable, "-m", "boxpush2d", "ablate", str(study), "--out", str(out), *CLUSTER_FLAGS,
+           "--no-progress"]  # fmt: skip
     env = {**os.environ, "RAY_ADDRESS": cluster.address}  # the first driver finds the cluster as Ray users do
     proc = subprocess.Popen(cmd, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = time.monotonic() + WAIT
@@ -191,10 +193,55 @@ def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, t
         assert len(lost) == slots[doomed.node_id] and all(r.attempts == 1 + len(r.lost.splitlines()) for r in lost)
         assert all(r.lost.startswith("attempt 1: ") and "Error" in r.lost for r in lost)  # count and reason
         assert doomed.node_id not in {r.node for r in rows}
-        # none counted twice: one metrics set per run, curves without repeats
-        n = store.db.execute("SELECT COUNT(*), COUNT(DISTINCT run_id || scene || metric) FROM metrics").fetchone()
-        assert n[0] == n[1] and {r[0] for r in store.db.execute("SELECT run_id FROM metrics")} == {r.id for r in rows}
+        # none counted twice: every run has metrics, and a lost run's curves are as long as a clean run's,
+        # without a point recorded twice
+        assert {r[0] for r in store.db.execute("SELECT run_id FROM metrics")} == {r.id for r in rows}
+        points = dict(store.db.execute("SELECT run_id, COUNT(*) FROM curves GROUP BY run_id").fetchall())
+        assert set(points) == {r.id for r in rows} and len(set(points.values())) == 1, points
+        twice = "SELECT run_id, timesteps, metric FROM curves GROUP BY run_id, timesteps, metric HAVING COUNT(*) > 1"
+        assert store.db.execute(twice).fetchall() == []
         check_study(out, store)
+
+
+def test_a_task_that_raises_is_a_failure_with_its_traceback_and_a_dead_worker_a_loss(driver):
+    """The driver tells the two apart: a run whose task raised on its worker is failed with the remote
+    traceback whole (a retry elsewhere would raise again); a dead worker or node loses the attempt."""
+    from boxpush2d.ablation.runner import ray_failure
+
+    @ray.remote(num_cpus=1, max_retries=0)
+    def boom():
+        raise ValueError("no boxpush2d on this worker")
+
+    with pytest.raises(ray.exceptions.RayError) as info:
+        ray.get(boom.remote(), timeout=WAIT)
+    lost, text = ray_failure(info.value)
+    assert not lost and text.startswith("ray::boom()") and "\x1b" not in text  # Ray's header, no colours
+    assert 'test_ray_cluster.py", line' in text and "in boom" in text  # the remote frames
+    assert text.rstrip().endswith("ValueError: no boxpush2d on this worker")
+    lost, text = ray_failure(ray.exceptions.WorkerCrashedError())
+    assert lost and text.startswith("WorkerCrashedError: ") and "\n" not in text
+
+
+def test_the_readmes_cluster_commands_are_the_tests(tmp_path):
+    """The README's cluster block: a head of 0 CPUs (as local_cluster starts it), workers declaring
+    WORKER, and the ablate line with the flags the killed-driver test runs (plus its rerun's
+    --address auto), each an option of the CLI."""
+    from typer.testing import CliRunner
+
+    from boxpush2d.cli import app
+
+    text = README.read_text()
+    block = text[text.index("**On a Ray cluster**") :].split("```bash", 1)[1].split("```", 1)[0]
+    lines = [line.split("#")[0].strip() for line in block.replace("\\\n", " ").splitlines() if line.strip()]
+    head, worker, ablate = (next(x for x in lines if x.startswith(p)) for p in
+                            ("ray start --head", "ray start --address", "boxpush2d ablate"))  # fmt: skip
+    assert "--num-cpus 0" in head and f'"{WORKER}":' in worker
+    words = ablate.split()
+    for flag, value in zip(CLUSTER_FLAGS[::2], CLUSTER_FLAGS[1::2], strict=True):
+        assert words[words.index(flag) + 1] == value, flag
+    assert words[words.index("--address") + 1] == "auto"
+    usage = " ".join(CliRunner().invoke(app, ["ablate", "--help"], terminal_width=200).output.split())
+    assert all(w in usage for w in words if w.startswith("--"))
 
 
 def test_the_study_lock_holds_for_the_ray_backend(tiny_study, tmp_path):
