@@ -26,7 +26,6 @@ an animation's extras name its `scene_index`.
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +35,7 @@ import pygltflib as g
 from boxpush2d.episodes import Episode
 from boxpush2d.errors import BoxPushError
 from boxpush2d.export.keyframes import check_fps, episode_summary, keyframes, rig_labels
+from boxpush2d.files import atomic_path
 from boxpush2d.render.meshes import (
     AGENT_HEIGHT,
     BOX_HEIGHT,
@@ -140,15 +140,8 @@ class _Builder:
         self.gltf.buffers = [g.Buffer(byteLength=len(self.blob))]
         self.gltf.set_binary_blob(bytes(self.blob))
         path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        os.close(fd)
-        try:  # a reader never sees half a file
-            self.gltf.save_binary(tmp)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        with atomic_path(path) as tmp:  # a reader never sees half a file; the umask's mode, not 0600
+            self.gltf.save_binary(str(tmp))
         return path
 
 

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +21,7 @@ import gymnasium as gym
 import numpy as np
 
 from boxpush2d.errors import BoxPushError
+from boxpush2d.files import atomic_path
 
 METADATA_KEY = "boxpush2d"
 OPSET = 18
@@ -165,10 +165,8 @@ def export_onnx(model, env_id: str, env_kwargs: dict[str, Any], path: str | os.P
             f"{source}: the model takes {n_obs} observation values but {env_id} with the run's settings gives "
             f"{meta['observation']['size']}"
         )
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".onnx")
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:  # a reader never sees half a file; the umask's mode, not 0600
+        tmp = str(tmp)
         dummy = torch.zeros((1, n_obs), dtype=torch.float32)
         with torch.no_grad():
             torch.onnx.export(module, (dummy,), tmp, input_names=["obs"], output_names=["action", "logits"],
@@ -180,10 +178,6 @@ def export_onnx(model, env_id: str, env_kwargs: dict[str, Any], path: str | os.P
         entry.key, entry.value = METADATA_KEY, json.dumps(meta, default=_plain)
         onnx.checker.check_model(proto)
         onnx.save(proto, tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return path
 
 

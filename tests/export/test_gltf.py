@@ -14,6 +14,7 @@ from boxpush2d.cli import app
 from boxpush2d.episodes import load_trajectory
 from boxpush2d.export.gltf import export_gltf
 from boxpush2d.render.meshes import AGENT_HEIGHT, BOX_HEIGHT
+from tests.test_hostile_inputs import _umask
 
 COMPONENTS = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}
 
@@ -44,6 +45,8 @@ def run_cli(*args):
 def test_gltf_round_trip_keyframes_equal_the_trajectory(animation, tmp_path):
     res = run_cli(animation, "--gltf", tmp_path / "a.glb")
     assert res.exit_code == 0, res.output
+    assert (tmp_path / "a.glb").stat().st_mode & 0o777 == 0o666 & ~_umask()  # the umask's mode, not 0600
+    assert not list(tmp_path.glob(".a.glb.*"))  # no temporary file left
     (ep,), _ = load_trajectory(animation)
     gl = pygltflib.GLTF2().load(str(tmp_path / "a.glb"))
     names = [n.name for n in gl.nodes]

@@ -19,6 +19,7 @@ from boxpush2d.export.engine import assemble, stacks_for
 from boxpush2d.export.policy import load_model, read_metadata
 from boxpush2d.training.config import load_run_config
 from boxpush2d.training.train import _new_model, make_env
+from tests.test_hostile_inputs import _umask
 
 ROOT = Path(__file__).resolve().parents[2]
 EASY = ROOT / "configs" / "push_easy.yaml"
@@ -122,6 +123,8 @@ def test_onnxruntime_gives_sb3s_deterministic_actions_and_logits(tmp_path, obser
 def test_metadata_describes_the_observation_layout_and_the_action_decoding(tmp_path):
     run = make_run(tmp_path, "ppo")
     CliRunner().invoke(app, ["export", str(run), "--onnx", str(tmp_path / "p.onnx")])
+    assert (tmp_path / "p.onnx").stat().st_mode & 0o777 == 0o666 & ~_umask()  # the umask's mode, not 0600
+    assert not list(tmp_path.glob(".p.onnx.*"))  # no temporary file left
     meta = read_metadata(tmp_path / "p.onnx")
     env = gym.make(meta["env_id"], **meta["env_kwargs"]).unwrapped
     env.reset(seed=0)
