@@ -34,9 +34,9 @@ RUNS = (
         "experiments/animation/probes/push_generalist_ft",
     ),
     (
-        "then on aisle rooms as well (the shipped push policy is its 1M checkpoint)",
+        "then on aisle rooms as well, resumed to 2M steps (the shipped push policy is its 2M checkpoint)",
         "experiments/animation/configs/push_generalist_aisles.yaml",
-        "experiments/animation/probes/push_generalist_aisles",
+        "experiments/animation/probes/push_generalist_aisles_2M",
     ),
     (
         "PushCollab-v0, two agents, one shared policy",
