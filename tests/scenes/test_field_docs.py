@@ -4,6 +4,7 @@ form gets an error that says the expected form; the README stands alone (its des
 from __future__ import annotations
 
 import re
+import sys
 from pathlib import Path
 
 import pytest
@@ -61,8 +62,30 @@ def test_the_readme_reference_is_the_schema_and_stands_alone():
     assert "../shared" not in readme and "(docs/design.md)" in readme and (ROOT / "docs" / "design.md").exists()
     for image in re.findall(r"\]\((docs/img/[^)]+\.png)\)", readme):
         assert (ROOT / image).exists(), image
-    assert {p.stem for p in (ROOT / "docs" / "img").glob("*.png")} == set(catalog_names())  # python docs/stills.py
-    assert catalog("living_room").boxes  # the stills show the catalog as it is
+    stills = {p.stem for p in (ROOT / "docs" / "img").glob("*.png") if not p.stem.startswith("clip_")}
+    assert stills == set(catalog_names())  # python docs/stills.py
+    clips = {p.stem for p in (ROOT / "docs" / "img").glob("clip_*.png")}
+    assert clips == {
+        f"clip_{s}_{k}" for s in ("living_room", "library", "storeroom") for k in ("first", "middle", "last")
+    }
+    assert all(f"(docs/img/{c}.png)" in readme for c in clips)  # python docs/clip_stills.py
+
+
+def test_the_catalog_stills_are_the_catalog_as_it_is_drawn_today():
+    import cv2
+    import numpy as np
+
+    from boxpush2d.render.frames import FrameRenderer, get_look
+
+    sys.path.insert(0, str(ROOT / "docs"))
+    from stills import SIZE  # noqa: E402  (the script's own size)
+
+    look = get_look("clean").but(names=True, scale_bar=True)
+    for name in ("living_room", "library", "storeroom"):
+        drawn = FrameRenderer(catalog(name), SIZE, look).draw()
+        kept = cv2.cvtColor(cv2.imread(str(ROOT / "docs" / "img" / f"{name}.png")), cv2.COLOR_BGR2RGB)
+        assert kept.shape == drawn.shape, name
+        assert np.abs(kept.astype(int) - drawn.astype(int)).mean() < 1.0, f"{name}: run python docs/stills.py"
 
 
 def test_the_readme_example_scene_is_valid_and_its_agent_is_one_the_generalist_policies_know():
