@@ -5,8 +5,8 @@ checked by check_study: the store's PRAGMA integrity_check and the artifacts of 
 
 `make test` runs the short version: one cluster for the module (a head that drives and runs nothing,
 two workers of 1 CPU), one in-process driver for the module's studies (their task workers and torch
-start once) and tiny runs. BOXPUSH2D_RAY_LONG=1 (or BOXPUSH2D_FULL=1) runs the long version: workers
-of 1 and 2 CPUs, more seeds, longer runs, and the killed-driver test."""
+start once) and tiny runs (4 in the killed-driver test). BOXPUSH2D_RAY_LONG=1 (or BOXPUSH2D_FULL=1)
+runs the long version: workers of 1 and 2 CPUs, more seeds, longer runs."""
 
 from __future__ import annotations
 
@@ -34,7 +34,6 @@ ray = pytest.importorskip("ray")
 
 LONG = "1" in (os.environ.get("BOXPUSH2D_RAY_LONG"), os.environ.get("BOXPUSH2D_FULL"))
 pytestmark = pytest.mark.timeout(1800 if LONG else 900)  # a hung Ray call fails the test, not the suite
-long_only = pytest.mark.skipif(not LONG, reason="the long version: BOXPUSH2D_RAY_LONG=1")
 WORKERS = (1, 2) if LONG else (1, 1)  # the worker nodes' CPUs (and units of WORKER)
 SEEDS = (0, 1, 2, 3) if LONG else (0, 1, 2)  # x 2 variants: 8 runs (6 short)
 LOCAL_SEEDS = SEEDS if LONG else (0,)  # those the local backend also runs (short: one process, 2 runs)
@@ -124,9 +123,8 @@ def test_archive_storage_brings_the_run_folders_back_through_the_object_store(ti
         check_study(small, store)
 
 
-@long_only
 def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, cluster):
-    study = _study(tiny_study)
+    study = _study(tiny_study, seeds=SEEDS if LONG else (0, 1))  # 4 runs short: one done, the rest to redo
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "boxpush2d", "ablate", str(study), "--out", str(out), *CLUSTER_FLAGS,
            "--no-progress"]  # fmt: skip
