@@ -100,14 +100,22 @@ def lesson_metrics(reached: dict[str, dict[str, int]]) -> dict[str, float]:
 
 
 class Progress:
-    """done / running / failed and an ETA from the mean time of finished runs; on Ray, done and
-    failed per node (a node's id, shortened, as Ray's own tools show it)."""
+    """A bar of the runs finished, done / running / failed and an ETA from the mean time of finished
+    runs; on Ray, per node (a node's id, shortened, as Ray's own tools show it) the runs training
+    there now and those done and failed. `nodes` keeps, per node, done, failed and the most runs it
+    trained at once (the driver stores it in the study's info as "nodes")."""
+
+    WIDTH = 24  # characters of the bar
 
     def __init__(self, total: int, workers: int, show: bool):
         self.total, self.workers, self.show = total, workers, show
         self.durations: list[float] = []
-        self.per_node: dict[str, dict[str, int]] = {}
+        self.nodes: dict[str, dict[str, int]] = {}
+        self.queued: int | None = None  # runs handed to Ray that have not started (None: not known)
         self.live = None
+
+    def _node(self, node: str) -> dict[str, int]:
+        return self.nodes.setdefault(node, {"running": 0, "done": 0, "failed": 0, "peak": 0})
 
     def __enter__(self):
         if self.show:
@@ -118,13 +126,20 @@ class Progress:
         return self
 
     def text(self, counts: dict[str, int]) -> str:
-        left = counts["pending"] + counts["running"]
+        running, pending = counts["running"], counts["pending"]
+        if self.queued is not None:  # the store's running includes the runs queued on Ray
+            running, pending = running - self.queued, pending + self.queued
+        left = pending + running
         eta = "-"
         if self.durations and left:
             eta = f"{math.ceil(sum(self.durations) / len(self.durations) * left / self.workers)} s"
-        lines = [f"runs: {counts['done']} done, {counts['running']} running, {counts['failed']} failed, "
-                 f"{counts['pending']} pending; ETA {eta}"]  # fmt: skip
-        lines += [f"  node {node[:8]}: {c['done']} done, {c['failed']} failed" for node, c in self.per_node.items()]
+        finished = counts["done"] + counts["failed"]
+        filled = round(self.WIDTH * finished / self.total) if self.total else self.WIDTH
+        bar = "[" + "#" * filled + "-" * (self.WIDTH - filled) + f"] {finished}/{self.total}"
+        lines = [f"{bar} runs: {counts['done']} done, {running} running, {counts['failed']} failed, "
+                 f"{pending} pending; ETA {eta}"]  # fmt: skip
+        lines += [f"  node {node[:8]}: {c['running']} running, {c['done']} done, {c['failed']} failed"
+                  for node, c in self.nodes.items()]  # fmt: skip
         return "\n".join(lines)
 
     def update(self, counts: dict[str, int], seconds: float | None = None, node: str | None = None,
@@ -132,9 +147,20 @@ class Progress:
         if seconds is not None:
             self.durations.append(seconds)
         if node is not None and status is not None:
-            self.per_node.setdefault(node, {"done": 0, "failed": 0})[status] += 1
+            self._node(node)[status] += 1
         if self.live is not None:
             self.live.update(self.text(counts))
+
+    def training(self, counts: dict[str, int], where: dict[str, str], submitted: int) -> None:
+        """`where`: the node of each submitted run that has started; `submitted`: runs handed to Ray."""
+        for c in self.nodes.values():
+            c["running"] = 0
+        for node in where.values():
+            c = self._node(node)
+            c["running"] += 1
+            c["peak"] = max(c["peak"], c["running"])
+        self.queued = submitted - len(where)
+        self.update(counts)
 
     def __exit__(self, *exc):
         if self.live is not None:
@@ -303,10 +329,25 @@ def _run_local(store, todo: list[Run], out_dir: Path, evaluation, workers: int, 
 MAX_ATTEMPTS = 3  # a run lost this many times (dead node or worker) is recorded as failed
 
 
+class Starts:
+    """A Ray actor beside the driver: the node on which each run's current attempt started (each task
+    tells it), for the progress per node; the store's 'running' also counts runs still queued."""
+
+    def __init__(self):
+        self.where: dict[str, tuple[str, str]] = {}
+
+    def started(self, run_id: str, token: str, node: str) -> None:
+        self.where[run_id] = (token, node)
+
+    def snapshot(self) -> dict[str, tuple[str, str]]:
+        return dict(self.where)
+
+
 def execute_remote(run_id: str, config: dict[str, Any], run_dir: str, evaluation: dict[str, Any], token: str,
-                   storage: str, archive_limit: int) -> dict[str, Any]:  # fmt: skip
+                   storage: str, archive_limit: int, starts=None) -> dict[str, Any]:  # fmt: skip
     """A Ray task: train in a staging folder of this attempt, then commit it under the fence
-    (shared storage) or return it packed (archive). Never raises: errors come back as text."""
+    (shared storage) or return it packed (archive). Never raises: errors come back as text.
+    `starts` (a Starts actor) is told where the attempt runs."""
     import tempfile
 
     import ray
@@ -314,6 +355,8 @@ def execute_remote(run_id: str, config: dict[str, Any], run_dir: str, evaluation
     from boxpush2d.ablation import artifacts
 
     node = ray.get_runtime_context().get_node_id()
+    if starts is not None:
+        starts.started.remote(run_id, token, node)  # fire and forget: progress only
     final = Path(run_dir)
     staging = artifacts.staging_dir(final, token) if storage == "shared" else Path(tempfile.mkdtemp()) / run_id
     started = time.perf_counter()
@@ -379,14 +422,27 @@ def _run_ray(store, todo: list[Run], out_dir: Path, evaluation, workers: int, ad
         options["resources"] = {resource: 1}
     task = ray.remote(**options)(execute_remote)
     limit = int(archive_limit_mb * 2**20)
-    pending = {}
+    pending, tokens = {}, {}
+    from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+    here = NodeAffinitySchedulingStrategy(ray.get_runtime_context().get_node_id(), soft=False)
+    starts = ray.remote(num_cpus=0)(Starts).options(scheduling_strategy=here).remote()  # dies with the driver
 
     def submit(run: Run) -> None:
         run_dir = out_dir / "runs" / run.id  # absolute: a worker's cwd is not the study's
-        token = store.mark_running(run.id, str(run_dir))
+        token = tokens[run.id] = store.mark_running(run.id, str(run_dir))
         artifacts.set_fence(run_dir, token)
-        ref = task.remote(run.id, run.config.model_dump(mode="json"), str(run_dir), evaluation, token, storage, limit)
+        ref = task.remote(run.id, run.config.model_dump(mode="json"), str(run_dir), evaluation, token, storage, limit,
+                          starts)  # fmt: skip
         pending[ref] = run
+
+    def training() -> None:
+        try:
+            seen = ray.get(starts.snapshot.remote(), timeout=30)
+        except ray.exceptions.RayError:  # progress only: the study goes on without it
+            return
+        where = {r.id: seen[r.id][1] for r in pending.values() if seen.get(r.id, ("",))[0] == tokens[r.id]}
+        bar.training(store.counts(), where, len(pending))
 
     try:
         for run in todo:
@@ -394,6 +450,7 @@ def _run_ray(store, todo: list[Run], out_dir: Path, evaluation, workers: int, ad
         bar.update(store.counts())
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1, timeout=2.0)
+            training()
             if not done:
                 continue
             run = pending.pop(done[0])
@@ -423,6 +480,8 @@ def _run_ray(store, todo: list[Run], out_dir: Path, evaluation, workers: int, ad
             if result.get("fenced"):
                 result = {**result, "ok": False, "error": "the attempt was fenced off: a newer one holds the run"}
             _record(store, run, result, bar)
+        bar.training(store.counts(), {}, 0)  # nothing trains any more
+        store.set_info("nodes", bar.nodes)  # done, failed and the most runs at once, per node
     finally:
         if not pending:
             artifacts.clear_staging(out_dir / "runs")

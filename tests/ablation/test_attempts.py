@@ -58,16 +58,20 @@ def test_a_store_of_before_gains_the_new_columns_and_reads_without_them(tmp_path
         assert store.runs()[0].node == "n1" and store.integrity() == "ok"
 
 
-def test_the_progress_line_counts_runs_per_node():
-    bar = Progress(total=3, workers=2, show=False)
-    counts = {"pending": 0, "running": 1, "done": 1, "failed": 1}
+def test_the_progress_bar_counts_runs_per_node_and_tells_queued_from_training():
+    bar = Progress(total=4, workers=2, show=False)
+    counts = {"pending": 0, "running": 2, "done": 1, "failed": 1}  # the store's: 2 handed to Ray
     bar.update(counts, 2.0, node="0123456789abcdef", status="done")
     bar.update(counts, 3.0, node="fedcba9876543210", status="failed")
-    assert bar.text(counts).splitlines() == [  # ETA: mean 2.5 s x 1 left / 2 workers, rounded up
-        "runs: 1 done, 1 running, 1 failed, 0 pending; ETA 2 s",
-        "  node 01234567: 1 done, 0 failed",
-        "  node fedcba98: 0 done, 1 failed",
+    bar.training(counts, {"r3": "fedcba9876543210"}, submitted=2)  # one trains, one is still queued
+    assert bar.text(counts).splitlines() == [  # ETA: mean 2.5 s x 2 left / 2 workers, rounded up
+        "[############------------] 2/4 runs: 1 done, 1 running, 1 failed, 1 pending; ETA 3 s",
+        "  node 01234567: 0 running, 1 done, 0 failed",
+        "  node fedcba98: 1 running, 0 done, 1 failed",
     ]
+    bar.training(counts, {"r3": "fedcba9876543210", "r4": "fedcba9876543210"}, submitted=2)
+    bar.training(counts, {}, submitted=0)
+    assert bar.nodes["fedcba9876543210"] == {"running": 0, "done": 0, "failed": 1, "peak": 2}
 
 
 def test_a_finished_run_is_in_the_database_file_itself_while_the_study_holds_it_open(tmp_path):

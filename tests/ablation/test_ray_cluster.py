@@ -99,6 +99,10 @@ def test_a_study_runs_across_nodes_with_the_local_backends_records(tiny_study, t
         assert [r.id for r in a.runs()] == [r.id for r in b.runs() if r.seed in LOCAL_SEEDS]
         nodes = {r.node for r in b.runs()}
         assert nodes <= _worker_ids(driver) and len(nodes) == 2  # both workers ran some, the head none
+        seen = b.info("nodes")  # the progress per node, as the driver saw it
+        assert set(seen) == nodes and sum(c["done"] for c in seen.values()) == 2 * len(SEEDS)
+        assert all(c["running"] == 0 for c in seen.values()), seen
+        assert max(c["peak"] for c in seen.values()) >= 1, seen  # seen training (tiny runs: not every node)
         assert all(r.attempts == 1 and r.lost is None for r in b.runs())
         check_study(remote, b)
 
