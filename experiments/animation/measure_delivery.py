@@ -84,29 +84,38 @@ def available(policies: str) -> bool:
     return True
 
 
-def run_one(job: tuple[str, str, int, bool, str, bool, float, float, bool, float]) -> dict:
+# The controller's switches a run is measured with, in the order of a job's last fields: a row's key
+# -> (its ControllerConfig field, its value in rows measured before the switch existed, whether it
+# needs waypoints on: a run without waypoints is keyed and recorded with it off)
+SWITCHES = {
+    "walk": ("walk", False, True),  # walk waypoints for a learned navigator
+    "pursuit": ("pursuit", 0.0, True),  # the push goal slid along a leg
+    "replan": ("replan_distance", 0.0, True),  # a box carried past a waypoint, off its path, planned again
+    "sampling": ("stall_sampling", False, False),  # pushes after a stall draw their actions
+    "drift": ("drift_distance", 0.0, True),  # a box pushed this far off its way planned again
+}
+
+
+def run_one(job: tuple) -> dict:
+    """One run of a job (group, scene, seed, waypoints, policies, *the SWITCHES' values)."""
     import torch
 
     torch.set_num_threads(1)
     from boxpush2d.animate import Animator, ControllerConfig
 
-    group, scene, seed, waypoints, policies, walk, pursuit, replan, sampling, drift = job
+    group, scene, seed, waypoints, policies, *values = job
+    switches = dict(zip(SWITCHES, values, strict=True))
     spec = variant(scene, seed)
     push, navigate = roles(policies)
     t = time.perf_counter()
-    config = ControllerConfig(waypoints=waypoints, walk=walk, pursuit=pursuit, replan_distance=replan,
-                              stall_sampling=sampling, drift_distance=drift)  # fmt: skip
+    config = ControllerConfig(waypoints=waypoints, **{SWITCHES[k][0]: v for k, v in switches.items()})
     result = Animator(spec, push, navigate, config, seed=seed).run()
     return {
         "group": group,
         "scene": scene_name(scene),
         "seed": seed,
         "waypoints": waypoints,
-        "walk": walk and waypoints,  # the walk needs waypoints on
-        "pursuit": pursuit if waypoints else 0.0,  # so does the pursuit: it slides the goal along a leg
-        "replan": replan if waypoints else 0.0,  # and the re-plan of a box carried off its path
-        "sampling": sampling,  # pushes after a stall draw their actions
-        "drift": drift if waypoints else 0.0,  # a box pushed this far off its way is planned again
+        **switches,
         "policies": policies,
         "boxes": len(result.boxes),
         "delivered": len(result.delivered),
@@ -132,16 +141,21 @@ def summarise(rows: list[dict]) -> dict:
         "delivery_rate": k / n if n else float("nan"),
         "ci95": wilson(k, n) if n else [float("nan")] * 2,
         "runs_delivered": sum(r["success"] for r in rows),
-        "walk": any(r.get("walk", False) for r in rows),
-        "pursuit": max((r.get("pursuit", 0.0) for r in rows), default=0.0),
-        "replan": max((r.get("replan", 0.0) for r in rows), default=0.0),
-        "sampling": any(r.get("sampling", False) for r in rows),
-        "drift": max((r.get("drift", 0.0) for r in rows), default=0.0),
+        **switches_of(rows),
         "failures": {kind: kinds.count(kind) for kind in (*REASONS, "other") if kinds.count(kind)},
         "mean_time_success": float(np.mean(ok)) if ok else None,
         "mean_collisions": float(np.mean([r["collisions"] for r in rows])),
         **settling(rows),
     }
+
+
+def switches_of(rows: list[dict]) -> dict:
+    """Each switch as the rows ran it: on if any run had it on, a distance the largest of theirs."""
+    out = {}
+    for k, (_, old, _) in SWITCHES.items():
+        values = [r.get(k, old) for r in rows]
+        out[k] = any(values) if isinstance(old, bool) else max(values, default=old)
+    return out
 
 
 def settling(rows: list[dict]) -> dict:
@@ -191,11 +205,9 @@ def aggregate(rows: list[dict]) -> dict:
 
 
 def _key(row: dict) -> tuple:
-    # rows without "walk" (or "pursuit", "replan", "sampling", "drift") were measured before the
-    # controller had walk waypoints (or slid the push goal along a leg, re-planned a box carried off
-    # its path, drew the actions of pushes after a stall, re-planned a box pushed off its way)
-    return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"], row.get("walk", False),
-            row.get("pursuit", 0.0), row.get("replan", 0.0), row.get("sampling", False), row.get("drift", 0.0))  # fmt: skip
+    """A row's job (a row measured before a switch existed has the switch's old value)."""
+    return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"],
+            *(row.get(k, old) for k, (_, old, _) in SWITCHES.items()))  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -221,13 +233,15 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--no-run", action="store_true", help="only aggregate the runs already in OUT's .runs.jsonl")
     a = p.parse_args(argv)
     policies = [x for x in a.policies.split(",") if available(x)]
-    switches = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
-    walk = a.walk == "on"
-    # the walk needs waypoints on: a run without waypoints is keyed (and recorded) walk off
-    jobs = [(g, s, seed, wp, pol, walk and wp, a.pursuit if wp else 0.0, a.replan if wp else 0.0, a.sampling == "on",
-             a.drift if wp else 0.0)
-            for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
-            for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in switches]  # fmt: skip
+    waypoints = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
+    chosen = {"walk": a.walk == "on", "pursuit": a.pursuit, "replan": a.replan, "sampling": a.sampling == "on",
+              "drift": a.drift}  # fmt: skip
+
+    def switched(wp: bool) -> tuple:
+        return tuple(chosen[k] if wp or not needs else old for k, (_, old, needs) in SWITCHES.items())
+
+    jobs = [(g, s, seed, wp, pol, *switched(wp)) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
+            for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in waypoints]  # fmt: skip
     t = time.perf_counter()
     log = a.out.with_suffix(".runs.jsonl")  # every finished run, at once: a rerun skips what is done
     done = [json.loads(line) for line in log.read_text().splitlines()] if log.exists() else []
