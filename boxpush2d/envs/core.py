@@ -62,22 +62,22 @@ assert [PAIR_KINDS.index(k) for k in OBSTACLE_KINDS] == [2, 3, 6, 7] and PAIR_KI
 NO_BOX = -(1 << 40)  # an entity index no entity has
 PITCH_FACTOR, PITCH_MIN = 8.0, 400.0  # [m] worlds sit this far apart: no ray or body reaches the next
 _F = pb.BodyFields
-_STATE_FIELDS = _F.ANGLE | _F.POSITION | _F.VELOCITY | _F.ANGULAR_VELOCITY
-_VEL_FIELDS = _F.VELOCITY | _F.ANGULAR_VELOCITY
+STATE_FIELDS = _F.ANGLE | _F.POSITION | _F.VELOCITY | _F.ANGULAR_VELOCITY
+VEL_FIELDS = _F.VELOCITY | _F.ANGULAR_VELOCITY
 _A = pb.ArbiterFields
 _ARB_FIELDS = _A.BODY_A_ID | _A.BODY_B_ID | _A.TOTAL_IMPULSE | _A.CONTACT_COUNT
 
 
 def _columns() -> np.ndarray:
-    """Record columns of (x, y, angle, vx, vy, omega) in pymunk.batch's packing of _STATE_FIELDS."""
-    lay = pb.get_body_layout(_STATE_FIELDS)
+    """Record columns of (x, y, angle, vx, vy, omega) in pymunk.batch's packing of STATE_FIELDS."""
+    lay = pb.get_body_layout(STATE_FIELDS)
     pos, vel = lay[_F.POSITION][0], lay[_F.VELOCITY][0]
     return np.array([pos, pos + 1, lay[_F.ANGLE][0], vel, vel + 1, lay[_F.ANGULAR_VELOCITY][0]])
 
 
-_COL = _columns()
-assert tuple(_COL[:3]) == (RX, RY, RA) and list(_COL[3:]) == [3, 4, 5]  # the kernels' record columns
-assert pb.get_body_layout(_VEL_FIELDS).float_stride == 3  # (vx, vy, omega)
+STATE_COLUMNS = _columns()
+assert tuple(STATE_COLUMNS[:3]) == (RX, RY, RA) and list(STATE_COLUMNS[3:]) == [3, 4, 5]  # the kernels' record columns
+assert pb.get_body_layout(VEL_FIELDS).float_stride == 3  # (vx, vy, omega)
 
 
 def task_class(env_id: str) -> type[BoxPushEnv]:
@@ -510,12 +510,12 @@ class Core:
         """Every body's record in the Space, (records, 6) as pymunk.batch packs them (columns RX, RY,
         RA, then vx, vy, omega; global frame): a view, valid until the next read."""
         self._buf.clear()
-        pb.get_space_bodies(self.space, _STATE_FIELDS, self._buf)
+        pb.get_space_bodies(self.space, STATE_FIELDS, self._buf)
         return np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(-1, 6)
 
     def _local_state(self, rec: np.ndarray) -> np.ndarray:
         """(N, bodies, 6) of (x, y, angle, vx, vy, omega) in each world's own frame, rows in world.names order."""
-        state = rec[self.body_rec][..., _COL]
+        state = rec[self.body_rec][..., STATE_COLUMNS]
         state[..., 0] -= self.offsets[:, None, 0]
         state[..., 1] -= self.offsets[:, None, 1]
         return state
@@ -590,7 +590,7 @@ class Core:
                 rec, active, self.agent_rec, self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, vel
             )
             self._vbuf.set_float_buf(vel)
-            pb.set_space_bodies(self.space, _VEL_FIELDS, self._vbuf)
+            pb.set_space_bodies(self.space, VEL_FIELDS, self._vbuf)
             floor_friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv,
                            self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
             for j in np.flatnonzero(changed) if changed.any() else ():  # a box crossed into another zone
@@ -690,7 +690,7 @@ class Core:
         if len(idx) == 0:
             return
         d = self.body_rec.shape[1]
-        self.rays.pose[idx, :d] = rec[self.body_rec[idx]][..., _COL[:3]]
+        self.rays.pose[idx, :d] = rec[self.body_rec[idx]][..., STATE_COLUMNS[:3]]
         self.rays.cast(idx)
         fresh = self._fresh[idx]
         for k, key in enumerate(self.sensor_keys):
@@ -783,7 +783,7 @@ class Core:
         out["contacts_began"] = began
         touching = np.empty(n, dtype=object)
         for i, mask in enumerate(cap["touching"].tolist()):
-            touching[i] = _touching_list(mask)
+            touching[i] = touching_list(mask)
         out["touching"] = touching
         for k in ("energy", "episode_energy", "goal_distance", "orientation_error", "collisions", "targets", "time"):
             out[k] = cap[k]
@@ -798,7 +798,7 @@ class Core:
         info.update(
             is_success=bool(cap["success"][i]),
             contacts_began=[PAIR_KINDS[c] for w, c in zip(ev_world.tolist(), ev_kind.tolist(), strict=True) if w == i],
-            touching=_touching_list(int(cap["touching"][i])),
+            touching=touching_list(int(cap["touching"][i])),
             energy=float(cap["energy"][i]),
             episode_energy=float(cap["episode_energy"][i]),
             goal_distance=float(cap["goal_distance"][i]),
@@ -820,7 +820,7 @@ class Core:
 _TOUCHING: dict[int, list[str]] = {}
 
 
-def _touching_list(mask: int) -> list[str]:
+def touching_list(mask: int) -> list[str]:
     found = _TOUCHING.get(mask)
     if found is None:
         found = _TOUCHING[mask] = sorted(PAIR_KINDS[c] for c in range(16) if mask >> c & 1)

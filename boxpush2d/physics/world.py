@@ -198,6 +198,15 @@ class World:
         self.space.remove(*self._objects)
         self._objects = []
 
+    def remove(self, name: str) -> None:
+        """Take one body out of the Space (an agent that left mid-episode): its shape, drive and floor
+        joints go with it; its record stays, frozen where it left, so its pose can still be read."""
+        rec = self._record(name)
+        parts = [p for p in (rec.body, rec.shape, rec.control, rec.pivot, rec.gear) if p is not None]
+        self.space.remove(*parts)
+        gone = {id(p) for p in parts}
+        self._objects = [o for o in self._objects if id(o) not in gone]
+
     # --- queries ----------------------------------------------------------------------------
     @property
     def names(self) -> list[str]:

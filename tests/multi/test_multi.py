@@ -32,7 +32,7 @@ def test_seeds():
 def test_other_agents_are_a_tag_in_every_agents_rays():
     env = multi.parallel_env()
     env.reset(seed=3)
-    assert env.rays.tags(0).shape[0] == 2
+    assert len(env.rays.configs) == 2 and env.rays.tags(0).shape[0] == 1  # one row per world, a slot per agent
     # agent_1 sits in agent_0's lane above it: turn agent_0's ray row towards it and look
     a0, a1 = env.agent_state[0, :2], env.agent_state[1, :2]
     heading = np.arctan2(*(a1 - a0)[::-1])
