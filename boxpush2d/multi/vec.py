@@ -1,7 +1,8 @@
 """Parameter sharing: every agent of M parallel envs is one slot of an SB3 VecEnv, so that one policy
 (PPO's actor and critic) learns from all of them.
 
-Slot e·K + k is agent k of env e. An agent that retires (`retire: delivered`) reports done with its
+Slot e·K + k is agent k of env e; the M envs are the worlds of one batched core (boxpush2d.multi.core),
+so that a decision of every agent of every env is one pass over the batch. An agent that retires (`retire: delivered`) reports done with its
 episode's return; until its env's episode ends its slot then gives zero observations and rewards
 ("black death", as SuperSuit pads agents that left), and that padding is closed with a done when the
 env resets, without an episode record, so that SB3's episode statistics count real agent episodes only.
@@ -15,38 +16,43 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 from boxpush2d.multi import parallel_env
+from boxpush2d.multi.core import MultiCore
 
 
 class MultiAgentVecEnv(VecEnv):
     def __init__(self, task: str, n_envs: int, seed: int | None = 0, env_kwargs: dict[str, Any] | None = None):
         self.num_envs = 0  # get_attr asks before VecEnv sets it
-        self.envs = [parallel_env(task, **dict(env_kwargs or {})) for _ in range(n_envs)]
-        first = self.envs[0]
+        first = parallel_env(task, **dict(env_kwargs or {}))  # the config, checked, and the spaces
+        self.core = MultiCore(first.config, n_envs)  # every agent of every env: one batch
         self.agent_names = list(first.possible_agents)
         self.k = len(self.agent_names)
         super().__init__(n_envs * self.k, first.observation_space(self.agent_names[0]),
                          first.action_space(self.agent_names[0]))  # fmt: skip
+        first.close()
+        self.n_worlds = n_envs
         self._env_seeds: list[int | None] = [None if seed is None else seed + e for e in range(n_envs)]
         self._obs = np.zeros((self.num_envs, *self.observation_space.shape), dtype=np.float32)
         self._ret = np.zeros(self.num_envs)
         self._len = np.zeros(self.num_envs, dtype=np.int64)
         self._padding = np.zeros(self.num_envs, dtype=bool)  # a retired agent's slot
         self._actions: np.ndarray | None = None
+        self._names = np.array(self.agent_names * n_envs, dtype=object)
 
     def seed(self, seed: int | None = None):
-        self._env_seeds = [None if seed is None else seed + e for e in range(len(self.envs))]
+        self._env_seeds = [None if seed is None else seed + e for e in range(self.n_worlds)]
         return self._env_seeds
 
     def _reset_env(self, e: int) -> None:
-        obs, _ = self.envs[e].reset(seed=self._env_seeds[e])
+        if self._env_seeds[e] is not None:
+            self.core.seed(e, self._env_seeds[e])
         self._env_seeds[e] = None  # later episodes continue the env's own RNG
-        for k, a in enumerate(self.agent_names):
-            self._obs[e * self.k + k] = obs[a]
+        self.core.reset(e)
         sl = slice(e * self.k, (e + 1) * self.k)
+        self._obs[sl] = self.core.obs[sl]
         self._ret[sl], self._len[sl], self._padding[sl] = 0.0, 0, False
 
     def reset(self) -> np.ndarray:
-        for e in range(len(self.envs)):
+        for e in range(self.n_worlds):
             self._reset_env(e)
         return self._obs.copy()
 
@@ -54,40 +60,37 @@ class MultiAgentVecEnv(VecEnv):
         self._actions = np.asarray(actions)
 
     def step_wait(self):
-        n, k = self.num_envs, self.k
-        rewards, dones = np.zeros(n, dtype=np.float32), np.zeros(n, dtype=bool)
-        infos: list[dict[str, Any]] = [{} for _ in range(n)]
-        for e, env in enumerate(self.envs):
-            acts = {a: self._actions[e * k + j] for j, a in enumerate(self.agent_names) if a in env.agents}
-            obs, rew, term, trunc, info = env.step(acts)
-            for j, a in enumerate(self.agent_names):
-                s = e * k + j
-                infos[s] = {"agent": a}
-                if a not in obs:  # retired earlier in this episode
-                    self._obs[s] = 0.0
-                    continue
-                self._obs[s], rewards[s] = obs[a], rew[a]
-                self._ret[s] += rew[a]
-                self._len[s] += 1
-                infos[s].update(info[a])
-                if term[a] or trunc[a]:
-                    dones[s] = True
-                    infos[s]["terminal_observation"] = obs[a].copy()
-                    infos[s]["TimeLimit.truncated"] = bool(trunc[a] and not term[a])
-                    infos[s]["episode"] = {"r": float(self._ret[s]), "l": int(self._len[s]), "t": 0.0}
-                    self._padding[s] = bool(env.agents)  # its env goes on without it
-            if not env.agents:
-                sl = slice(e * k, (e + 1) * k)
-                pad = self._padding[sl] & ~dones[sl]
-                for j in np.flatnonzero(pad):
-                    infos[e * k + j]["terminal_observation"] = np.zeros_like(self._obs[0])
-                dones[sl] |= pad
-                self._reset_env(e)
+        core, k = self.core, self.k
+        playing = core.playing.copy()
+        actions = np.array(self._actions, dtype=core.mode.space.dtype)
+        actions[~playing] = 0  # a retired agent's slot: its action is not used
+        out = core.step(core.mode.check(actions, "agents"))
+        rewards = np.where(playing, out["reward"], 0.0).astype(np.float32)
+        self._obs[:] = np.where(playing[:, None], core.obs, 0.0)
+        self._ret += np.where(playing, out["reward"], 0.0)
+        self._len += playing
+        dones = (out["terminated"] | out["truncated"]) & playing
+        infos: list[dict[str, Any]] = [{"agent": a} for a in self._names]
+        live = np.flatnonzero(playing)
+        for s, info in zip(live.tolist(), core.infos(out, live), strict=True):
+            infos[s].update(info)
+        for s in np.flatnonzero(dones).tolist():
+            info = infos[s]
+            info["terminal_observation"] = self._obs[s].copy()
+            info["TimeLimit.truncated"] = bool(out["truncated"][s] and not out["terminated"][s])
+            info["episode"] = {"r": float(self._ret[s]), "l": int(self._len[s]), "t": 0.0}
+            self._padding[s] = bool(core.playing[(s // k) * k : (s // k + 1) * k].any())  # its env goes on
+        for e in np.flatnonzero(~core.playing.reshape(self.n_worlds, k).any(axis=1)).tolist():
+            sl = slice(e * k, (e + 1) * k)
+            pad = self._padding[sl] & ~dones[sl]
+            for j in np.flatnonzero(pad):
+                infos[e * k + j]["terminal_observation"] = np.zeros_like(self._obs[0])
+            dones[sl] |= pad
+            self._reset_env(e)
         return self._obs.copy(), rewards, dones, infos
 
     def close(self) -> None:
-        for env in self.envs:
-            env.close()
+        self.core.close()
 
     # --- what SB3 asks of a VecEnv; the slots are agents, not envs with attributes of their own
     def get_attr(self, attr_name: str, indices=None) -> list[Any]:

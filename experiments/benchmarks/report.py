@@ -117,6 +117,17 @@ def main() -> None:
                 for n, x in r["summary"].items()
             ],
         )  # fmt: skip
+    multi = HERE / "multi_core_speed.json"
+    if multi.exists():
+        r = json.loads(multi.read_text())
+        lines += section(
+            f"{r['task']} on the batched multi-agent core (every agent of E envs one slot of one batch) against "
+            f"E per-env envs stepped one by one (tests/multi/oracle.py, the implementation before it), alternated "
+            f"in one run, median of {r['rounds']} (`{r['command']}`):",
+            ["E envs", "core agent-steps/s", "per-env agent-steps/s", "core / per-env"],
+            [[x["n_envs"], f"{x['core_agent_steps_per_s']:.0f}", f"{x['per_env_agent_steps_per_s']:.0f}",
+              f"{x['core_vs_per_env']:.2f}"] for x in r["rows"]],
+        )  # fmt: skip
     lines += ppo_overhead_lines(HERE / "ppo_info_overhead.json")
     lines += reset_cost_lines(sorted(HERE.glob("reset_cost*.json")))
     (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
