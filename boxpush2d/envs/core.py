@@ -80,6 +80,37 @@ assert tuple(STATE_COLUMNS[:3]) == (RX, RY, RA) and list(STATE_COLUMNS[3:]) == [
 assert pb.get_body_layout(VEL_FIELDS).float_stride == 3  # (vx, vy, omega)
 
 
+def grid_cell(spec, pitch: float | None, cell: int, grid: int) -> tuple[float, tuple[float, float]]:
+    """(pitch, offset) of grid cell `cell` for a world of `spec` in a shared Space: the pitch is fixed by
+    the first scene placed (None before it), so that no ray or body of one world reaches the next."""
+    extent = max(spec.arena.width, spec.arena.height) + 2 * spec.arena.wall_thickness
+    if pitch is None:
+        pitch = max(PITCH_FACTOR * extent, PITCH_MIN)
+    if extent > pitch / 2:
+        raise ValueError(f"scene '{spec.name}' ({extent:.0f} m) is too large for the core's grid pitch "
+                         f"{pitch:.0f} m, fixed by the first scene")  # fmt: skip
+    return pitch, ((cell % grid) * pitch, (cell // grid) * pitch)
+
+
+def set_box_friction(records, mu: np.ndarray, changed: np.ndarray) -> None:
+    """World.step's floor joints for the boxes whose floor friction changed: the new mu, the pivot's and
+    gear's force limits."""
+    for j in np.flatnonzero(changed):
+        r, m = records[j], mu[j]
+        r.mu = m
+        r.pivot.max_force = m * r.mass * G
+        r.gear.max_force = m * r.mass * G * r.gyration
+
+
+def read_arbiters(space: pymunk.Space, buf: pb.Buffer) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The Space's contacts after a step: (body ids (M, 2), contact count (M,), total impulse (M, 2))."""
+    buf.clear()
+    pb.get_space_arbiters(space, _ARB_FIELDS, buf)
+    ints = np.frombuffer(buf.int_buf(), dtype=np.uintp).reshape(-1, 3)
+    floats = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, 2)
+    return ints[:, :2].astype(np.uint64), ints[:, 2], floats
+
+
 def task_class(env_id: str) -> type[BoxPushEnv]:
     spec = gym.spec(env_id)
     cls = load_env_creator(spec.entry_point) if isinstance(spec.entry_point, str) else spec.entry_point
@@ -242,14 +273,7 @@ class Core:
     # --- worlds -----------------------------------------------------------------------------
     def _world(self, i: int, spec) -> World:
         """World i for a new scene, placed on the grid of the shared Space."""
-        extent = max(spec.arena.width, spec.arena.height) + 2 * spec.arena.wall_thickness
-        if self.pitch is None:
-            self.pitch = max(PITCH_FACTOR * extent, PITCH_MIN)
-        if extent > self.pitch / 2:
-            raise ValueError(f"scene '{spec.name}' ({extent:.0f} m) is too large for the core's grid pitch "
-                             f"{self.pitch:.0f} m, fixed by the first scene")  # fmt: skip
-        cell = self.first + i
-        self.offsets[i] = ((cell % self.grid) * self.pitch, (cell // self.grid) * self.pitch)
+        self.pitch, self.offsets[i] = grid_cell(spec, self.pitch, self.first + i, self.grid)
         self._loaded[i] = False
         self._dirty = True
         return World(spec, space=self.space, offset=tuple(self.offsets[i]))
@@ -593,20 +617,14 @@ class Core:
             pb.set_space_bodies(self.space, VEL_FIELDS, self._vbuf)
             floor_friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv,
                            self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
-            for j in np.flatnonzero(changed) if changed.any() else ():  # a box crossed into another zone
-                r, mu = self._box_list[j], self.box_mu[j]
-                r.mu = mu
-                r.pivot.max_force = mu * r.mass * G
-                r.gear.max_force = mu * r.mass * G * r.gyration
+            if changed.any():  # a box crossed into another zone
+                set_box_friction(self._box_list, self.box_mu, changed)
             self.space.step(self.dt)
             rec = self._read()
             friction_work(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
             self._tick += 1
-            self._abuf.clear()
-            pb.get_space_arbiters(self.space, _ARB_FIELDS, self._abuf)
-            ints = np.frombuffer(self._abuf.int_buf(), dtype=np.uintp).reshape(-1, 3)
-            floats = np.frombuffer(self._abuf.float_buf(), dtype=np.float64).reshape(-1, 2)
-            classify_contacts(ints[:, :2].astype(np.uint64), ints[:, 2], floats, self.ent_ids, self.ent_world,
+            ids, count, impulse = read_arbiters(self.space, self._abuf)
+            classify_contacts(ids, count, impulse, self.ent_ids, self.ent_world,
                               self.ent_kind, self.ent_rank, self.ent_local, self.agent_ent, self.box_ent,
                               self.agent_mass, self.stamp, self._tick, active, touching, collided, pushing, began,
                               agent_began, impact, ev_world, ev_kind, n_ev)  # fmt: skip

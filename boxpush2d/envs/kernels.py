@@ -96,6 +96,15 @@ def friction_work(rec, box_world, box_rec, box_mu, box_mass, box_k, before, ener
 
 
 @njit(cache=True)
+def entity_of(ent_ids, body_id):
+    """Index of `body_id` in the sorted entity ids, -1 if it is none of them."""
+    p = np.searchsorted(ent_ids, body_id)
+    if p >= ent_ids.shape[0] or ent_ids[p] != body_id:
+        return -1
+    return p
+
+
+@njit(cache=True)
 def classify_contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_rank, ent_local, agent_ent, box_ent,
                       agent_mass, stamp, tick, active, touching, collided, pushing, began, agent_began, impact,
                       ev_world, ev_kind, n_ev):  # fmt: skip
@@ -103,11 +112,9 @@ def classify_contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_ran
     for k in range(count.shape[0]):
         if count[k] == 0:
             continue
-        pa = np.searchsorted(ent_ids, ids[k, 0])
-        pb_ = np.searchsorted(ent_ids, ids[k, 1])
-        if pa >= ent_ids.shape[0] or pb_ >= ent_ids.shape[0]:
-            continue
-        if ent_ids[pa] != ids[k, 0] or ent_ids[pb_] != ids[k, 1]:
+        pa = entity_of(ent_ids, ids[k, 0])
+        pb_ = entity_of(ent_ids, ids[k, 1])
+        if pa < 0 or pb_ < 0:
             continue
         i = ent_world[pa]
         if not active[i] or ent_kind[pa] > 3 or ent_kind[pb_] > 3:

@@ -36,14 +36,15 @@ from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.core import (
     KINDS,
     PAIR_KINDS,
-    PITCH_FACTOR,
-    PITCH_MIN,
     STATE_COLUMNS,
     STATE_FIELDS,
     VEL_FIELDS,
+    grid_cell,
+    read_arbiters,
+    set_box_friction,
     touching_list,
 )
-from boxpush2d.envs.kernels import drive_servo, floor_friction, friction_work, guard_bodies
+from boxpush2d.envs.kernels import drive_servo, entity_of, floor_friction, friction_work, guard_bodies
 from boxpush2d.errors import ConfigError, PhysicsGuardError
 from boxpush2d.multi.scene import CollabParams, collab_scene
 from boxpush2d.physics import RaySensor, World
@@ -58,8 +59,6 @@ from boxpush2d.scenes.goals import BoxInRegionGoal
 from boxpush2d.scenes.spec import SceneSpec
 
 GENERATED = "push_collab"
-_A = pb.ArbiterFields
-_ARB_FIELDS = _A.BODY_A_ID | _A.BODY_B_ID | _A.TOTAL_IMPULSE | _A.CONTACT_COUNT
 
 
 @njit(cache=True)
@@ -74,11 +73,9 @@ def classify_agent_contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, e
     for k in range(count.shape[0]):
         if count[k] == 0:
             continue
-        pa = np.searchsorted(ent_ids, ids[k, 0])
-        pb_ = np.searchsorted(ent_ids, ids[k, 1])
-        if pa >= ent_ids.shape[0] or pb_ >= ent_ids.shape[0]:
-            continue
-        if ent_ids[pa] != ids[k, 0] or ent_ids[pb_] != ids[k, 1]:
+        pa = entity_of(ent_ids, ids[k, 0])
+        pb_ = entity_of(ent_ids, ids[k, 1])
+        if pa < 0 or pb_ < 0:
             continue
         if ent_kind[pa] > 3 or ent_kind[pb_] > 3:
             continue  # sensor shapes make no contacts
@@ -225,16 +222,10 @@ class MultiCore:
             raise ConfigError(["scene: every scene of one env must have the same agents and boxes (the spaces "
                                f"were fixed by {self.agent_names} and {self.box_names})"])  # fmt: skip
         cfg, k = self.config, self.k
-        extent = max(spec.arena.width, spec.arena.height) + 2 * spec.arena.wall_thickness
-        if self.pitch is None:
-            self.pitch = max(PITCH_FACTOR * extent, PITCH_MIN)
-        if extent > self.pitch / 2:
-            raise ValueError(f"scene '{spec.name}' ({extent:.0f} m) is too large for the core's grid pitch "
-                             f"{self.pitch:.0f} m, fixed by the first scene")  # fmt: skip
+        self.pitch, self.offsets[i] = grid_cell(spec, self.pitch, i, self.grid)
         old = self.worlds[i]
         if old is not None:
             old.detach()
-        self.offsets[i] = ((i % self.grid) * self.pitch, (i // self.grid) * self.pitch)
         world = self.worlds[i] = World(spec, space=self.space, offset=tuple(self.offsets[i]))
         self.scenes[i] = spec
         self.arena[i] = (spec.arena.width, spec.arena.height)
@@ -433,21 +424,15 @@ class MultiCore:
             pb.set_space_bodies(self.space, VEL_FIELDS, self._vbuf)
             floor_friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv,
                            self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
-            for j in np.flatnonzero(changed) if changed.any() else ():  # a box crossed into another zone
-                r, mu = self._box_recs[j // nb][j % nb], self.box_mu[j]
-                r.mu = mu
-                r.pivot.max_force = mu * r.mass * G
-                r.gear.max_force = mu * r.mass * G * r.gyration
+            if changed.any():  # a box crossed into another zone
+                set_box_friction([r for recs in self._box_recs for r in recs], self.box_mu, changed)
             self.space.step(dt)
             rec = self._read()
             friction_work(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
             self._tick += 1
-            self._abuf.clear()
-            pb.get_space_arbiters(self.space, _ARB_FIELDS, self._abuf)
-            ints = np.frombuffer(self._abuf.int_buf(), dtype=np.uintp).reshape(-1, 3)
-            floats = np.frombuffer(self._abuf.float_buf(), dtype=np.float64).reshape(-1, 2)
+            ids, count, impulse = read_arbiters(self.space, self._abuf)
             start = int(n_ev[0])
-            classify_agent_contacts(ints[:, :2].astype(np.uint64), ints[:, 2], floats, self.ent_ids, self.ent_world,
+            classify_agent_contacts(ids, count, impulse, self.ent_ids, self.ent_world,
                                     self.ent_kind, self.ent_rank, self.ent_slot, self.ent_box, self.agent_mass,
                                     self.stamp, self._tick, touching, collided, pushing, began, impact, touched,
                                     box_collided, box_began, ev_slot, ev_code, n_ev)  # fmt: skip

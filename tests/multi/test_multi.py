@@ -12,6 +12,7 @@ from boxpush2d.errors import ConfigError
 from boxpush2d.multi.scene import box_mass, box_side
 from boxpush2d.physics.world import G, World
 from boxpush2d.scenes.spec import SceneSpec
+from tests.multi.fixtures.make_multi_rollouts import two_box_scene
 
 SHORT = {"max_steps": 40}
 
@@ -105,19 +106,8 @@ def test_rewards_are_logged_per_term_and_agent_and_add_up():
             assert info["reward/agent/approach"] == pytest.approx(expected, abs=1e-9)
 
 
-def _two_box_scene() -> SceneSpec:
-    light = box_mass(1, 400.0, 0.5)
-    return SceneSpec.model_validate({
-        "name": "two", "arena": {"width": 14, "height": 10}, "floor": {"friction": 0.5},
-        "agents": [{"name": "agent_0", "position": [9.4, 2.0]}, {"name": "agent_1", "position": [2.0, 8.0]}],
-        "boxes": [{"name": "box_0", "position": [10.9, 2.0], "size": [2.0, 2.0], "mass": light},
-                  {"name": "box_1", "position": [6.0, 8.0], "size": [2.0, 2.0], "mass": light}],
-        "goal": {"kind": "box_in_region", "polygon": [[11.5, 0], [14, 0], [14, 10], [11.5, 10]]},
-    })  # fmt: skip
-
-
 def test_an_agent_that_delivered_leaves_and_the_episode_goes_on():
-    env = multi.parallel_env(scene=_two_box_scene(), retire="delivered", action_mode="continuous")
+    env = multi.parallel_env(scene=two_box_scene(), retire="delivered", action_mode="continuous")
     env.reset(seed=0)
     still = np.zeros(2, dtype=np.float32)
     ahead = np.array([0.0, 1.0], dtype=np.float32)  # (turn, forward acceleration)

@@ -14,8 +14,7 @@ import boxpush2d.multi as multi
 from boxpush2d.cli import app
 from boxpush2d.multi.vec import MultiAgentVecEnv
 from boxpush2d.training.config import load_run_config
-
-from .test_multi import _two_box_scene
+from tests.multi.fixtures.make_multi_rollouts import two_box_scene
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 runner = CliRunner()
@@ -43,7 +42,7 @@ def test_each_agent_is_a_slot_and_its_steps_are_the_parallel_envs():
 
 def test_a_retired_agent_pads_its_slot_until_the_episode_ends():
     venv = MultiAgentVecEnv("boxpush2d/PushCollab-v0", 1, seed=0,
-                            env_kwargs={"scene": _two_box_scene(), "retire": "delivered", "action_mode": "continuous",
+                            env_kwargs={"scene": two_box_scene(), "retire": "delivered", "action_mode": "continuous",
                                         "max_steps": 30})  # fmt: skip
     venv.reset()
     ahead = np.array([[0.0, 1.0], [0.0, 0.0]], dtype=np.float32)
