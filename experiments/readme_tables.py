@@ -496,9 +496,18 @@ def push_curve() -> list[str]:
 def env_table() -> list[str]:
     from boxpush2d.envs.tasks import TASKS
 
+    def sensors(t) -> str:
+        """The default sensors, as the env builds them (its config with the task's defaults)."""
+        s = t().config.sensors
+        out = [f"{k} rays {getattr(s, k).count}" for k in ("agent", "box") if getattr(s, k) is not None]
+        if s.camera is not None:
+            c = s.camera
+            out.append(f"camera {c.size[0]}x{c.size[1]} {c.channels}, {c.fov:g} m")
+        return ", ".join(out)
+
     rows = [[f"`{t.ENV_ID}`", (t.__doc__ or "").strip().splitlines()[0].rstrip(".").lower(),
-             f"`{t.DEFAULTS['scene']}`", f"`{t.DEFAULT_PRESET}`"] for t in TASKS]  # fmt: skip
-    header = ["id", "task (the class docstring's first line)", "default scene", "default reward preset"]
+             f"`{t.DEFAULTS['scene']}`", f"`{t.DEFAULT_PRESET}`", sensors(t)] for t in TASKS]  # fmt: skip
+    header = ["id", "task (the class docstring's first line)", "default scene", "default reward preset", "sensors"]
     return [f"Written by `{COMMAND}` from the registry (`boxpush2d.envs.tasks.TASKS`).", "", *table(header, rows)]
 
 

@@ -135,6 +135,35 @@ class ExploreEnv(BoxPushEnv):
     }
 
 
+class ExploreCameraEnv(ExploreEnv):
+    """Find and touch the target, seen through an egocentric camera instead of rays.
+
+    Description:
+        The exploration study's camera variant (section 6.4): the task of boxpush2d/Explore-v0 with the
+        LIDAR fan replaced by a camera of 84 x 84 RGB images. The camera's placement is not given by
+        the study: here it is egocentric and top-down, turns with the agent (its heading up) and sees
+        20 m x 20 m around it, as far as the rays reach (boxpush2d's choice).
+    Observation:
+        Dict: `image` (uint8, 3 x 84 x 84, channels first, the frame renderer's palette) and `vector`
+        (the agent's velocity in its frame / its limits).
+    Action:
+        `multidiscrete` by default, as Explore-v0.
+    Reward:
+        Preset `exploration`, as Explore-v0.
+    Termination:
+        As Explore-v0.
+    Registered ids:
+        boxpush2d/ExploreCamera-v0 (scene explore).
+    """
+
+    ENV_ID = "boxpush2d/ExploreCamera-v0"
+    DEFAULTS: ClassVar[dict[str, Any]] = {
+        **ExploreEnv.DEFAULTS,
+        "sensors": {"agent": None, "camera": {"size": [84, 84], "fov": 20.0, "rotate": True, "channels": "rgb"}},
+        "observation": ["agent_velocity"],
+    }
+
+
 class FrictionBandsEnv(BoxPushEnv):
     """Push the box into the target region on the other friction band.
 
@@ -210,4 +239,4 @@ class VariableMassEnv(BoxPushEnv):
     }
 
 
-TASKS = (PushEnv, PushDenseEnv, NavigateEnv, ExploreEnv, FrictionBandsEnv, VariableMassEnv)
+TASKS = (PushEnv, PushDenseEnv, NavigateEnv, ExploreEnv, ExploreCameraEnv, FrictionBandsEnv, VariableMassEnv)

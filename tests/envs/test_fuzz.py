@@ -17,7 +17,8 @@ def fuzz(env, steps: int, seed: int) -> None:
     world_w, world_h = env.unwrapped.scene.arena.width, env.unwrapped.scene.arena.height
     for _ in range(steps):
         obs, reward, te, tr, info = env.step(env.action_space.sample())
-        assert np.isfinite(obs).all() and np.isfinite(reward)
+        parts = obs.values() if isinstance(obs, dict) else [obs]  # a camera env: image and vector
+        assert all(np.isfinite(p).all() for p in parts) and np.isfinite(reward)
         assert env.observation_space.contains(obs)
         u = env.unwrapped
         for name in u.world.names:

@@ -41,16 +41,23 @@ def test_every_action_mode_on_push(mode):
     check_without_warnings(gym.make("boxpush2d/Push-v0", action_mode=mode))
 
 
+def flat(obs) -> np.ndarray:
+    """An observation as one float vector (a camera env's Dict: each part in key order)."""
+    if isinstance(obs, dict):
+        return np.concatenate([np.ravel(obs[k]).astype(float) for k in sorted(obs)])
+    return np.ravel(obs)
+
+
 def rollout(env, seed, steps=300):
     obs, _ = env.reset(seed=seed)
     env.action_space.seed(seed)
-    trace = [obs]
+    trace = [flat(obs)]
     for _ in range(steps):
         obs, r, te, tr, info = env.step(env.action_space.sample())
-        trace += [obs, np.array([r, te, tr])]
+        trace += [flat(obs), np.array([r, te, tr])]
         if te or tr:
             obs, _ = env.reset()
-            trace.append(obs)
+            trace.append(flat(obs))
     return np.concatenate([np.ravel(t) for t in trace])
 
 

@@ -28,6 +28,7 @@ STEPS = {  # per id: dozens of resets over the N envs, within the file's time bu
     "boxpush2d/PushDense-v0": 1000,
     "boxpush2d/Navigate-v0": 1000,
     "boxpush2d/Explore-v0": 700,
+    "boxpush2d/ExploreCamera-v0": 700,
     "boxpush2d/FrictionBands-v0": 800,
     "boxpush2d/VariableMass-v0": 1000,
 }
