@@ -1,5 +1,6 @@
 """A smoke run of `boxpush2d train` and `eval` on a camera env: MultiInputPolicy on the Dict space
-(a CNN on the image, an MLP on the vector parts), on both vector envs. The learning benchmark from
+(a CNN on the image, an MLP on the vector parts), on both vector envs; its episodes recorded, drawn
+as a video and exported to the viewer. The learning benchmark from
 pixels is not here (it is a long run)."""
 
 import yaml
@@ -34,6 +35,25 @@ def test_camera_env_trains_and_evaluates_with_multi_input_policy(tmp_path):
     assert set(model.observation_space.spaces) == {"image", "vector"}
     ev = runner.invoke(app, ["eval", str(run), "--episodes", "1"])
     assert ev.exit_code == 0, ev.output
+    # the camera run goes through record, video and the viewer like a ray run
+    traj = tmp_path / "camera.npz"
+    rec = runner.invoke(app, ["record", str(run), "--out", str(traj), "--episodes", "1"])
+    assert rec.exit_code == 0, rec.output
+    from boxpush2d.episodes import load_trajectory
+
+    [ep], _ = load_trajectory(traj)
+    assert ep.steps >= 1 and ep.pose.shape[0] == ep.steps + 1
+    gif = tmp_path / "camera.gif"
+    vid = runner.invoke(app, ["video", str(traj), "--out", str(gif), "--size", "96x96"])
+    assert vid.exit_code == 0, vid.output
+    from PIL import Image
+
+    with Image.open(gif) as im:
+        assert im.n_frames == ep.steps + 1
+    html = tmp_path / "camera.html"
+    view = runner.invoke(app, ["view", str(traj), "--export", str(html)])
+    assert view.exit_code == 0, view.output
+    assert html.stat().st_size > 10_000
 
 
 def test_policy_follows_the_observation_space():
