@@ -3,7 +3,8 @@
 For each ray budget (agent + box rays, `sensors={"agent": {"n_rays": n}, "box": {"n_rays": n}}`)
 and each batch size N, on the same scenes, seeds, actions and substeps:
 
-- physics-only, both ways: the time pymunk spends in `Space.step`, as env steps per second of
+- physics-only, both ways: the time spent in Chipmunk's step (timed inside the compiled physics
+  steps of a decision, boxpush2d.envs.kernels.physics_decision), as env steps per second of
   that time alone (no sensing, no Python env logic), for N Spaces in a loop (inside the rollout
   of the N single envs) and for one shared Space holding the N worlds (inside the core's rollout);
 - core: `BatchedVectorEnv` (boxpush2d.envs.vector on boxpush2d.envs.core);
@@ -111,45 +112,32 @@ def run_block(venv, actions: list[np.ndarray], seed: int) -> float:
     return len(actions) * len(actions[0]) / (time.perf_counter() - start)
 
 
-class _SpaceStepTimer:
-    """Sums the wall time spent inside pymunk.Space.step while active."""
+def cores_of(venv) -> list:
+    """The batched cores under a vector env: its own, or those of its single envs (each a core of one)."""
+    core = getattr(venv, "core", None)
+    if core is not None:
+        return [core]
+    return [e.unwrapped.core for e in venv.envs]
 
-    def __init__(self):
-        import pymunk
 
-        self._cls = pymunk.Space
-        self._orig = pymunk.Space.step
-        self.seconds = 0.0
-        self.calls = 0
-
-    def __enter__(self):
-        orig, clock = self._orig, time.perf_counter
-
-        def step(space, dt):
-            t0 = clock()
-            orig(space, dt)
-            self.seconds += clock() - t0
-            self.calls += 1
-
-        self._cls.step = step
-        return self
-
-    def __exit__(self, *exc):
-        self._cls.step = self._orig
+def physics_seconds(venv) -> float:
+    """[s] spent inside Chipmunk's step by the cores under `venv` so far (timed in the compiled step)."""
+    return float(sum(c.physics_seconds[0] for c in cores_of(venv)))
 
 
 def timed_rollout(make_venv, actions: list[np.ndarray], seed: int) -> dict[str, float]:
-    """One seeded rollout: env steps/s overall and of the time inside Space.step alone; for a venv
+    """One seeded rollout: env steps/s overall and of the time inside Chipmunk's step alone; for a venv
     with a core, also the share of an episode's time spent resetting its world (`reset_share`)."""
     venv = make_venv()
     venv.reset(seed=seed)
-    with _SpaceStepTimer() as timer:
-        start = time.perf_counter()
-        for a in actions:
-            venv.step(a)
-        wall = time.perf_counter() - start
+    physics = physics_seconds(venv)
+    start = time.perf_counter()
+    for a in actions:
+        venv.step(a)
+    wall = time.perf_counter() - start
+    physics = physics_seconds(venv) - physics
     steps = len(actions) * len(actions[0])
-    out = {"steps_per_s": steps / wall, "physics_steps_per_s": steps / timer.seconds}
+    out = {"steps_per_s": steps / wall, "physics_steps_per_s": steps / physics}
     core = getattr(venv, "core", None)
     if core is not None:
         out["reset_share"] = reset_share(core, steps / wall)

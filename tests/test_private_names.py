@@ -14,6 +14,8 @@ THIRD_PARTY = {
     "_last_episode_starts": "SB3 BaseAlgorithm, as above",
     "_last_original_obs": "SB3 BaseAlgorithm, as above (VecNormalize)",
     "_reset_seeds": "SB3 VecEnv: restoring the envs' RNGs clears its pending seeds",
+    "_space": "pymunk Space: the compiled physics steps call Chipmunk on the Space's own C object",
+    "_constraint": "pymunk Constraint: the compiled steps set a box's floor-joint force limits in C",
 }
 
 

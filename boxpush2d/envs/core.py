@@ -34,18 +34,14 @@ from boxpush2d.envs.kernels import (
     RX,
     RY,
     assemble,
-    classify_contacts,
-    drive_servo,
-    floor_friction,
-    friction_work,
     goal_tests,
-    guard_bodies,
-    touch_targets,
+    physics_decision,
     zones_of,
 )
 from boxpush2d.envs.observations import PARTS, VELOCITY_BOUND
 from boxpush2d.errors import PhysicsGuardError
 from boxpush2d.physics.camera import CameraBatch
+from boxpush2d.physics.chipmunk import SpaceIO, constraint_address
 from boxpush2d.physics.contacts import KIND_ORDER
 from boxpush2d.physics.raycast import RayBatch
 from boxpush2d.physics.world import ITERATIONS, G, World
@@ -262,7 +258,11 @@ class Core:
         self.box_mass, self.box_k, self.box_mu = np.zeros(0), np.zeros(0), np.zeros(0)
         self._box_list = np.empty(0, dtype=object)
         self._tick = 10
-        self._buf, self._vbuf, self._abuf = pb.Buffer(), pb.Buffer(), pb.Buffer()
+        self._buf = pb.Buffer()
+        self.io = SpaceIO(self.space, STATE_FIELDS, VEL_FIELDS, _ARB_FIELDS)  # the compiled physics steps
+        self._clock = np.zeros(2, dtype=np.int64)
+        self.physics_seconds = np.zeros(1)  # [s] spent in Chipmunk's step, summed (the bench's physics limit)
+        self._box_pivots, self._box_gears = np.zeros(0, dtype=np.uint64), np.zeros(0, dtype=np.uint64)
         self._all = np.arange(n)
         self._ones = np.ones(n, dtype=bool)
         self._zone_names = np.full((n, 1), None, dtype=object)
@@ -486,6 +486,8 @@ class Core:
         self.ent_local = self.e_local[emask][eo]
         self._refresh_boxes(fresh)
         self.box_rec = rec_of(self._box_body_ids)
+        self.io.reserve_velocities(len(native))
+        self.io.settle()  # pymunk's bookkeeping of the worlds that came and went
         if self.params is None:
             self.params = stack_params(self.params_list)
         else:
@@ -519,6 +521,8 @@ class Core:
         self.box_k = merged(self.box_k, [r.gyration for _, r in new], float)
         self.box_mu = merged(self.box_mu, [r.mu for _, r in new], float)
         self._box_list = np.concatenate([self._box_list[keep], records])[by_world]
+        self._box_pivots = merged(self._box_pivots, [constraint_address(r.pivot) for _, r in new], np.uint64)
+        self._box_gears = merged(self._box_gears, [constraint_address(r.gear) for _, r in new], np.uint64)
 
     def _regroup(self) -> None:
         """Worlds grouped by their reward weights, and each term's mask of worlds."""
@@ -606,34 +610,23 @@ class Core:
         impact, energy = np.zeros(n), np.zeros(n)
         ev_world, ev_kind, n_ev = np.zeros(64 * n, np.int64), np.zeros(64 * n, np.int64), np.zeros(1, np.int64)
         nb = len(self.box_world)
-        changed, before = np.zeros(nb, dtype=bool), np.zeros((nb, 3))
+        changed = np.zeros(nb, dtype=bool)
+        bad = physics_decision(
+            self.io.io, self.dt, self.substeps, self._tick, self._clock, self.physics_seconds, active, self.agent_rec,
+            self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, self.box_world, self.box_rec, self.offsets,
+            self.zone_verts, self.zone_nv, self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, self.box_mass,
+            self.box_k, self._box_pivots, self._box_gears, changed, self.ent_ids, self.ent_world, self.ent_kind,
+            self.ent_rank, self.ent_local, self.agent_ent, self.box_ent, self.agent_mass, self.stamp, touching,
+            collided, pushing, began, agent_began, impact, ev_world, ev_kind, n_ev, self._targets, self.agent_radius,
+            self.has_target, self.t_verts, self.t_norms, self.t_nv, touched, self.body_world, self.body_flat_rec,
+            self.arena, energy,
+        )  # fmt: skip
+        self._tick += self.substeps
+        for j in np.flatnonzero(changed) if changed.any() else ():  # boxes that crossed into another zone
+            self._box_list[j].mu = self.box_mu[j]
+        if bad >= 0:
+            raise PhysicsGuardError("; ".join(self.slots[bad].world.problems()))
         rec = self._read()
-        for _ in range(self.substeps):
-            vel = np.ascontiguousarray(rec[:, 3:6])
-            drive_servo(
-                rec, active, self.agent_rec, self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, vel
-            )
-            self._vbuf.set_float_buf(vel)
-            pb.set_space_bodies(self.space, VEL_FIELDS, self._vbuf)
-            floor_friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv,
-                           self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
-            if changed.any():  # a box crossed into another zone
-                set_box_friction(self._box_list, self.box_mu, changed)
-            self.space.step(self.dt)
-            rec = self._read()
-            friction_work(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
-            self._tick += 1
-            ids, count, impulse = read_arbiters(self.space, self._abuf)
-            classify_contacts(ids, count, impulse, self.ent_ids, self.ent_world,
-                              self.ent_kind, self.ent_rank, self.ent_local, self.agent_ent, self.box_ent,
-                              self.agent_mass, self.stamp, self._tick, active, touching, collided, pushing, began,
-                              agent_began, impact, ev_world, ev_kind, n_ev)  # fmt: skip
-            if self._targets:
-                touch_targets(rec, active, self.agent_rec, self.offsets, self.agent_radius, self.has_target,
-                              self.t_verts, self.t_norms, self.t_nv, touched)  # fmt: skip
-            bad = guard_bodies(rec, self.body_world, self.body_flat_rec, active, self.offsets, self.arena)
-            if bad >= 0:
-                raise PhysicsGuardError("; ".join(self.slots[bad].world.problems()))
         everyone = active is self._ones
         for _ in range(self.substeps):  # as World.time adds up, one physics step at a time
             if everyone:

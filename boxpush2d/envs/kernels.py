@@ -12,6 +12,15 @@ import math
 import numpy as np
 from numba import njit
 
+from boxpush2d.physics.chipmunk import (
+    now,
+    read_arbiters,
+    read_bodies,
+    set_max_force,
+    space_step,
+    velocity_buffer,
+    write_velocities,
+)
 from boxpush2d.physics.raycast import poly_distance
 from boxpush2d.physics.world import G
 
@@ -291,3 +300,49 @@ def assemble(idx, codes, cols, state, agent_row, box_row, orient_row, box_rows, 
 def zones_of(xy, zone_verts, zone_nv, n_zones, out):
     for i in range(out.shape[0]):
         out[i] = _zone_of(i, xy[i, 0], xy[i, 1], zone_verts, zone_nv, n_zones)
+
+
+@njit(cache=True)
+def physics_decision(io, dt, substeps, tick, clock, spent, active, agent_rec, ctl_rec, fwd, left, omega, max_speed,
+                     max_omega, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
+                     box_mass, box_k, pivots, gears, zone_changed, ent_ids, ent_world, ent_kind, ent_rank, ent_local,
+                     agent_ent, box_ent, agent_mass, stamp, touching, collided, pushing, began, agent_began, impact,
+                     ev_world, ev_kind, n_ev, targets, agent_radius, has_target, t_verts, t_norms, t_nv, touched,
+                     body_world, body_rec, arena, energy):  # fmt: skip
+    """The physics steps of one decision of every world, in one call: per step the drive servo, the
+    floor friction under each box (a box that crossed into another zone gets its floor joints' new
+    force limits), Chipmunk's step (its wall time added to `spent`), the work against friction, the
+    contacts, the target touches and the guard, as the Python loop over these kernels did. Returns
+    the first world whose guard failed (the steps stop there), -1 if none."""
+    nb = box_world.shape[0]
+    changed = np.zeros(nb, dtype=np.bool_)
+    before = np.zeros((nb, 3))
+    rec = read_bodies(io, 6)
+    for s in range(substeps):
+        vel = velocity_buffer(io, rec.shape[0])
+        vel[:, :] = rec[:, 3:6]
+        drive_servo(rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega, vel)
+        write_velocities(io)
+        floor_friction(rec, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
+                       changed, before)  # fmt: skip
+        for j in range(nb):
+            if changed[j]:
+                force = box_mu[j] * box_mass[j] * G
+                set_max_force(io, pivots[j], force)
+                set_max_force(io, gears[j], force * box_k[j])
+                zone_changed[j] = True
+        t0 = now(io, clock)
+        space_step(io, dt)
+        spent[0] += now(io, clock) - t0
+        rec = read_bodies(io, 6)
+        friction_work(rec, box_world, box_rec, box_mu, box_mass, box_k, before, energy)
+        ints, floats = read_arbiters(io, 3, 2)
+        classify_contacts(ints[:, :2], ints[:, 2], floats, ent_ids, ent_world, ent_kind, ent_rank, ent_local,
+                          agent_ent, box_ent, agent_mass, stamp, tick + s + 1, active, touching, collided, pushing,
+                          began, agent_began, impact, ev_world, ev_kind, n_ev)  # fmt: skip
+        if targets:
+            touch_targets(rec, active, agent_rec, offset, agent_radius, has_target, t_verts, t_norms, t_nv, touched)
+        bad = guard_bodies(rec, body_world, body_rec, active, offset, arena)
+        if bad >= 0:
+            return bad
+    return -1
