@@ -44,7 +44,7 @@ from boxpush2d.physics.camera import CameraBatch
 from boxpush2d.physics.chipmunk import SpaceIO, constraint_address
 from boxpush2d.physics.contacts import KIND_ORDER
 from boxpush2d.physics.raycast import RayBatch
-from boxpush2d.physics.world import ITERATIONS, G, World
+from boxpush2d.physics.world import ITERATIONS, World
 from boxpush2d.rewards import StepContext
 from boxpush2d.rewards.compose import EnergyNormaliser, weighted_terms
 from boxpush2d.rewards.context import RewardParams, Snapshot, restack_params, stack_params
@@ -61,7 +61,7 @@ _F = pb.BodyFields
 STATE_FIELDS = _F.ANGLE | _F.POSITION | _F.VELOCITY | _F.ANGULAR_VELOCITY
 VEL_FIELDS = _F.VELOCITY | _F.ANGULAR_VELOCITY
 _A = pb.ArbiterFields
-_ARB_FIELDS = _A.BODY_A_ID | _A.BODY_B_ID | _A.TOTAL_IMPULSE | _A.CONTACT_COUNT
+ARB_FIELDS = _A.BODY_A_ID | _A.BODY_B_ID | _A.TOTAL_IMPULSE | _A.CONTACT_COUNT
 
 
 def _columns() -> np.ndarray:
@@ -86,25 +86,6 @@ def grid_cell(spec, pitch: float | None, cell: int, grid: int) -> tuple[float, t
         raise ValueError(f"scene '{spec.name}' ({extent:.0f} m) is too large for the core's grid pitch "
                          f"{pitch:.0f} m, fixed by the first scene")  # fmt: skip
     return pitch, ((cell % grid) * pitch, (cell // grid) * pitch)
-
-
-def set_box_friction(records, mu: np.ndarray, changed: np.ndarray) -> None:
-    """World.step's floor joints for the boxes whose floor friction changed: the new mu, the pivot's and
-    gear's force limits."""
-    for j in np.flatnonzero(changed):
-        r, m = records[j], mu[j]
-        r.mu = m
-        r.pivot.max_force = m * r.mass * G
-        r.gear.max_force = m * r.mass * G * r.gyration
-
-
-def read_arbiters(space: pymunk.Space, buf: pb.Buffer) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The Space's contacts after a step: (body ids (M, 2), contact count (M,), total impulse (M, 2))."""
-    buf.clear()
-    pb.get_space_arbiters(space, _ARB_FIELDS, buf)
-    ints = np.frombuffer(buf.int_buf(), dtype=np.uintp).reshape(-1, 3)
-    floats = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, 2)
-    return ints[:, :2].astype(np.uint64), ints[:, 2], floats
 
 
 def task_class(env_id: str) -> type[BoxPushEnv]:
@@ -259,7 +240,7 @@ class Core:
         self._box_list = np.empty(0, dtype=object)
         self._tick = 10
         self._buf = pb.Buffer()
-        self.io = SpaceIO(self.space, STATE_FIELDS, VEL_FIELDS, _ARB_FIELDS)  # the compiled physics steps
+        self.io = SpaceIO(self.space, STATE_FIELDS, VEL_FIELDS, ARB_FIELDS)  # the compiled physics steps
         self._clock = np.zeros(2, dtype=np.int64)
         self.physics_seconds = np.zeros(1)  # [s] spent in Chipmunk's step, summed (the bench's physics limit)
         self._box_pivots, self._box_gears = np.zeros(0, dtype=np.uint64), np.zeros(0, dtype=np.uint64)

@@ -303,39 +303,52 @@ def zones_of(xy, zone_verts, zone_nv, n_zones, out):
 
 
 @njit(cache=True)
+def physics_substep(io, dt, rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega, box_world,
+                    box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu, box_mass, box_k, pivots,
+                    gears, zone_changed, changed, before, clock, spent, energy):  # fmt: skip
+    """One physics step of every world from the records `rec`: the drive servo of every active agent,
+    the floor friction under each box (a box that crossed into another zone gets its floor joints' new
+    force limits, flagged in `zone_changed`), Chipmunk's step (its wall time added to `spent`) and the
+    work against friction into `energy`. Returns the records after the step."""
+    vel = velocity_buffer(io, rec.shape[0])
+    vel[:, :] = rec[:, 3:6]
+    drive_servo(rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega, vel)
+    write_velocities(io)
+    floor_friction(rec, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu, changed,
+                   before)  # fmt: skip
+    for j in range(box_world.shape[0]):
+        if changed[j]:
+            force = box_mu[j] * box_mass[j] * G
+            set_max_force(io, pivots[j], force)
+            set_max_force(io, gears[j], force * box_k[j])
+            zone_changed[j] = True
+    t0 = now(io, clock)
+    space_step(io, dt)
+    spent[0] += now(io, clock) - t0
+    rec = read_bodies(io, 6)
+    friction_work(rec, box_world, box_rec, box_mu, box_mass, box_k, before, energy)
+    return rec
+
+
+@njit(cache=True)
 def physics_decision(io, dt, substeps, tick, clock, spent, active, agent_rec, ctl_rec, fwd, left, omega, max_speed,
                      max_omega, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
                      box_mass, box_k, pivots, gears, zone_changed, ent_ids, ent_world, ent_kind, ent_rank, ent_local,
                      agent_ent, box_ent, agent_mass, stamp, touching, collided, pushing, began, agent_began, impact,
                      ev_world, ev_kind, n_ev, targets, agent_radius, has_target, t_verts, t_norms, t_nv, touched,
                      body_world, body_rec, arena, energy):  # fmt: skip
-    """The physics steps of one decision of every world, in one call: per step the drive servo, the
-    floor friction under each box (a box that crossed into another zone gets its floor joints' new
-    force limits), Chipmunk's step (its wall time added to `spent`), the work against friction, the
-    contacts, the target touches and the guard, as the Python loop over these kernels did. Returns
-    the first world whose guard failed (the steps stop there), -1 if none."""
+    """The physics steps of one decision of every world, in one call: per step `physics_substep`, then
+    the contacts, the target touches and the guard, as the Python loop over these kernels did.
+    Returns the first world whose guard failed (the steps stop there), -1 if none."""
     nb = box_world.shape[0]
     changed = np.zeros(nb, dtype=np.bool_)
     before = np.zeros((nb, 3))
     rec = read_bodies(io, 6)
     for s in range(substeps):
-        vel = velocity_buffer(io, rec.shape[0])
-        vel[:, :] = rec[:, 3:6]
-        drive_servo(rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega, vel)
-        write_velocities(io)
-        floor_friction(rec, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
-                       changed, before)  # fmt: skip
-        for j in range(nb):
-            if changed[j]:
-                force = box_mu[j] * box_mass[j] * G
-                set_max_force(io, pivots[j], force)
-                set_max_force(io, gears[j], force * box_k[j])
-                zone_changed[j] = True
-        t0 = now(io, clock)
-        space_step(io, dt)
-        spent[0] += now(io, clock) - t0
-        rec = read_bodies(io, 6)
-        friction_work(rec, box_world, box_rec, box_mu, box_mass, box_k, before, energy)
+        rec = physics_substep(io, dt, rec, active, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega,
+                              box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
+                              box_mass, box_k, pivots, gears, zone_changed, changed, before, clock, spent,
+                              energy)  # fmt: skip
         ints, floats = read_arbiters(io, 3, 2)
         classify_contacts(ints[:, :2], ints[:, 2], floats, ent_ids, ent_world, ent_kind, ent_rank, ent_local,
                           agent_ent, box_ent, agent_mass, stamp, tick + s + 1, active, touching, collided, pushing,

@@ -34,20 +34,20 @@ from numba import njit
 from boxpush2d.config import parse_model
 from boxpush2d.envs.actions import make_action_mode
 from boxpush2d.envs.core import (
+    ARB_FIELDS,
     KINDS,
     PAIR_KINDS,
     STATE_COLUMNS,
     STATE_FIELDS,
     VEL_FIELDS,
     grid_cell,
-    read_arbiters,
-    set_box_friction,
     touching_list,
 )
-from boxpush2d.envs.kernels import drive_servo, entity_of, floor_friction, friction_work, guard_bodies
+from boxpush2d.envs.kernels import entity_of, guard_bodies, physics_substep
 from boxpush2d.errors import ConfigError, PhysicsGuardError
 from boxpush2d.multi.scene import CollabParams, collab_scene
 from boxpush2d.physics import RaySensor, World
+from boxpush2d.physics.chipmunk import SpaceIO, constraint_address, read_arbiters, read_bodies
 from boxpush2d.physics.contacts import KIND_ORDER
 from boxpush2d.physics.raycast import RayBatch
 from boxpush2d.physics.world import ITERATIONS, G
@@ -108,6 +108,38 @@ def classify_agent_contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, e
             box_collided[i] = True
             if new:
                 box_began[i] += 1
+
+
+@njit(cache=True)
+def multi_physics_decision(io, dt, substeps, tick, clock, spent, live, agent_rec, ctl_rec, fwd, left, omega,
+                           max_speed, max_omega, box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones,
+                           floor_mu, box_mu, box_mass, box_k, pivots, gears, zone_changed, ent_ids, ent_world, ent_kind,
+                           ent_rank, ent_slot, ent_box, agent_mass, stamp, touching, collided, pushing, began, impact,
+                           touched, box_collided, box_began, ev_slot, ev_code, n_ev, ev_start, body_world, body_rec,
+                           worlds_on, arena, energy):  # fmt: skip
+    """The physics steps of one decision of every world in one call: per step the core's
+    `physics_substep` for every live agent and box, then the contacts per agent and the guard.
+    `ev_start[s]` is where step s's begun contacts start in `ev_slot`. Returns the first world whose
+    guard failed (the steps stop there), -1 if none."""
+    nb = box_world.shape[0]
+    changed = np.zeros(nb, dtype=np.bool_)
+    before = np.zeros((nb, 3))
+    rec = read_bodies(io, 6)
+    for s in range(substeps):
+        ev_start[s] = n_ev[0]
+        rec = physics_substep(io, dt, rec, live, agent_rec, ctl_rec, fwd, left, omega, max_speed, max_omega,
+                              box_world, box_rec, offset, zone_verts, zone_nv, zone_mu, n_zones, floor_mu, box_mu,
+                              box_mass, box_k, pivots, gears, zone_changed, changed, before, clock, spent,
+                              energy)  # fmt: skip
+        ints, floats = read_arbiters(io, 3, 2)
+        classify_agent_contacts(ints[:, :2], ints[:, 2], floats, ent_ids, ent_world, ent_kind, ent_rank, ent_slot,
+                                ent_box, agent_mass, stamp, tick + s + 1, touching, collided, pushing, began, impact,
+                                touched, box_collided, box_began, ev_slot, ev_code, n_ev)  # fmt: skip
+        bad = guard_bodies(rec, body_world, body_rec, worlds_on, offset, arena)
+        if bad >= 0:
+            return bad
+    ev_start[substeps] = n_ev[0]
+    return -1
 
 
 def in_agent_frame(points: np.ndarray, agents: np.ndarray) -> np.ndarray:
@@ -185,7 +217,12 @@ class MultiCore:
         self.group_params = stack_params([cfg.reward_params] * e)
         self.obs = np.zeros((n, self.width), dtype=np.float32)
         self._group_w, self._agent_w = dict(cfg.group_rewards), dict(cfg.agent_rewards)
-        self._buf, self._vbuf, self._abuf = pb.Buffer(), pb.Buffer(), pb.Buffer()
+        self._buf = pb.Buffer()
+        self.io = SpaceIO(self.space, STATE_FIELDS, VEL_FIELDS, ARB_FIELDS)  # the compiled physics steps
+        self._clock = np.zeros(2, dtype=np.int64)
+        self.physics_seconds = np.zeros(1)  # [s] spent in Chipmunk's step, summed
+        self._worlds_on = np.ones(e, dtype=bool)
+        self._box_pivots, self._box_gears = np.zeros(e * nb, dtype=np.uint64), np.zeros(e * nb, dtype=np.uint64)
         self._tick = 10
         self._dirty = True
         self.stamp = np.full((e, 1, 1), -100, dtype=np.int64)
@@ -308,6 +345,8 @@ class MultiCore:
         self.box_mass[sl] = [r.mass for r in recs]
         self.box_k[sl] = [r.gyration for r in recs]
         self.box_mu[sl] = [r.mu for r in recs]
+        self._box_pivots[sl] = [constraint_address(r.pivot) for r in recs]
+        self._box_gears[sl] = [constraint_address(r.gear) for r in recs]
 
     def _live_bodies(self, i: int) -> list[str]:
         k = self.k
@@ -367,6 +406,8 @@ class MultiCore:
         self.ent_ids, self.ent_world = ids[eo], worlds[eo]
         self.ent_kind, self.ent_rank = ents[eo, 1], ents[eo, 2]
         self.ent_slot, self.ent_box = ents[eo, 3], ents[eo, 4]
+        self.io.reserve_velocities(len(native))
+        self.io.settle()  # pymunk's bookkeeping of the worlds and agents that came and went
         self._dirty = False
 
     def _read(self) -> np.ndarray:
@@ -412,34 +453,24 @@ class MultiCore:
         energy = np.zeros(e)
         cap = 64 * n * cfg.decision_period
         ev_slot, ev_code, n_ev = np.zeros(cap, np.int64), np.zeros(cap, np.int64), np.zeros(1, np.int64)
-        ev_tick = []
-        changed, before = np.zeros(e * nb, dtype=bool), np.zeros((e * nb, 3))
-        live, worlds_on = self.live, np.ones(e, dtype=bool)
+        ev_start = np.zeros(cfg.decision_period + 1, np.int64)
+        changed = np.zeros(e * nb, dtype=bool)
+        live = self.live
+        bad = multi_physics_decision(
+            self.io.io, dt, cfg.decision_period, self._tick, self._clock, self.physics_seconds, live, self.agent_rec,
+            self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, self.box_world, self.box_rec, self.offsets,
+            self.zone_verts, self.zone_nv, self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, self.box_mass,
+            self.box_k, self._box_pivots, self._box_gears, changed, self.ent_ids, self.ent_world, self.ent_kind,
+            self.ent_rank, self.ent_slot, self.ent_box, self.agent_mass, self.stamp, touching, collided, pushing,
+            began, impact, touched, box_collided, box_began, ev_slot, ev_code, n_ev, ev_start, self.body_world,
+            self.body_flat_rec, self._worlds_on, self.arena, energy,
+        )  # fmt: skip
+        self._tick += cfg.decision_period
+        for j in np.flatnonzero(changed) if changed.any() else ():  # boxes that crossed into another zone
+            self._box_recs[j // nb][j % nb].mu = self.box_mu[j]
+        if bad >= 0:
+            raise PhysicsGuardError("; ".join(self.worlds[bad].problems()))
         rec = self._read()
-        for _ in range(cfg.decision_period):
-            vel = np.ascontiguousarray(rec[:, 3:6])
-            drive_servo(rec, live, self.agent_rec, self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega,
-                        vel)  # fmt: skip
-            self._vbuf.set_float_buf(vel)
-            pb.set_space_bodies(self.space, VEL_FIELDS, self._vbuf)
-            floor_friction(rec, self.box_world, self.box_rec, self.offsets, self.zone_verts, self.zone_nv,
-                           self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, changed, before)  # fmt: skip
-            if changed.any():  # a box crossed into another zone
-                set_box_friction([r for recs in self._box_recs for r in recs], self.box_mu, changed)
-            self.space.step(dt)
-            rec = self._read()
-            friction_work(rec, self.box_world, self.box_rec, self.box_mu, self.box_mass, self.box_k, before, energy)
-            self._tick += 1
-            ids, count, impulse = read_arbiters(self.space, self._abuf)
-            start = int(n_ev[0])
-            classify_agent_contacts(ids, count, impulse, self.ent_ids, self.ent_world,
-                                    self.ent_kind, self.ent_rank, self.ent_slot, self.ent_box, self.agent_mass,
-                                    self.stamp, self._tick, touching, collided, pushing, began, impact, touched,
-                                    box_collided, box_began, ev_slot, ev_code, n_ev)  # fmt: skip
-            ev_tick.append((start, int(n_ev[0])))
-            bad = guard_bodies(rec, self.body_world, self.body_flat_rec, worlds_on, self.offsets, self.arena)
-            if bad >= 0:
-                raise PhysicsGuardError("; ".join(self.worlds[bad].problems()))
         for w in self.worlds:
             for _ in range(cfg.decision_period):  # as World.step adds up its clock
                 w.time += dt
@@ -489,7 +520,7 @@ class MultiCore:
         terminated = np.repeat(all_done, k) | retired
         self._observe(np.arange(e))
         events = [[] for _ in range(n)]
-        for a, b in ev_tick:  # per physics step, in the order the contacts came
+        for a, b in zip(ev_start[:-1].tolist(), ev_start[1:].tolist(), strict=True):  # per physics step, in order
             for s, code in zip(ev_slot[a:b].tolist(), ev_code[a:b].tolist(), strict=True):
                 events[s].append(PAIR_KINDS[code])
         out = {"reward": reward, "terminated": terminated & self.playing, "truncated": truncated & self.playing,
