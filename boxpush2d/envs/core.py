@@ -5,8 +5,11 @@ Description:
     N Spaces, experiments/benchmarks/shared_space_probe.py). Everything above pymunk works on
     arrays over the N worlds: the drive servo, the friction-zone lookup, contact classification and
     counts, energy, goal tests, reward terms (array functions, boxpush2d.rewards), termination,
-    truncation and observation (the compiled ray kernel, boxpush2d.physics.raycast). Body states
-    are read and written with `pymunk.batch`, contacts are read from its arbiter batch.
+    truncation and observation (the compiled ray kernel, boxpush2d.physics.raycast). A decision's
+    physics steps are one compiled call (boxpush2d.envs.kernels.physics_decision): it calls
+    Chipmunk's step and pymunk.batch's C iterators for body states and contacts directly
+    (boxpush2d.physics.chipmunk), with the servo, friction, contact, target and guard kernels
+    between them.
     Scene drawing, validation and world building at reset stay per world: each world's slot is an
     instance of the task class (its config, its RNG `np_random`, its curriculum channel), whose
     world lives in the shared Space.
