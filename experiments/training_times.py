@@ -39,9 +39,9 @@ RUNS = (
         "experiments/animation/probes/push_generalist_aisles_2M",
     ),
     (
-        "PushCollab-v0, two agents, one shared policy",
+        "PushCollab-v0, two agents, one shared policy, 3 seeds of 500k steps (on the batched multi-agent core)",
         "configs/push_collab.yaml",
-        "experiments/benchmarks/push_collab/seed_0",
+        "experiments/benchmarks/push_collab/seed_*",
     ),
 )
 

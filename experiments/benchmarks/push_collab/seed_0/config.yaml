@@ -17,6 +17,7 @@ network:
   normalize_observations: false
 n_envs: 8
 vec_env: dummy
+workers: 1
 total_timesteps: 500000
 seed: 0
 eval:
@@ -30,3 +31,4 @@ checkpoint_every: 100000
 curriculum: null
 intrinsic: null
 torch_threads: 1
+init_from: null
