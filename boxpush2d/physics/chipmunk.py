@@ -5,7 +5,9 @@ Description:
     through ctypes (the same library, the same process), they can be called from numba's nopython
     code: `cpSpaceStep`, `cpSpaceEachBody` with pymunk.batch's body getter and setter,
     `cpSpaceEachCachedArbiter` with its arbiter getter, `cpConstraintSetMaxForce`, and the clock.
-    Pointers travel as integers (x86-64 and AArch64 pass both in the same registers).
+    The functions' addresses and every pointer travel as 64-bit integers in one array (x86-64 and
+    AArch64 pass pointers and integers in the same registers), so that the kernels calling them hold
+    no process-specific constant and numba can cache them.
     `SpaceIO` owns the batched-data records of one Space (float and integer arrays allocated by
     pymunk's own C allocator, so that a growing array is reallocated by C, never over numpy memory)
     and gives the compiled code their addresses.
@@ -18,6 +20,7 @@ Description:
 from __future__ import annotations
 
 import ctypes
+import time
 import weakref
 
 import numpy as np
@@ -29,7 +32,7 @@ from numba.extending import intrinsic
 
 _ffi, _lib = _chipmunk.ffi, _chipmunk.lib
 _SO = ctypes.CDLL(_chipmunk.__file__)  # the library pymunk loaded: the same handle, the same process
-CLOCK_MONOTONIC = 1
+CLOCK_MONOTONIC = time.CLOCK_MONOTONIC  # the platform's id for clock_gettime
 
 
 def _function_address(lib: ctypes.CDLL, name: str) -> int:
