@@ -516,6 +516,7 @@ class Core:
         self._groups = [(dict(key), np.array(idx)) for key, idx in groups.items()]
         self._term_names = list(dict.fromkeys(name for w in self.weights for name in w))
         self.term_mask = {name: np.array([name in w for w in self.weights]) for name in self._term_names}
+        self.term_everywhere = {name: bool(m.all()) for name, m in self.term_mask.items()}
         self._proximity = "proximity" in self._term_names
 
     def _read(self) -> np.ndarray:

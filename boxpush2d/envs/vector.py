@@ -99,11 +99,19 @@ def step_infos(core: Core, mask: np.ndarray) -> dict[str, Any]:
     cap = core.capture()
     arrays = core.info_arrays(cap)
     out: dict[str, Any] = {}
+    everyone = bool(mask.all())
     for key, values in arrays.items():
         if key.startswith("reward/"):
-            m = mask & core.term_mask[key[7:]]
+            term = key[7:]
+            if everyone and core.term_everywhere[term]:  # the common case: no mask to apply
+                out[key], out[f"_{key}"] = values.copy(), mask.copy()
+                continue
+            m = mask & core.term_mask[term]
         elif key == "box_outside":
             m = mask & cap["outside_goal"]
+        elif everyone:
+            out[key], out[f"_{key}"] = values.copy(), mask.copy()
+            continue
         else:
             m = mask
         if not m.any():
