@@ -117,6 +117,17 @@ def main() -> None:
                 for n, x in r["summary"].items()
             ],
         )  # fmt: skip
+    versions = HERE / "core_before_after.json"
+    if versions.exists():
+        r = json.loads(versions.read_text())
+        lines += section(
+            f"{r['env_id']} through {r['face']} at two commits ({r['commits']['before'][:7]}: the Python loop over a "
+            f"decision's physics steps; {r['commits']['after'][:7]}: one compiled call), alternated in one run, resets "
+            f"included, median of rounds (`{r['command']}`):",
+            ["N", "before steps/s", "after steps/s", "after / before"],
+            [[x["num_envs"], f"{x['before_steps_per_s']:.0f}", f"{x['after_steps_per_s']:.0f}",
+              f"{x['after_vs_before']:.2f}"] for x in r["rows"]],
+        )  # fmt: skip
     multi = HERE / "multi_core_speed.json"
     if multi.exists():
         r = json.loads(multi.read_text())
