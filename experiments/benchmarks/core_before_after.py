@@ -88,9 +88,13 @@ def main() -> None:
             for tree in trees.values():
                 subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT, capture_output=True)
     if args.json:
-        out = {"env_id": "boxpush2d/Push-v0", "face": "make_batched_vec_env (SB3)", "commits": revs, "rows": rows,
-               "command": f"PYTHONPATH=. python experiments/benchmarks/core_before_after.py --before {args.before} "
-                          f"--after {args.after} --json {args.json}"}  # fmt: skip
+        out = {
+            "env_id": "boxpush2d/Push-v0",
+            "face": "make_batched_vec_env (SB3)",
+            "commits": revs,
+            "rows": rows,
+            "command": "PYTHONPATH=. python experiments/benchmarks/core_before_after.py " + " ".join(sys.argv[1:]),
+        }
         args.json.write_text(json.dumps(out, indent=1) + "\n")
 
 
