@@ -55,6 +55,7 @@ from boxpush2d.rewards import Snapshot, StepContext
 from boxpush2d.rewards.compose import EnergyNormaliser, weighted_terms
 from boxpush2d.rewards.context import stack_params
 from boxpush2d.scenes import resolve
+from boxpush2d.scenes.geometry import following
 from boxpush2d.scenes.goals import BoxInRegionGoal
 from boxpush2d.scenes.spec import SceneSpec
 
@@ -151,7 +152,7 @@ def in_agent_frame(points: np.ndarray, agents: np.ndarray) -> np.ndarray:
 
 def region_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """[m] from each point (E, B, 2) to its world's polygon (E, V, 2) (0 inside; a repeated vertex pads)."""
-    a, b = poly, np.roll(poly, -1, axis=1)
+    a, b = poly, following(poly, axis=1)
     ab = b - a
     length2 = np.maximum(np.einsum("evk,evk->ev", ab, ab), 1e-24)
     rel = points[:, :, None, :] - a[:, None]  # (E, B, V, 2)

@@ -46,6 +46,7 @@ from numba import njit
 from boxpush2d.physics.raylayout import RayLayout, tag_columns
 from boxpush2d.physics.sensors import RaySensor, RaySensorConfig
 from boxpush2d.physics.world import World
+from boxpush2d.scenes.geometry import preceding
 
 NO_HIT = 2.0  # alpha of a shape the ray misses (any value > 1)
 PARALLEL_EPS = 1e-5  # pymunk skips a face when |a·n - b·n| is below this ("10e-6" in cpPolyShape.c)
@@ -380,7 +381,7 @@ class BodyStates:
 # --------------------------------------------------------------------------------------------
 def edge_normals(verts: np.ndarray) -> np.ndarray:
     """Chipmunk's plane normals: normal i belongs to the edge from vertex i-1 to vertex i."""
-    edge = verts - np.roll(verts, 1, axis=0)
+    edge = verts - preceding(verts)
     inv = 1.0 / (np.sqrt((edge * edge).sum(axis=1)) + DBL_MIN)
     return np.stack([edge[:, 1] * inv, -edge[:, 0] * inv], axis=1)
 

@@ -15,6 +15,21 @@ if TYPE_CHECKING:  # the goal kinds in the schema use this module's geometry
     from boxpush2d.scenes.spec import Box, Obstacle, SceneSpec, Target
 
 
+def following(a: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Each vertex's successor along axis 0 or 1 (the last's is the first): np.roll(a, -1, axis),
+    without its general-purpose overhead (these run at every scene validation)."""
+    a = np.asarray(a)
+    if axis == 0:
+        return np.concatenate([a[1:], a[:1]], axis=0)
+    return np.concatenate([a[:, 1:], a[:, :1]], axis=1)
+
+
+def preceding(a: np.ndarray) -> np.ndarray:
+    """Each vertex's predecessor along axis 0 (the first's is the last): np.roll(a, 1, axis=0)."""
+    a = np.asarray(a)
+    return np.concatenate([a[-1:], a[:-1]], axis=0)
+
+
 def rect_polygon(center, size, angle: float = 0.0) -> np.ndarray:
     hx, hy = 0.5 * size[0], 0.5 * size[1]
     local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
@@ -25,7 +40,7 @@ def rect_polygon(center, size, angle: float = 0.0) -> np.ndarray:
 def signed_area(poly) -> float:
     p = np.asarray(poly, dtype=float)
     x, y = p[:, 0], p[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    return 0.5 * float(np.dot(x, following(y)) - np.dot(y, following(x)))
 
 
 def ccw(poly) -> np.ndarray:
@@ -35,8 +50,8 @@ def ccw(poly) -> np.ndarray:
 
 def is_convex(poly) -> bool:
     p = ccw(poly)
-    edges = np.roll(p, -1, axis=0) - p
-    nxt = np.roll(edges, -1, axis=0)
+    edges = following(p) - p
+    nxt = following(edges)
     cross = edges[:, 0] * nxt[:, 1] - edges[:, 1] * nxt[:, 0]
     # Turning always left is not enough: a pentagram does, but winds twice (turns 4*pi in all).
     turning = np.arctan2(cross, np.einsum("ij,ij->i", edges, nxt)).sum()
@@ -47,7 +62,7 @@ def is_convex(poly) -> bool:
 def centroid(poly) -> np.ndarray:
     p = ccw(poly)
     x, y = p[:, 0], p[:, 1]
-    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    xn, yn = following(x), following(y)
     cross = x * yn - xn * y
     a = cross.sum() / 2.0
     return np.array([((x + xn) * cross).sum(), ((y + yn) * cross).sum()]) / (6.0 * a)
@@ -76,7 +91,7 @@ def _project(poly: np.ndarray, axis: np.ndarray) -> tuple[float, float]:
 def polygons_overlap(a: np.ndarray, b: np.ndarray, margin: float = 0.0) -> bool:
     """True when convex polygons `a` and `b` come closer than `margin` (SAT, edge normals)."""
     for poly in (a, b):
-        edges = np.roll(poly, -1, axis=0) - poly
+        edges = following(poly) - poly
         normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
         normals /= np.linalg.norm(normals, axis=1, keepdims=True)
         for n in normals:
@@ -91,7 +106,7 @@ def point_polygon_distance(point, poly: np.ndarray) -> float:
     """Distance from a point to a polygon's boundary, negative inside (any simple polygon)."""
     p = np.asarray(point, dtype=float)
     a = poly
-    b = np.roll(poly, -1, axis=0)
+    b = following(poly)
     ab = b - a
     t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.einsum("ij,ij->i", ab, ab), 0.0, 1.0)
     closest = a + t[:, None] * ab
@@ -109,7 +124,7 @@ def points_in_polygon(points: np.ndarray, poly) -> np.ndarray:
     poly = np.asarray(poly, dtype=float)
     x, y = pts[:, 0:1], pts[:, 1:2]
     x1, y1 = poly[:, 0], poly[:, 1]
-    x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
+    x2, y2 = following(x1), following(y1)
     straddles = (y1 > y) != (y2 > y)
     with np.errstate(divide="ignore", invalid="ignore"):
         x_cross = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
