@@ -21,6 +21,7 @@ Faces:
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from types import SimpleNamespace
 from typing import Any
 
@@ -89,6 +90,22 @@ def grid_cell(spec, pitch: float | None, cell: int, grid: int) -> tuple[float, t
         raise ValueError(f"scene '{spec.name}' ({extent:.0f} m) is too large for the core's grid pitch "
                          f"{pitch:.0f} m, fixed by the first scene")  # fmt: skip
     return pitch, ((cell % grid) * pitch, (cell // grid) * pitch)
+
+
+def record_index(space: pymunk.Space, buf: pb.Buffer) -> tuple[int, Callable[[np.ndarray], np.ndarray]]:
+    """(the Space's number of body records, body ids -> their rows in pymunk.batch's record order, -1
+    for a body not in the Space)."""
+    buf.clear()
+    pb.get_space_bodies(space, _F.BODY_ID, buf)
+    native = np.frombuffer(buf.int_buf(), dtype=np.uintp).astype(np.uint64)
+    order = np.argsort(native)
+    sorted_ids = native[order]
+
+    def rec_of(ids: np.ndarray) -> np.ndarray:
+        pos = np.minimum(np.searchsorted(sorted_ids, ids), len(sorted_ids) - 1)
+        return np.where(sorted_ids[pos] == ids, order[pos], -1)
+
+    return len(native), rec_of
 
 
 def task_class(env_id: str) -> type[BoxPushEnv]:
@@ -444,15 +461,7 @@ class Core:
         fresh = np.flatnonzero(~self._loaded)
         for i in fresh:
             self._load(int(i))
-        self._buf.clear()
-        pb.get_space_bodies(self.space, _F.BODY_ID, self._buf)
-        native = np.frombuffer(self._buf.int_buf(), dtype=np.uintp).astype(np.uint64)
-        order = np.argsort(native)
-        sorted_ids = native[order]
-
-        def rec_of(ids):
-            return order[np.searchsorted(sorted_ids, ids)]
-
+        records, rec_of = record_index(self.space, self._buf)
         mask = np.arange(self.body_ids.shape[1])[None, :] < self.n_bodies[:, None]
         self.body_rec = np.zeros(self.body_ids.shape, dtype=np.int64)
         self.body_rec[mask] = rec_of(self.body_ids[mask])
@@ -470,7 +479,7 @@ class Core:
         self.ent_local = self.e_local[emask][eo]
         self._refresh_boxes(fresh)
         self.box_rec = rec_of(self._box_body_ids)
-        self.io.reserve_velocities(len(native))
+        self.io.reserve_velocities(records)
         self.io.settle()  # pymunk's bookkeeping of the worlds that came and went
         if self.params is None:
             self.params = stack_params(self.params_list)
@@ -596,7 +605,7 @@ class Core:
         ev_world, ev_kind, n_ev = np.zeros(64 * n, np.int64), np.zeros(64 * n, np.int64), np.zeros(1, np.int64)
         nb = len(self.box_world)
         changed = np.zeros(nb, dtype=bool)
-        bad = physics_decision(
+        bad, rec = physics_decision(
             self.io.io, self.dt, self.substeps, self._tick, self._clock, self.physics_seconds, active, self.agent_rec,
             self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, self.box_world, self.box_rec, self.offsets,
             self.zone_verts, self.zone_nv, self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, self.box_mass,
@@ -611,7 +620,6 @@ class Core:
             self._box_list[j].mu = self.box_mu[j]
         if bad >= 0:
             raise PhysicsGuardError("; ".join(self.slots[bad].world.problems()))
-        rec = self._read()
         everyone = active is self._ones
         for _ in range(self.substeps):  # as World.time adds up, one physics step at a time
             if everyone:

@@ -114,6 +114,30 @@ def entity_of(ent_ids, body_id):
 
 
 @njit(cache=True)
+def solid_pair(ent_ids, ent_kind, ent_rank, id_a, id_b):
+    """The entities of a contact's two bodies, the lower rank (agent < box < obstacle < wall, then by
+    name) first; (-1, -1) unless both are solid entities (sensor shapes make no contacts)."""
+    pa = entity_of(ent_ids, id_a)
+    pb = entity_of(ent_ids, id_b)
+    if pa < 0 or pb < 0 or ent_kind[pa] > 3 or ent_kind[pb] > 3:
+        return -1, -1
+    if ent_rank[pa] > ent_rank[pb]:
+        return pb, pa
+    return pa, pb
+
+
+@njit(cache=True)
+def pair_began(stamp, i, ra, rb, tick):
+    """Stamps pair (ra, rb) of world i as touching at step `tick`: -1 if it was already counted in this
+    step, 1 if it did not touch in the previous one (the contact began), 0 if it did."""
+    if stamp[i, ra, rb] == tick:
+        return -1
+    began = stamp[i, ra, rb] != tick - 1
+    stamp[i, ra, rb] = tick
+    return 1 if began else 0
+
+
+@njit(cache=True)
 def classify_contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_rank, ent_local, agent_ent, box_ent,
                       agent_mass, stamp, tick, active, touching, collided, pushing, began, agent_began, impact,
                       ev_world, ev_kind, n_ev):  # fmt: skip
@@ -121,21 +145,13 @@ def classify_contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, ent_ran
     for k in range(count.shape[0]):
         if count[k] == 0:
             continue
-        pa = entity_of(ent_ids, ids[k, 0])
-        pb_ = entity_of(ent_ids, ids[k, 1])
-        if pa < 0 or pb_ < 0:
+        pa, pb_ = solid_pair(ent_ids, ent_kind, ent_rank, ids[k, 0], ids[k, 1])
+        if pa < 0 or not active[ent_world[pa]]:
             continue
         i = ent_world[pa]
-        if not active[i] or ent_kind[pa] > 3 or ent_kind[pb_] > 3:
-            continue
-        if ent_rank[pa] > ent_rank[pb_]:
-            pa, pb_ = pb_, pa
-        ra = ent_rank[pa]
-        rb = ent_rank[pb_]
-        if stamp[i, ra, rb] == tick:
+        new = pair_began(stamp, i, ent_rank[pa], ent_rank[pb_], tick)
+        if new < 0:
             continue  # one contact per pair
-        new = stamp[i, ra, rb] != tick - 1
-        stamp[i, ra, rb] = tick
         code = 4 * ent_kind[pa] + ent_kind[pb_]
         touching[i] |= 1 << code
         ea = ent_local[pa]
@@ -339,7 +355,8 @@ def physics_decision(io, dt, substeps, tick, clock, spent, active, agent_rec, ct
                      body_world, body_rec, arena, energy):  # fmt: skip
     """The physics steps of one decision of every world, in one call: per step `physics_substep`, then
     the contacts, the target touches and the guard, as the Python loop over these kernels did.
-    Returns the first world whose guard failed (the steps stop there), -1 if none."""
+    Returns (the first world whose guard failed (the steps stop there), -1 if none; the body records
+    after the last step, a view valid until the next read)."""
     nb = box_world.shape[0]
     changed = np.zeros(nb, dtype=np.bool_)
     before = np.zeros((nb, 3))
@@ -357,5 +374,5 @@ def physics_decision(io, dt, substeps, tick, clock, spent, active, agent_rec, ct
             touch_targets(rec, active, agent_rec, offset, agent_radius, has_target, t_verts, t_norms, t_nv, touched)
         bad = guard_bodies(rec, body_world, body_rec, active, offset, arena)
         if bad >= 0:
-            return bad
-    return -1
+            return bad, rec
+    return -1, rec

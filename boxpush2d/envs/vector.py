@@ -103,17 +103,14 @@ def step_infos(core: Core, mask: np.ndarray) -> dict[str, Any]:
     for key, values in arrays.items():
         if key.startswith("reward/"):
             term = key[7:]
-            if everyone and core.term_everywhere[term]:  # the common case: no mask to apply
-                out[key], out[f"_{key}"] = values.copy(), mask.copy()
-                continue
-            m = mask & core.term_mask[term]
+            m = None if everyone and core.term_everywhere[term] else mask & core.term_mask[term]
         elif key == "box_outside":
             m = mask & cap["outside_goal"]
-        elif everyone:
+        else:
+            m = None if everyone else mask
+        if m is None:  # the common case: every env has the key, no mask to apply
             out[key], out[f"_{key}"] = values.copy(), mask.copy()
             continue
-        else:
-            m = mask
         if not m.any():
             continue
         if values.dtype == object:

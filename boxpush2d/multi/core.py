@@ -41,9 +41,10 @@ from boxpush2d.envs.core import (
     STATE_FIELDS,
     VEL_FIELDS,
     grid_cell,
+    record_index,
     touching_list,
 )
-from boxpush2d.envs.kernels import entity_of, guard_bodies, physics_substep
+from boxpush2d.envs.kernels import guard_bodies, pair_began, physics_substep, solid_pair
 from boxpush2d.errors import ConfigError, PhysicsGuardError
 from boxpush2d.multi.scene import CollabParams, collab_scene
 from boxpush2d.physics import RaySensor, World
@@ -74,21 +75,13 @@ def classify_agent_contacts(ids, count, impulse, ent_ids, ent_world, ent_kind, e
     for k in range(count.shape[0]):
         if count[k] == 0:
             continue
-        pa = entity_of(ent_ids, ids[k, 0])
-        pb_ = entity_of(ent_ids, ids[k, 1])
-        if pa < 0 or pb_ < 0:
+        pa, pb_ = solid_pair(ent_ids, ent_kind, ent_rank, ids[k, 0], ids[k, 1])
+        if pa < 0:
             continue
-        if ent_kind[pa] > 3 or ent_kind[pb_] > 3:
-            continue  # sensor shapes make no contacts
         i = ent_world[pa]
-        if ent_rank[pa] > ent_rank[pb_]:
-            pa, pb_ = pb_, pa
-        ra = ent_rank[pa]
-        rb = ent_rank[pb_]
-        if stamp[i, ra, rb] == tick:
+        new = pair_began(stamp, i, ent_rank[pa], ent_rank[pb_], tick)
+        if new < 0:
             continue
-        new = stamp[i, ra, rb] != tick - 1
-        stamp[i, ra, rb] = tick
         code = 4 * ent_kind[pa] + ent_kind[pb_]
         if ent_kind[pa] == 0:
             s = ent_slot[pa]
@@ -120,8 +113,9 @@ def multi_physics_decision(io, dt, substeps, tick, clock, spent, live, agent_rec
                            worlds_on, arena, energy):  # fmt: skip
     """The physics steps of one decision of every world in one call: per step the core's
     `physics_substep` for every live agent and box, then the contacts per agent and the guard.
-    `ev_start[s]` is where step s's begun contacts start in `ev_slot`. Returns the first world whose
-    guard failed (the steps stop there), -1 if none."""
+    `ev_start[s]` is where step s's begun contacts start in `ev_slot`. Returns (the first world whose
+    guard failed (the steps stop there), -1 if none; the body records after the last step, a view
+    valid until the next read)."""
     nb = box_world.shape[0]
     changed = np.zeros(nb, dtype=np.bool_)
     before = np.zeros((nb, 3))
@@ -138,9 +132,9 @@ def multi_physics_decision(io, dt, substeps, tick, clock, spent, live, agent_rec
                                 touched, box_collided, box_began, ev_slot, ev_code, n_ev)  # fmt: skip
         bad = guard_bodies(rec, body_world, body_rec, worlds_on, offset, arena)
         if bad >= 0:
-            return bad
+            return bad, rec
     ev_start[substeps] = n_ev[0]
-    return -1
+    return -1, rec
 
 
 def in_agent_frame(points: np.ndarray, agents: np.ndarray) -> np.ndarray:
@@ -371,17 +365,7 @@ class MultiCore:
 
     def _refresh(self) -> None:
         """pymunk.batch's record order and the contact entities, after worlds or agents came or went."""
-        self._buf.clear()
-        pb.get_space_bodies(self.space, pb.BodyFields.BODY_ID, self._buf)
-        native = np.frombuffer(self._buf.int_buf(), dtype=np.uintp).astype(np.uint64)
-        order = np.argsort(native)
-        sorted_ids = native[order]
-
-        def rec_of(ids):
-            pos = np.searchsorted(sorted_ids, ids)
-            pos = np.minimum(pos, len(sorted_ids) - 1)
-            return np.where(sorted_ids[pos] == ids, order[pos], -1)
-
+        records, rec_of = record_index(self.space, self._buf)
         loaded = [i for i in range(self.e) if self.worlds[i] is not None]
         k = self.k
         agent_ids = np.zeros(self.e * k, dtype=np.uint64)
@@ -407,7 +391,7 @@ class MultiCore:
         self.ent_ids, self.ent_world = ids[eo], worlds[eo]
         self.ent_kind, self.ent_rank = ents[eo, 1], ents[eo, 2]
         self.ent_slot, self.ent_box = ents[eo, 3], ents[eo, 4]
-        self.io.reserve_velocities(len(native))
+        self.io.reserve_velocities(records)
         self.io.settle()  # pymunk's bookkeeping of the worlds and agents that came and went
         self._dirty = False
 
@@ -457,7 +441,7 @@ class MultiCore:
         ev_start = np.zeros(cfg.decision_period + 1, np.int64)
         changed = np.zeros(e * nb, dtype=bool)
         live = self.live
-        bad = multi_physics_decision(
+        bad, rec = multi_physics_decision(
             self.io.io, dt, cfg.decision_period, self._tick, self._clock, self.physics_seconds, live, self.agent_rec,
             self.ctl_rec, fwd, left, omega, self.max_speed, self.max_omega, self.box_world, self.box_rec, self.offsets,
             self.zone_verts, self.zone_nv, self.zone_mu, self.n_zones, self.floor_mu, self.box_mu, self.box_mass,
@@ -471,7 +455,6 @@ class MultiCore:
             self._box_recs[j // nb][j % nb].mu = self.box_mu[j]
         if bad >= 0:
             raise PhysicsGuardError("; ".join(self.worlds[bad].problems()))
-        rec = self._read()
         for w in self.worlds:
             for _ in range(cfg.decision_period):  # as World.step adds up its clock
                 w.time += dt

@@ -66,28 +66,28 @@ def store_i32(typingctx, addr, value):
     return types.none(types.uint64, types.int32), codegen
 
 
-@intrinsic
-def f64_array_data(typingctx, addr):
-    """The data pointer of the pmFloatArray at `addr` (its `arr` field, after `num` and `max`)."""
+def _array_data(item):
+    """Codegen: the data pointer of the pymunk.batch array at args[0] (its `arr` field, after `num` and
+    `max`), as a pointer to `item`."""
 
     def codegen(context, builder, sig, args):
         field = builder.inttoptr(builder.add(args[0], context.get_constant(types.uint64, 8)),
                                  context.get_value_type(types.CPointer(types.uint64)))  # fmt: skip
-        return builder.inttoptr(builder.load(field), context.get_value_type(types.CPointer(types.float64)))
+        return builder.inttoptr(builder.load(field), context.get_value_type(types.CPointer(item)))
 
-    return types.CPointer(types.float64)(types.uint64), codegen
+    return codegen
+
+
+@intrinsic
+def f64_array_data(typingctx, addr):
+    """The data of the pmFloatArray at `addr`."""
+    return types.CPointer(types.float64)(types.uint64), _array_data(types.float64)
 
 
 @intrinsic
 def u64_array_data(typingctx, addr):
-    """The data pointer of the pmIntArray at `addr` (uintptr_t entries)."""
-
-    def codegen(context, builder, sig, args):
-        field = builder.inttoptr(builder.add(args[0], context.get_constant(types.uint64, 8)),
-                                 context.get_value_type(types.CPointer(types.uint64)))  # fmt: skip
-        return builder.inttoptr(builder.load(field), context.get_value_type(types.CPointer(types.uint64)))
-
-    return types.CPointer(types.uint64)(types.uint64), codegen
+    """The data of the pmIntArray at `addr` (uintptr_t entries)."""
+    return types.CPointer(types.uint64)(types.uint64), _array_data(types.uint64)
 
 
 _I64, _I32, _F64 = ir.IntType(64), ir.IntType(32), ir.DoubleType()
