@@ -167,10 +167,20 @@ class Closed(BaseModel):
             if unknown:
                 raise ValueError("; ".join(unknown_name_message("key", k, known) for k in unknown))
             # Pydantic reads `true` as 1.0 for a number; in a config that is always a mistake.
-            flags = [k for k, v in data.items() if _bool_for_number(cls.model_fields[k].annotation, v)]
+            flags = [
+                k for k, v in data.items() if _holds_bool(v) and _bool_for_number(cls.model_fields[k].annotation, v)
+            ]
             if flags:
                 raise ValueError("; ".join(f"{k}: must be a number, not true/false" for k in flags))
         return data
+
+
+def _holds_bool(value: Any) -> bool:
+    """Whether a bool is in `value` or its lists and tuples, the only places _bool_for_number looks:
+    the cheap test first, since scenes are validated at every reset."""
+    if isinstance(value, bool):
+        return True
+    return isinstance(value, list | tuple) and any(_holds_bool(v) for v in value)
 
 
 def _bool_for_number(tp: Any, value: Any) -> bool:

@@ -16,8 +16,10 @@ NODE_WAIT = 120.0  # [s] the bound on a raylet's start: three of them on two bus
 # Ray's own switches, set while the cluster lives (its processes read them at start, and this one's
 # ENABLE_RAY_CLUSTER at import): every node on the loopback address, and the task workers at the
 # driver's priority (Ray's default nice 15 starves them behind anything else on the machine, which
-# makes a test slow and a benchmark's wall clock a measure of the other load).
-ENVIRON = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0", "RAY_worker_niceness": "0"}
+# makes a test slow and a benchmark's wall clock a measure of the other load), and idle task workers
+# kept up to 4 per node, so that a second driver's workers on a 1-CPU node do not push out the first
+# driver's warm ones (each new one imports torch again: seconds).
+ENVIRON = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0", "RAY_worker_niceness": "0", "RAY_num_workers_soft_limit": "4"}
 
 
 def add_worker(cluster, cpus: int, resource: str = WORKER):

@@ -143,7 +143,7 @@ def _env_config(raw: dict[str, Any]):
 
 
 def _curiosity_config(raw: dict[str, Any]):
-    from boxpush2d.training.curiosity import CuriosityConfig
+    from boxpush2d.training.config import CuriosityConfig
 
     return CuriosityConfig
 
@@ -257,8 +257,7 @@ def _check_env(cfg: RunConfig, variant: str, evaluation: StudyEval) -> None:
     """Build the env, every evaluation scene, the curriculum and the curiosity config now: a bad
     value fails here (and at --dry-run), not in a worker after every run has trained."""
     from boxpush2d.multi import is_multi, parallel_env
-    from boxpush2d.training.curiosity import CuriosityConfig
-    from boxpush2d.training.train import load_run_curriculum
+    from boxpush2d.training.config import CuriosityConfig, load_run_curriculum
 
     try:
         load_run_curriculum(cfg)

@@ -46,9 +46,60 @@ _RESERVED = {
 }
 
 
-def hyperparameter_names(algo: str) -> list[str]:
+def signature_hyperparameters(algo: str) -> list[str]:
+    """The keyword arguments of the algorithm's constructor that a run config may set (imports torch)."""
     params = inspect.signature(algo_class(algo).__init__).parameters
     return sorted(k for k in params if k not in _RESERVED and k != "self")
+
+
+# signature_hyperparameters of the pinned SB3 / sb3-contrib, written out so that validating a config
+# (a study's driver, `boxpush2d check`) does not import torch, which costs seconds in every fresh
+# process; tests/training/test_run_checks.py holds it equal to the signatures.
+HYPERPARAMETERS: dict[str, tuple[str, ...]] = {
+    "ppo": ("batch_size", "clip_range", "clip_range_vf", "ent_coef", "gae_lambda", "gamma", "learning_rate",
+            "max_grad_norm", "n_epochs", "n_steps", "normalize_advantage", "rollout_buffer_class",
+            "rollout_buffer_kwargs", "sde_sample_freq", "stats_window_size", "target_kl", "use_sde", "vf_coef"),
+    "sac": ("action_noise", "batch_size", "buffer_size", "ent_coef", "gamma", "gradient_steps", "learning_rate",
+            "learning_starts", "n_steps", "optimize_memory_usage", "replay_buffer_class", "replay_buffer_kwargs",
+            "sde_sample_freq", "stats_window_size", "target_entropy", "target_update_interval", "tau",
+            "train_freq", "use_sde", "use_sde_at_warmup"),
+    "dqn": ("batch_size", "buffer_size", "exploration_final_eps", "exploration_fraction", "exploration_initial_eps",
+            "gamma", "gradient_steps", "learning_rate", "learning_starts", "max_grad_norm", "n_steps",
+            "optimize_memory_usage", "replay_buffer_class", "replay_buffer_kwargs", "stats_window_size",
+            "target_update_interval", "tau", "train_freq"),
+    "recurrent_ppo": ("batch_size", "clip_range", "clip_range_vf", "ent_coef", "gae_lambda", "gamma",
+                      "learning_rate", "max_grad_norm", "n_epochs", "n_steps", "normalize_advantage",
+                      "sde_sample_freq", "stats_window_size", "target_kl", "use_sde", "vf_coef"),
+}  # fmt: skip
+
+
+def hyperparameter_names(algo: str) -> list[str]:
+    return list(HYPERPARAMETERS[algo])
+
+
+class CuriosityConfig(Closed):
+    """The curiosity reward signal; names follow ML-Agents' `reward_signals.curiosity`."""
+
+    strength: Annotated[float, Field(ge=0)] = 0.02  # weight of the intrinsic reward
+    # SB3's PPO has one value head, so extrinsic and intrinsic rewards share the learner's gamma;
+    # this field is not used and is kept so that ML-Agents-style files load unchanged.
+    gamma: Annotated[float, Field(gt=0, le=1)] = 0.99
+    encoding_size: Annotated[int, Field(ge=1)] = 64  # width of phi(s)
+    learning_rate: Annotated[float, Field(gt=0)] = 3e-4
+    # beta: the forward loss's share of the ICM loss; the inverse loss gets 1 - beta.
+    forward_weight: Annotated[float, Field(ge=0, le=1)] = 0.2
+    batch_size: Annotated[int, Field(ge=1)] = 256  # transitions per gradient step
+    train_every: Annotated[int, Field(ge=1)] = 128  # [vec-env steps] between trainings
+    # Passes over the transitions collected since the last training (ML-Agents' num_epoch); a pass
+    # is ceil(new transitions / batch_size) gradient steps on minibatches from the whole buffer.
+    epochs: Annotated[int, Field(ge=1)] = 3
+    buffer_size: Annotated[int, Field(ge=1)] = 10240  # [transitions] ring buffer
+
+    @model_validator(mode="after")
+    def _batch_fits_buffer(self) -> CuriosityConfig:
+        if self.batch_size > self.buffer_size:
+            raise ValueError(f"batch_size ({self.batch_size}) must not exceed buffer_size ({self.buffer_size})")
+        return self
 
 
 def check_env_id(env_id: str) -> str:
@@ -237,7 +288,7 @@ class EvalConfig(Closed):
 
 
 class IntrinsicConfig(Closed):
-    curiosity: dict[str, Any] | None = None  # fields of training.curiosity.CuriosityConfig
+    curiosity: dict[str, Any] | None = None  # fields of CuriosityConfig
 
 
 class RunConfig(Closed):
@@ -313,3 +364,14 @@ def load_run_config(path: str | Path, overrides: dict[str, Any] | None = None) -
         raise ConfigError(["a run config must be a mapping of keys"], str(path))
     raw.update({k: v for k, v in (overrides or {}).items() if v is not None})
     return parse_model(RunConfig, raw, str(path))
+
+
+def load_run_curriculum(cfg: RunConfig):
+    """The run's curriculum (from its file or inline), or None."""
+    if cfg.curriculum is None:
+        return None
+    from boxpush2d.curriculum import Curriculum, load_curriculum
+
+    if isinstance(cfg.curriculum, str):
+        return load_curriculum(cfg.curriculum)
+    return Curriculum.from_dict(cfg.curriculum, source="run config curriculum")

@@ -27,44 +27,19 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Any
 
 import numpy as np
 import torch
 from gymnasium import spaces
-from pydantic import Field, model_validator
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
-from boxpush2d.config import Closed, parse_model
+from boxpush2d.config import parse_model
 from boxpush2d.errors import ConfigError
+from boxpush2d.training.config import CuriosityConfig
 
 # ML-Agents' scale of the ICM loss; Adam's steps ignore a constant factor except near its epsilon.
 LOSS_MULTIPLIER = 10.0
-
-
-class CuriosityConfig(Closed):
-    """The curiosity reward signal; names follow ML-Agents' `reward_signals.curiosity`."""
-
-    strength: Annotated[float, Field(ge=0)] = 0.02  # weight of the intrinsic reward
-    # SB3's PPO has one value head, so extrinsic and intrinsic rewards share the learner's gamma;
-    # this field is not used and is kept so that ML-Agents-style files load unchanged.
-    gamma: Annotated[float, Field(gt=0, le=1)] = 0.99
-    encoding_size: Annotated[int, Field(ge=1)] = 64  # width of phi(s)
-    learning_rate: Annotated[float, Field(gt=0)] = 3e-4
-    # beta: the forward loss's share of the ICM loss; the inverse loss gets 1 - beta.
-    forward_weight: Annotated[float, Field(ge=0, le=1)] = 0.2
-    batch_size: Annotated[int, Field(ge=1)] = 256  # transitions per gradient step
-    train_every: Annotated[int, Field(ge=1)] = 128  # [vec-env steps] between trainings
-    # Passes over the transitions collected since the last training (ML-Agents' num_epoch); a pass
-    # is ceil(new transitions / batch_size) gradient steps on minibatches from the whole buffer.
-    epochs: Annotated[int, Field(ge=1)] = 3
-    buffer_size: Annotated[int, Field(ge=1)] = 10240  # [transitions] ring buffer
-
-    @model_validator(mode="after")
-    def _batch_fits_buffer(self) -> CuriosityConfig:
-        if self.batch_size > self.buffer_size:
-            raise ValueError(f"batch_size ({self.batch_size}) must not exceed buffer_size ({self.buffer_size})")
-        return self
 
 
 def _mlp(n_in: int, hidden: int, n_out: int, out_act: bool) -> torch.nn.Sequential:

@@ -21,7 +21,13 @@ from boxpush2d.episodes import save_trajectory
 from boxpush2d.errors import BoxPushError, ConfigError
 from boxpush2d.files import RunDir, atomic_path, write_text_atomic
 from boxpush2d.multi import is_multi
-from boxpush2d.training.config import RunConfig, algo_class, check_algo_action_space, load_run_config
+from boxpush2d.training.config import (
+    RunConfig,
+    algo_class,
+    check_algo_action_space,
+    load_run_config,
+    load_run_curriculum,
+)
 from boxpush2d.training.evaluate import evaluate, model_policy, write_csv
 from boxpush2d.training.models import load_model, policy_name
 from boxpush2d.training.normalize import NormStats, RunningNorm
@@ -596,17 +602,6 @@ class Learner:
 
     def close(self) -> None:
         self.venv.close()
-
-
-def load_run_curriculum(cfg: RunConfig):
-    """The run's curriculum (from its file or inline), or None."""
-    if cfg.curriculum is None:
-        return None
-    from boxpush2d.curriculum import Curriculum, load_curriculum
-
-    if isinstance(cfg.curriculum, str):
-        return load_curriculum(cfg.curriculum)
-    return Curriculum.from_dict(cfg.curriculum, source="run config curriculum")
 
 
 def _curriculum_callback(cfg: RunConfig, run_dir: Path, state: dict | None):

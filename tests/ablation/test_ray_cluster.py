@@ -1,11 +1,12 @@
 """Studies on a multi-node Ray cluster (a head and worker raylets on this machine,
 boxpush2d.ablation.cluster): placement across nodes and equality with the local backend, both storage
-modes, a worker node lost mid-study, the driver SIGKILLed and the same command rerun. Every study is
+modes, an orphaned attempt fenced off, a worker node lost mid-study, the driver SIGKILLed and the same
+command rerun. Every study is
 checked by check_study: the store's PRAGMA integrity_check and the artifacts of every finished run.
 
 `make test` runs the short version: one cluster for the module (a head that drives and runs nothing,
 two workers of 1 CPU), one in-process driver for the module's studies (their task workers and torch
-start once) and tiny runs (4 in the killed-driver test). BOXPUSH2D_RAY_LONG=1 (or BOXPUSH2D_FULL=1)
+start once) and tiny runs (3 in the killed-driver test). BOXPUSH2D_RAY_LONG=1 (or BOXPUSH2D_FULL=1)
 runs the long version: workers of 1 and 2 CPUs, more seeds, longer runs."""
 
 from __future__ import annotations
@@ -90,7 +91,10 @@ def _worker_ids(cluster) -> set[str]:
 
 
 def test_a_study_runs_across_nodes_with_the_local_backends_records(tiny_study, tmp_path, driver):
-    remote = run_study(_study(tiny_study), tmp_path / "ray", backend="ray", progress=False, resource=WORKER)
+    """In archive storage (the run folders come back through the object store); the killed-driver and
+    lost-node tests run in shared storage."""
+    remote = run_study(_study(tiny_study), tmp_path / "ray", backend="ray", progress=False, resource=WORKER,
+                       storage="archive")  # fmt: skip
     local = run_study(_study(tiny_study, LOCAL_SEEDS), tmp_path / "local", workers=min(2, len(LOCAL_SEEDS)),
                       progress=False)  # fmt: skip
     with Store(local / "results.sqlite") as a, Store(remote / "results.sqlite") as b:
@@ -107,13 +111,8 @@ def test_a_study_runs_across_nodes_with_the_local_backends_records(tiny_study, t
         check_study(remote, b)
 
 
-def test_archive_storage_brings_the_run_folders_back_through_the_object_store(tiny_study, tmp_path, driver):
-    study = _study(tiny_study, seeds=(0,))
-    out = run_study(study, tmp_path / "ray", backend="ray", progress=False, resource=WORKER, storage="archive")
-    with Store(out / "results.sqlite") as store:
-        assert store.counts()["done"] == 2
-        check_study(out, store)
-    # a limit smaller than any packed run: a clear error naming it, the traceback whole in the store
+def test_an_archive_over_its_limit_fails_its_run_with_a_clear_error(tiny_study, tmp_path, driver):
+    """A limit smaller than any packed run: a clear error naming it, the traceback whole in the store."""
     small = _study(tiny_study, seeds=(0,), variants={"full": {}})
     small = run_study(small, tmp_path / "small", backend="ray", progress=False, resource=WORKER,
                       storage="archive", archive_limit_mb=0.001)  # fmt: skip
@@ -127,13 +126,65 @@ def test_archive_storage_brings_the_run_folders_back_through_the_object_store(ti
         check_study(small, store)
 
 
-def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, cluster):
-    study = _study(tiny_study, seeds=SEEDS if LONG else (0, 1))  # 4 runs short: one done, the rest to redo
+def test_an_orphaned_attempt_on_a_worker_node_cannot_commit_over_the_current_one(tiny_study, tmp_path, driver):
+    """The fence across nodes: an attempt whose token the store has replaced (its driver died and a
+    resumed one handed the run out again) trains on a worker and is refused at commit; the current
+    attempt, on the other worker, commits, and its folder stays as it was."""
+    from boxpush2d.ablation.runner import execute_remote
+    from boxpush2d.ablation.study import expand, load_study
+
+    spec, base, _ = load_study(_study(tiny_study, seeds=(0,), variants={"full": {}}))
+    run = expand(spec, base)[0]
+    run_dir = tmp_path / "runs" / run.id
+    args = (run.id, run.config.model_dump(mode="json"), str(run_dir), spec.eval.model_dump(mode="json"))
+    task = ray.remote(num_cpus=1, max_retries=0, resources={WORKER: 1})(execute_remote)
+    artifacts.set_fence(run_dir, "old")
+    orphan = task.remote(*args, "old", "shared", 0)
+    artifacts.set_fence(run_dir, "new")  # the resumed driver's attempt, while the orphan trains
+    current = ray.get(task.remote(*args, "new", "shared", 0), timeout=WAIT)
+    assert current["ok"] and not current["fenced"], current.get("error")
+    committed = {p.name: p.stat().st_mtime_ns for p in run_dir.iterdir()}
+    stale = ray.get(orphan, timeout=WAIT)
+    assert stale["ok"] and stale["fenced"] and stale["node"] in _worker_ids(driver)
+    assert (run_dir / artifacts.ATTEMPT).read_text() == "new"
+    assert {p.name: p.stat().st_mtime_ns for p in run_dir.iterdir()} == committed  # untouched by the orphan
+    assert not artifacts.staging_dir(run_dir, "old").exists()  # its work thrown away
+
+
+def test_a_task_that_raises_is_a_failure_with_its_traceback_and_a_dead_worker_a_loss(driver):
+    """The driver tells the two apart: a run whose task raised on its worker is failed with the remote
+    traceback whole (a retry elsewhere would raise again); a dead worker or node loses the attempt."""
+    from boxpush2d.ablation.runner import ray_failure
+
+    @ray.remote(num_cpus=1, max_retries=0)
+    def boom():
+        raise ValueError("no boxpush2d on this worker")
+
+    with pytest.raises(ray.exceptions.RayError) as info:
+        ray.get(boom.remote(), timeout=WAIT)
+    lost, text = ray_failure(info.value)
+    assert not lost and text.startswith("ray::boom()") and "\x1b" not in text  # Ray's header, no colours
+    assert 'test_ray_cluster.py", line' in text and "in boom" in text  # the remote frames
+    assert text.rstrip().endswith("ValueError: no boxpush2d on this worker")
+    lost, text = ray_failure(ray.exceptions.WorkerCrashedError())
+    assert lost and text.startswith("WorkerCrashedError: ") and "\n" not in text
+
+
+def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, driver):
+    """The README's command in a fresh driver process, SIGKILLed mid-study, then the same command again.
+    Short, the rerun goes through the CLI in this process, the module's driver of the same cluster, whose
+    task workers are warm (a fresh driver's workers would each import torch again: about 15 s); long,
+    it is a second fresh process that finds the cluster through RAY_ADDRESS."""
+    three = {"full": {}, "rays_4": {"env.kwargs.sensors.agent.n_rays": 4},
+             "rays_6": {"env.kwargs.sensors.agent.n_rays": 6}}  # fmt: skip
+    study = _study(tiny_study, seeds=SEEDS) if LONG else _study(tiny_study, seeds=(0,), variants=three)
+    # 3 runs short: two start on the two workers, the driver dies at the first done, the rest are redone
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "boxpush2d", "ablate", str(study), "--out", str(out), *CLUSTER_FLAGS,
-           "--no-progress"]  # fmt: skip
-    env = {**os.environ, "RAY_ADDRESS": cluster.address}  # the first driver finds the cluster as Ray users do
-    proc = subprocess.Popen(cmd, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    args = ["ablate", str(study), "--out", str(out), *CLUSTER_FLAGS, "--no-progress"]
+    env = {k: v for k, v in os.environ.items() if k != "RAY_ADDRESS"}
+    # the first driver finds the cluster with --address auto (the head wrote its address file)
+    proc = subprocess.Popen([sys.executable, "-m", "boxpush2d", *args, "--address", "auto"], env=env,
+                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)  # fmt: skip
     deadline = time.monotonic() + WAIT
     try:
         while time.monotonic() < deadline and status_counts(out / "results.sqlite").get("done", 0) < 1:
@@ -146,16 +197,39 @@ def test_a_killed_driver_resumes_on_the_same_cluster(tiny_study, tmp_path, clust
     with Store(out / "results.sqlite") as store:
         before = {r.id: (r.seconds, r.attempts, r.node) for r in store.runs("done")}
         assert 1 <= len(before) < len(store.runs()), "the driver was not killed mid-study"
-    env.pop("RAY_ADDRESS")  # the rerun finds it with --address auto (the head wrote its address file)
-    again = subprocess.run([*cmd, "--address", "auto"], env=env, capture_output=True, text=True,
-                           timeout=WAIT)  # fmt: skip
-    assert again.returncode == 0, again.stderr[-3000:]
+    if LONG:
+        again = subprocess.run([sys.executable, "-m", "boxpush2d", *args],
+                               env={**env, "RAY_ADDRESS": driver.address}, capture_output=True, text=True,
+                               timeout=WAIT)  # fmt: skip
+        assert again.returncode == 0, again.stderr[-3000:]
+    else:
+        from typer.testing import CliRunner
+
+        from boxpush2d.cli import app
+
+        again = CliRunner().invoke(app, [*args, "--address", "auto"])
+        assert again.exit_code == 0, again.output[-3000:]
     with Store(out / "results.sqlite") as store:
         assert store.counts()["done"] == len(store.runs())
         after = {r.id: (r.seconds, r.attempts, r.node) for r in store.runs()}
         assert all(after[k] == v for k, v in before.items())  # finished runs kept, not redone
         assert any(a > 1 for _, a, _ in (after[k] for k in after if k not in before))  # interrupted: redone
         check_study(out, store)
+
+
+def test_the_driver_finds_its_cluster_as_rays_users_expect(monkeypatch):
+    """--address wins, then RAY_ADDRESS; with neither, a local Ray of the workers' CPUs (never a
+    cluster that happens to run on this machine)."""
+    from boxpush2d.ablation.runner import ray_init
+
+    calls = []
+    monkeypatch.setattr(ray, "init", lambda **kw: calls.append(kw))
+    monkeypatch.setenv("RAY_ADDRESS", "10.0.0.1:6379")
+    ray_init("auto", 2)
+    ray_init(None, 2)
+    monkeypatch.delenv("RAY_ADDRESS")
+    ray_init(None, 3)
+    assert [c["address"] for c in calls] == ["auto", "10.0.0.1:6379", "local"] and calls[2]["num_cpus"] == 3
 
 
 def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, tmp_path, driver):
@@ -203,25 +277,6 @@ def test_a_lost_worker_node_retries_its_runs_and_counts_none_twice(tiny_study, t
         twice = "SELECT run_id, timesteps, metric FROM curves GROUP BY run_id, timesteps, metric HAVING COUNT(*) > 1"
         assert store.db.execute(twice).fetchall() == []
         check_study(out, store)
-
-
-def test_a_task_that_raises_is_a_failure_with_its_traceback_and_a_dead_worker_a_loss(driver):
-    """The driver tells the two apart: a run whose task raised on its worker is failed with the remote
-    traceback whole (a retry elsewhere would raise again); a dead worker or node loses the attempt."""
-    from boxpush2d.ablation.runner import ray_failure
-
-    @ray.remote(num_cpus=1, max_retries=0)
-    def boom():
-        raise ValueError("no boxpush2d on this worker")
-
-    with pytest.raises(ray.exceptions.RayError) as info:
-        ray.get(boom.remote(), timeout=WAIT)
-    lost, text = ray_failure(info.value)
-    assert not lost and text.startswith("ray::boom()") and "\x1b" not in text  # Ray's header, no colours
-    assert 'test_ray_cluster.py", line' in text and "in boom" in text  # the remote frames
-    assert text.rstrip().endswith("ValueError: no boxpush2d on this worker")
-    lost, text = ray_failure(ray.exceptions.WorkerCrashedError())
-    assert lost and text.startswith("WorkerCrashedError: ") and "\n" not in text
 
 
 def test_the_readmes_cluster_commands_are_the_tests(tmp_path):

@@ -97,3 +97,29 @@ def test_resume_refuses_a_changed_config_and_resumes_the_same_way_every_time(tmp
         assert result.exit_code == 0, result.output
     for key in ("train/loss", "rollout/ep_rew_mean", "train/approx_kl"):
         assert _progress(run, key) == _progress(copy, key) and _progress(run, key)
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "dqn", "recurrent_ppo"])
+def test_the_written_out_hyperparameters_are_the_algorithms_signatures(algo):
+    from boxpush2d.training.config import ALGOS, HYPERPARAMETERS, signature_hyperparameters
+
+    assert set(HYPERPARAMETERS) == set(ALGOS)
+    assert list(HYPERPARAMETERS[algo]) == signature_hyperparameters(algo)
+
+
+def test_validating_a_run_config_and_a_study_imports_no_torch(tmp_path):
+    """A study's driver (and `--dry-run`) validates every run's config and env without torch: its
+    import costs seconds in each fresh process."""
+    import subprocess
+    import sys
+
+    from tests.ablation.conftest import write_tiny_study
+
+    study = write_tiny_study(tmp_path / "study.yaml")
+    code = ("import sys; from boxpush2d.training.config import load_run_config; "
+            "from boxpush2d.ablation.study import expand, load_study; "
+            f"load_run_config('configs/push_easy.yaml'); spec, base, _ = load_study('{study}'); "
+            "assert len(expand(spec, base)) == 4; print('torch' in sys.modules)")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=Path(__file__).parents[2])  # fmt: skip
+    assert out.stdout.strip() == "False", out.stderr
