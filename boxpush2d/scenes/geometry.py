@@ -88,8 +88,20 @@ def _project(poly: np.ndarray, axis: np.ndarray) -> tuple[float, float]:
     return float(d.min()), float(d.max())
 
 
+_SLACK = 1e-9  # [m] beyond rounding: a bounding-box test never decides a case the exact test would not
+
+
+def _boxes_apart(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether the bounding boxes of `a` and `b` are apart on x or y (by more than _SLACK)."""
+    return bool(np.any(a.min(axis=0) > b.max(axis=0) + _SLACK) or np.any(b.min(axis=0) > a.max(axis=0) + _SLACK))
+
+
 def polygons_overlap(a: np.ndarray, b: np.ndarray, margin: float = 0.0) -> bool:
     """True when convex polygons `a` and `b` come closer than `margin` (SAT, edge normals)."""
+    # Apart bounding boxes: apart polygons, which SAT separates too. Only without a margin: SAT's
+    # projected gap along edge normals can be smaller than the boxes' gap.
+    if margin == 0.0 and _boxes_apart(a, b):
+        return False
     for poly in (a, b):
         edges = following(poly) - poly
         normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
@@ -115,6 +127,10 @@ def point_polygon_distance(point, poly: np.ndarray) -> float:
 
 
 def circle_polygon_overlap(center, radius: float, poly: np.ndarray, margin: float = 0.0) -> bool:
+    reach = radius + margin + _SLACK  # a centre this far outside the polygon's bounding box is farther from it
+    c = np.asarray(center, dtype=float)
+    if np.any(c < poly.min(axis=0) - reach) or np.any(c > poly.max(axis=0) + reach):
+        return False
     return point_polygon_distance(center, poly) < radius + margin
 
 

@@ -55,7 +55,9 @@ class OccupancyGrid:
     def components(self, clearance: float, clearance_map: np.ndarray | None = None) -> np.ndarray:
         """Labels of the 4-connected regions where a disc of radius `clearance` fits (0: none)."""
         cmap = self.clearance() if clearance_map is None else clearance_map
-        labels, _ = ndimage.label(cmap >= clearance)
+        # OpenCV's labelling numbers the regions as scipy.ndimage.label does (raster order of their
+        # first cell; tests/scenes/test_occupancy.py holds them equal) in about half the time
+        _, labels = cv2.connectedComponents((cmap >= clearance).astype(np.uint8), connectivity=4, ltype=cv2.CV_32S)
         return labels
 
     def centres(self) -> np.ndarray:

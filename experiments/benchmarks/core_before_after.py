@@ -1,14 +1,16 @@
 """Benchmark: the batched core's SB3 face at two commits, side by side in one run.
 
     PYTHONPATH=. python experiments/benchmarks/core_before_after.py --before REV [--after REV]
-        [--envs 8 64] [--steps 2000] [--rounds 3] [--json experiments/benchmarks/core_before_after.json]
+        [--measure steps|resets] [--envs 8 64] [--steps 2000] [--rounds 3]
+        [--json experiments/benchmarks/core_before_after.json]
 
 Checks out each commit into a temporary git worktree and, alternating between them round by round,
 steps `boxpush2d/Push-v0` through `make_batched_vec_env` (the VecEnv PPO trains on) in a fresh
 subprocess with seeded random discrete actions, resets included (each env's episode ends at its
 `max_steps` or on success). Reports env steps per second per commit and N, the median over rounds,
 and their ratio. Absolute speeds differ between machines and moments: only the ratio of one run
-compares.
+compares. `--measure resets` times resets instead: in a core of N worlds after a short rollout,
+`--steps` single-world resets in turn with fixed seeds (as autoreset does them), as resets per second.
 """
 
 from __future__ import annotations
@@ -41,12 +43,29 @@ for a in acts[50:]:
     venv.step(a)
 print(steps * n / (time.perf_counter() - start))
 """
+RESET_PROBE = """
+import sys, time
+import numpy as np
+import boxpush2d
+from boxpush2d.bench import env_kwargs
+from boxpush2d.envs.vector import BatchedVectorEnv
+n, resets = int(sys.argv[1]), int(sys.argv[2])
+venv = BatchedVectorEnv("boxpush2d/Push-v0", n, **env_kwargs(12))
+venv.reset(seed=0)
+for a in np.random.default_rng(0).integers(0, 6, (20, n)):
+    venv.step(a)
+start = time.perf_counter()
+for k in range(resets):
+    venv.core.reset([k % n], seeds=[1000 + k])
+print(resets / (time.perf_counter() - start))
+"""
+PROBES = {"steps": PROBE, "resets": RESET_PROBE}
 
 
-def rate(tree: Path, n: int, steps: int) -> float:
+def rate(tree: Path, n: int, steps: int, measure: str = "steps") -> float:
     env = {**os.environ, "PYTHONPATH": str(tree)}
-    out = subprocess.run([sys.executable, "-c", PROBE, str(n), str(steps)], cwd=tree, env=env, capture_output=True,
-                         text=True, check=True)  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", PROBES[measure], str(n), str(steps)], cwd=tree, env=env,
+                         capture_output=True, text=True, check=True)  # fmt: skip
     return float(out.stdout.strip().splitlines()[-1])
 
 
@@ -54,6 +73,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--before", required=True)
     ap.add_argument("--after", default="HEAD")
+    ap.add_argument("--measure", choices=sorted(PROBES), default="steps")
     ap.add_argument("--envs", type=int, nargs="+", default=[8, 64])
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--rounds", type=int, default=3)
@@ -76,13 +96,15 @@ def main() -> None:
                 runs: dict[str, list[float]] = {name: [] for name in trees}
                 for r in range(args.rounds):
                     for name, tree in trees.items():
-                        runs[name].append(rate(tree, n, max(50, args.steps // n * 8)))
+                        count = args.steps if args.measure == "resets" else max(50, args.steps // n * 8)
+                        runs[name].append(rate(tree, n, count, args.measure))
                     print(f"N={n} round {r + 1}: " + ", ".join(f"{k} {v[-1]:.0f}" for k, v in runs.items()),
                           file=sys.stderr)  # fmt: skip
                 med = {k: statistics.median(v) for k, v in runs.items()}
-                rows.append({"num_envs": n, "before_steps_per_s": med["before"], "after_steps_per_s": med["after"],
+                unit = f"{args.measure}_per_s"
+                rows.append({"num_envs": n, f"before_{unit}": med["before"], f"after_{unit}": med["after"],
                              "after_vs_before": med["after"] / med["before"], "rounds": runs})  # fmt: skip
-                print(f"N={n}: before {med['before']:.0f}, after {med['after']:.0f} env steps/s: "
+                print(f"N={n}: before {med['before']:.0f}, after {med['after']:.0f} {args.measure}/s: "
                       f"{med['after'] / med['before']:.2f}x")  # fmt: skip
         finally:
             for tree in trees.values():
@@ -90,7 +112,8 @@ def main() -> None:
     if args.json:
         out = {
             "env_id": "boxpush2d/Push-v0",
-            "face": "make_batched_vec_env (SB3)",
+            "face": "make_batched_vec_env (SB3)" if args.measure == "steps" else "BatchedVectorEnv core resets",
+            "measure": args.measure,
             "commits": revs,
             "rows": rows,
             "command": "PYTHONPATH=. python experiments/benchmarks/core_before_after.py " + " ".join(sys.argv[1:]),
