@@ -128,6 +128,18 @@ def main() -> None:
             [[x["num_envs"], f"{x['before_steps_per_s']:.0f}", f"{x['after_steps_per_s']:.0f}",
               f"{x['after_vs_before']:.2f}"] for x in r["rows"]],
         )  # fmt: skip
+    resets = HERE / "reset_before_after.json"
+    if resets.exists():
+        r = json.loads(resets.read_text())
+        lines += section(
+            f"{r['env_id']}: one world's reset in a core of N worlds at two commits ({r['commits']['before'][:7]}; "
+            f"{r['commits']['after'][:7]}: OpenCV's region labelling in the dead-end check, bounding-box shortcuts "
+            f"in the overlap checks, a cheaper bool check in scene validation), alternated in one run, median of "
+            f"rounds (`{r['command']}`):",
+            ["N", "before resets/s", "after resets/s", "after / before"],
+            [[x["num_envs"], f"{x['before_resets_per_s']:.0f}", f"{x['after_resets_per_s']:.0f}",
+              f"{x['after_vs_before']:.2f}"] for x in r["rows"]],
+        )  # fmt: skip
     multi = HERE / "multi_core_speed.json"
     if multi.exists():
         r = json.loads(multi.read_text())
