@@ -117,27 +117,26 @@ def main() -> None:
                 for n, x in r["summary"].items()
             ],
         )  # fmt: skip
-    versions = HERE / "core_before_after.json"
-    if versions.exists():
-        r = json.loads(versions.read_text())
+    # core_before_after.py's two files: what each pair of commits changed, then the table of its measure
+    for name, unit, caption in (
+        ("core_before_after.json", "steps",
+         "{env_id} through {face} at two commits ({before}: the Python loop over a decision's physics steps; "
+         "{after}: one compiled call), alternated in one run, resets included"),
+        ("reset_before_after.json", "resets",
+         "{env_id}: one world's reset in a core of N worlds at two commits ({before}; {after}: OpenCV's region "
+         "labelling in the dead-end check, bounding-box shortcuts in the overlap checks, a cheaper bool check in "
+         "scene validation), alternated in one run"),
+    ):  # fmt: skip
+        path = HERE / name
+        if not path.exists():
+            continue
+        r = json.loads(path.read_text())
+        text = caption.format(env_id=r["env_id"], face=r["face"], before=r["commits"]["before"][:7],
+                              after=r["commits"]["after"][:7])  # fmt: skip
         lines += section(
-            f"{r['env_id']} through {r['face']} at two commits ({r['commits']['before'][:7]}: the Python loop over a "
-            f"decision's physics steps; {r['commits']['after'][:7]}: one compiled call), alternated in one run, resets "
-            f"included, median of rounds (`{r['command']}`):",
-            ["N", "before steps/s", "after steps/s", "after / before"],
-            [[x["num_envs"], f"{x['before_steps_per_s']:.0f}", f"{x['after_steps_per_s']:.0f}",
-              f"{x['after_vs_before']:.2f}"] for x in r["rows"]],
-        )  # fmt: skip
-    resets = HERE / "reset_before_after.json"
-    if resets.exists():
-        r = json.loads(resets.read_text())
-        lines += section(
-            f"{r['env_id']}: one world's reset in a core of N worlds at two commits ({r['commits']['before'][:7]}; "
-            f"{r['commits']['after'][:7]}: OpenCV's region labelling in the dead-end check, bounding-box shortcuts "
-            f"in the overlap checks, a cheaper bool check in scene validation), alternated in one run, median of "
-            f"rounds (`{r['command']}`):",
-            ["N", "before resets/s", "after resets/s", "after / before"],
-            [[x["num_envs"], f"{x['before_resets_per_s']:.0f}", f"{x['after_resets_per_s']:.0f}",
+            f"{text}, median of rounds (`{r['command']}`):",
+            ["N", f"before {unit}/s", f"after {unit}/s", "after / before"],
+            [[x["num_envs"], f"{x[f'before_{unit}_per_s']:.0f}", f"{x[f'after_{unit}_per_s']:.0f}",
               f"{x['after_vs_before']:.2f}"] for x in r["rows"]],
         )  # fmt: skip
     multi = HERE / "multi_core_speed.json"
