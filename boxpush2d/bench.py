@@ -23,7 +23,8 @@ and each batch size N, on the same scenes, seeds, actions and substeps:
 
 Actions are drawn before timing; the ways of stepping alternate over several rounds and the median
 is kept, so that a busy machine slows each alike. The `aims` block holds issue 13's aims, each
-with its measured value and whether it is met.
+with its measured value and whether it is met; evaluation against training time is read from the
+committed runs of experiments/benchmarks/ppo_time_to_success.py (run from a repository checkout).
 """
 
 from __future__ import annotations
@@ -51,6 +52,7 @@ AIMS = {
     "core_vs_physics": 0.4,  # the core >= 40% of the physics-only limit (the faster way)
     "core_vs_single_envs": 8.0,  # the core >= 8x N single envs in SyncVectorEnv
     "ppo_vs_ceiling": 0.8,  # PPO on the core >= 80% of PPO on a free env with the same spaces
+    "eval_vs_train": 0.2,  # evaluation time <= 20% of training time, on the way to a success target
 }
 
 
@@ -442,9 +444,32 @@ def _aims(result: dict[str, Any]) -> dict[str, Any]:
             "value": v,
             "met": v >= AIMS["ppo_vs_ceiling"],
         }
-    out["evaluation time <= 0.2 of training time (ppo_time_to_success.py)"] = {
-        "value": None, "met": None, "note": "measured by experiments/benchmarks/ppo_time_to_success.py, not here"}  # fmt: skip
+    out["evaluation time <= 0.2 of training time (ppo_time_to_success.py)"] = eval_vs_train()
     return out
+
+
+def eval_vs_train(folder: Path = Path("experiments/benchmarks")) -> dict[str, Any]:
+    """The aim from the committed runs of experiments/benchmarks/ppo_time_to_success.py (it trains to a
+    success target, too long for the bench): the largest evaluation / training time of those that
+    reached their target; the others are named, since their training time to the target is unknown."""
+    ratios, unreached = {}, []
+    for path in sorted(folder.glob("ppo_time_to_*.json")):
+        r = json.loads(path.read_text())
+        if r.get("reached") and r.get("train_seconds_to_target"):
+            ratios[path.name] = r["eval_seconds"] / r["train_seconds_to_target"]
+        else:
+            unreached.append(path.name)
+    if not ratios:
+        return {
+            "value": None,
+            "met": None,
+            "note": f"no run of ppo_time_to_success.py that reached its target in {folder}",
+        }
+    v = max(ratios.values())
+    note = "from " + ", ".join(f"{k} ({x:.3f})" for k, x in ratios.items())
+    if unreached:
+        note += "; not reached within their budgets: " + ", ".join(unreached)
+    return {"value": v, "met": v <= AIMS["eval_vs_train"], "note": note}
 
 
 def _command() -> str:

@@ -203,6 +203,8 @@ def bench_lines(path: Path) -> list[str]:
     for name, aim in r["aims"].items():
         value = "-" if aim["value"] is None else f"{aim['value']:.3g}"
         met = aim.get("note", "-") if aim["met"] is None else ("met" if aim["met"] else "not met")
+        if aim["met"] is not None and aim.get("note"):
+            met += f" ({aim['note']})"
         out.append(f"| {name} | {value} | {met} |")
     return out
 

@@ -6,6 +6,8 @@ registered task; gymnasium's next-step and same-step autoreset; SB3's convention
 DummyVecEnv of Monitor-wrapped single envs; the curriculum's parameter channel; PPO on the adapter.
 """
 
+import json
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -298,7 +300,23 @@ def test_bench_runs_end_to_end_on_a_tiny_config():
     assert ppo["ppo_vs_ceiling"] == pytest.approx(ppo["ppo_core_steps_per_s"] / ppo["ppo_ceiling_steps_per_s"])
     assert result["eval_episodes_per_s"]["4+4"] > 0
     met = [a["met"] for a in result["aims"].values() if a["met"] is not None]
-    assert len(met) == 3 and all(isinstance(m, bool) for m in met)
+    assert len(met) == 4 and all(isinstance(m, bool) for m in met)  # the 4th from the committed runs below
+
+
+def test_the_evaluation_aim_comes_from_the_runs_that_reached_their_target(tmp_path):
+    from boxpush2d.bench import eval_vs_train
+
+    runs = {"ppo_time_to_90_a.json": {"reached": True, "train_seconds_to_target": 100.0, "eval_seconds": 15.0},
+            "ppo_time_to_90_b.json": {"reached": True, "train_seconds_to_target": 40.0, "eval_seconds": 10.0},
+            "ppo_time_to_90_c.json": {"reached": False, "train_seconds_to_target": None, "eval_seconds": 158.0}}  # fmt: skip
+    for name, r in runs.items():
+        (tmp_path / name).write_text(json.dumps(r))
+    aim = eval_vs_train(tmp_path)
+    assert aim["value"] == pytest.approx(0.25) and aim["met"] is False  # the worst of 0.15 and 0.25
+    assert "ppo_time_to_90_c.json" in aim["note"].split("not reached")[1]
+    (tmp_path / "ppo_time_to_90_b.json").unlink()
+    assert eval_vs_train(tmp_path)["met"] is True
+    assert eval_vs_train(tmp_path / "none")["value"] is None
 
 
 def test_sb3_infos_answer_keys_outside_the_task_info_without_building_it(monkeypatch):
