@@ -167,24 +167,18 @@ class Closed(BaseModel):
             if unknown:
                 raise ValueError("; ".join(unknown_name_message("key", k, known) for k in unknown))
             # Pydantic reads `true` as 1.0 for a number; in a config that is always a mistake.
-            flags = [
-                k for k, v in data.items() if _holds_bool(v) and _bool_for_number(cls.model_fields[k].annotation, v)
-            ]
+            flags = [k for k, v in data.items() if _bool_for_number(cls.model_fields[k].annotation, v)]
             if flags:
                 raise ValueError("; ".join(f"{k}: must be a number, not true/false" for k in flags))
         return data
 
 
-def _holds_bool(value: Any) -> bool:
-    """Whether a bool is in `value` or its lists and tuples, the only places _bool_for_number looks:
-    the cheap test first, since scenes are validated at every reset."""
-    if isinstance(value, bool):
-        return True
-    return isinstance(value, list | tuple) and any(_holds_bool(v) for v in value)
-
-
 def _bool_for_number(tp: Any, value: Any) -> bool:
     """True where `value` holds a bool in a place the annotation `tp` wants an int or float."""
+    # Nothing to find in a value that is no bool, list or tuple: answered before the annotation is read,
+    # since scenes are validated at every reset and most of their values are plain numbers and strings.
+    if not isinstance(value, bool | list | tuple):
+        return False
     if get_origin(tp) is Annotated:
         tp = get_args(tp)[0]
     if tp is int or tp is float:

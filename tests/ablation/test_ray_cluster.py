@@ -1,8 +1,8 @@
 """Studies on a multi-node Ray cluster (a head and worker raylets on this machine,
 boxpush2d.ablation.cluster): placement across nodes and equality with the local backend, both storage
 modes, an orphaned attempt fenced off, a worker node lost mid-study, the driver SIGKILLed and the same
-command rerun. Every study is
-checked by check_study: the store's PRAGMA integrity_check and the artifacts of every finished run.
+command rerun. Every study is checked by check_study: the store's PRAGMA integrity_check and the
+artifacts of every finished run.
 
 `make test` runs the short version: one cluster for the module (a head that drives and runs nothing,
 two workers of 1 CPU), one in-process driver for the module's studies (their task workers and torch
