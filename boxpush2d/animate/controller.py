@@ -98,6 +98,10 @@ class ControllerConfig(Closed):
     # [s] a navigation that has not come stall_progress closer to its goal in this long has timed out:
     # a navigator pinned against furniture or the box does not spend the whole navigate_time there
     navigate_stall_time: Annotated[float, Field(gt=0)] = 6.0
+    # a walk waypoint the navigator did not reach (it timed out: off through another door, pinned on
+    # furniture) has the walk planned again from where the agent stands, this many times per
+    # navigation; then the agent goes for the pushing side from there
+    rewalks: Annotated[int, Field(ge=0)] = 2
     # the tag the policies' sensors see on the boxes other than the one being moved: the shipped
     # policies were trained with one box in the room, so another box tagged "box" looks like theirs
     others_sensed_as: Literal["box", "obstacle"] = "obstacle"
@@ -332,18 +336,24 @@ class Animator:
     def _walk(self, box: str, goal: Goal, deadline: float, leg: int) -> str:
         """The navigation of a leg. With waypoints on, the agent first walks through the waypoints of
         its grid path round what stands in the straight way (:func:`walk_waypoints`), each a phase with
-        an agent_reach goal there, then to the pushing side of the box (a walk waypoint that times out
-        ends the walk: the agent goes for the pushing side from where it stands). A navigator that
-        plans its own way (`plans_its_way`) gets no walk waypoints."""
+        an agent_reach goal there, then to the pushing side of the box. A walk waypoint that times out
+        has the walk planned again from where the agent stands, `rewalks` times; then the agent goes
+        for the pushing side from there. A navigator that plans its own way (`plans_its_way`) gets no
+        walk waypoints."""
         if self.config.walk and self.config.waypoints and not getattr(self.navigate.act, "plans_its_way", False):
-            spec = self._now(box, goal)
-            target = behind_box_goal(spec).goal.position
             tolerance = {"position": self.config.planner.tolerance}
-            for p in walk_waypoints(spec, target, self.config.planner):
-                outcome = self._phase("navigate", box, AgentReachGoal(position=p, tolerance=tolerance), deadline, leg)
+            for _ in range(1 + self.config.rewalks):
+                spec = self._now(box, goal)
+                outcome = "arrived"
+                for p in walk_waypoints(spec, behind_box_goal(spec).goal.position, self.config.planner):
+                    outcome = self._phase(
+                        "navigate", box, AgentReachGoal(position=p, tolerance=tolerance), deadline, leg
+                    )
+                    if outcome != "arrived":
+                        break
                 if outcome == "budget":
                     return outcome
-                if outcome == "timeout":
+                if outcome != "timeout":
                     break
         return self._phase("navigate", box, goal, deadline, leg)
 

@@ -376,8 +376,11 @@ def agent_path(grid: OccupancyGrid, cmap: np.ndarray, radius: float, start, goal
     comfort = radius + 1.0
     cost = 1.0 + 3.0 * np.clip((comfort - cmap) / comfort, 0.0, 1.0) ** 2
     need = radius + margin
+    # the agent may stand closer than margin (or, pressed into a corner, closer than its radius): the
+    # cells round it count as free out to where the free space begins, or it is walled in by them
+    reach = max(margin, math.sqrt(2.0) * (need - float(cmap[grid.index(start)]))) + 1.5 * grid.cell
     cmap = cmap.copy()
-    around = grid.near(start, margin + 1.5 * grid.cell)  # the agent may stand closer than margin
+    around = grid.near(start, reach)
     cmap[around] = np.maximum(cmap[around], need)
     length, path = shortest_path(grid, need, start, grid.near(goal, 0.3), cost, cmap)
     if math.isfinite(length):

@@ -93,6 +93,7 @@ SWITCHES = {
     "replan": ("replan_distance", 0.0, True),  # a box carried past a waypoint, off its path, planned again
     "sampling": ("stall_sampling", False, False),  # pushes after a stall draw their actions
     "drift": ("drift_distance", 0.0, True),  # a box pushed this far off its way planned again
+    "rewalks": ("rewalks", 0, True),  # a walk waypoint not reached: the walk planned again, so many times
 }
 
 
@@ -226,6 +227,8 @@ def main(argv: list[str] | None = None) -> None:
                    help="pushes after a stall draw their actions from the policy's distribution")  # fmt: skip
     p.add_argument("--drift", type=float, default=ControllerConfig().drift_distance,
                    help="[m] a box pushed this far to the side of its way is planned again (0: never)")  # fmt: skip
+    p.add_argument("--rewalks", type=int, default=ControllerConfig().rewalks,
+                   help="times a walk is planned again from where the agent stands after a walk waypoint timed out")  # fmt: skip
     p.add_argument("--seeds", type=int, default=30)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1)
@@ -235,7 +238,7 @@ def main(argv: list[str] | None = None) -> None:
     policies = [x for x in a.policies.split(",") if available(x)]
     waypoints = [{"on": True, "off": False}[w] for w in a.waypoints.split(",")]
     chosen = {"walk": a.walk == "on", "pursuit": a.pursuit, "replan": a.replan, "sampling": a.sampling == "on",
-              "drift": a.drift}  # fmt: skip
+              "drift": a.drift, "rewalks": a.rewalks}  # fmt: skip
 
     def switched(wp: bool) -> tuple:
         return tuple(chosen[k] if wp or not needs else old for k, (_, old, needs) in SWITCHES.items())

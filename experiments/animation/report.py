@@ -43,7 +43,7 @@ def _rate(a: dict) -> str:
 def _variant(a: dict) -> str:
     """The controller's switches a measurement ran with, after waypoints on or off."""
     names = {"walk": "walk", "pursuit": "pursuit", "replan": "re-plan", "drift": "drift re-plan",
-             "sampling": "sampled retries"}  # fmt: skip
+             "sampling": "sampled retries", "rewalks": "re-walks"}  # fmt: skip
     return "".join(f" + {label}" for key, label in names.items() if a.get(key))
 
 

@@ -75,6 +75,34 @@ def test_a_straight_walker_reaches_the_box_through_the_waypoints_and_not_without
     assert off.phases[0]["role"] == "navigate" and off.phases[0]["outcome"] == "timeout"  # against the wall
 
 
+class DawdlesFirst(StraightWalker):
+    """Stands still through its first phase (a walk waypoint it does not reach), then walks straight."""
+
+    binds = 0
+
+    def bind(self, env) -> None:
+        super().bind(env)
+        self.binds += 1
+
+    def __call__(self, obs) -> int:
+        return 0 if self.binds == 1 else super().__call__(obs)
+
+
+def test_a_walk_waypoint_not_reached_has_the_walk_planned_again_from_where_the_agent_stands(scripted):
+    push, _ = scripted
+    spec = wall_scene(gap=2.0, agent=EAST)
+    runs = {}
+    for rewalks in (0, 2):
+        navigate = RolePolicy(DawdlesFirst(), "boxpush2d/Navigate-v0", {}, "dawdles")
+        config = ControllerConfig(box_time=60.0, rewalks=rewalks, strikes=1, max_recoveries=0)
+        runs[rewalks] = [p for p in Animator(spec, push, navigate, config).run().phases if p["role"] == "navigate"]
+    assert runs[0][0]["outcome"] == runs[2][0]["outcome"] == "timeout"  # the first walk waypoint
+    # without a re-walk the agent heads straight for the box from there and is pinned on the wall
+    assert [p["outcome"] for p in runs[0][1:]] == ["timeout"]
+    # with one, the walk is planned again from where it stood and leads it round by the opening
+    assert len(runs[2]) >= 3 and all(p["outcome"] == "arrived" for p in runs[2][1:])
+
+
 class ToTheOtherBox:
     """A push policy that walks off to the other box, as a confused one might."""
 
@@ -122,3 +150,16 @@ def test_the_policies_see_the_other_boxes_as_obstacles_unless_told_otherwise(scr
         config = ControllerConfig(box_time=2.0, others_sensed_as=sensed)
         Animator(spec, push, RolePolicy(seer, "boxpush2d/Navigate-v0", {}, "seer"), config, order=["crate"]).run()
         assert seer.seen and set(seer.seen) == {want}  # the moved box first, keeping its own tag
+
+
+def test_an_agent_pressed_into_a_corner_still_gets_its_walk():
+    # pressed into the corner of the wall and the arena's north edge, closer to both than its radius:
+    # the free space begins farther from it than the walk margin, and the walk must still reach it
+    corner = (10.4 + 0.38, 10.0 - 0.38)
+    spec = wall_scene(gap=2.0, agent=corner)
+    target = behind_box_goal(spec).goal.position
+    points = walk_waypoints(spec, target)
+    assert len(points) >= 2, "the straight way crosses the wall: the walk goes round by the opening"
+    assert min(y for _, y in points) < 3.0  # down to the opening at y = 1-3
+    legs = list(zip([corner, *points], [*points, target], strict=True))
+    assert min(wall_gap(spec, a, b) for a, b in legs[1:]) >= 0.45 - 0.5 * grid_cell(spec)
