@@ -30,9 +30,16 @@ TODAY_BEGIN, TODAY_END = "<!-- today:begin -->", "<!-- today:end -->"
 # The measurements of today's shipped policies, planner and controller, learned and scripted on the
 # same seeds: the files the headline table reads (a scene measured in two files is read from the first)
 TODAY = {
+    "generalist": ("delivery_s16_generalist.json",),
+    "scripted": ("delivery_s16_scripted.json",),
+}
+# ...and the files of the same policies with the controller before the last change (e9d37d3: walks
+# planned again, corner starts), on the same seeds
+BEFORE = {
     "generalist": ("delivery_s13_generalist.json",),
     "scripted": ("delivery_replan_scripted.json",),
 }
+CHANGE_BEGIN, CHANGE_END = "<!-- change:begin -->", "<!-- change:end -->"
 
 
 def _rate(a: dict) -> str:
@@ -203,32 +210,63 @@ def policies_table() -> str:
     return "\n".join(lines) + "\n"
 
 
+def _per_scene(pol: str, names: tuple[str, ...], made: list[str]) -> dict[tuple[str, str], dict]:
+    """(group, scene) -> the aggregate of `pol`, waypoints on, from the result files `names` (a scene
+    measured in two files is read from the first); each file's command is added to `made`."""
+    found: dict[tuple[str, str], dict] = {}
+    for name in names:
+        path = HERE / "results" / name
+        if not path.exists():
+            continue
+        d = json.loads(path.read_text())
+        made.append(f"- `{path.relative_to(HERE.parent.parent)}`: `{d['command']}`")
+        for a in d["aggregate"].values():
+            rooms = a["group"] == "heldout" and a["scene"] != "heldout"
+            if a["waypoints"] and a["policies"] == pol and not rooms:
+                found.setdefault((a["group"], a["scene"]), a)
+    return found
+
+
+def _scene_label(key: tuple[str, str], a: dict | None) -> str:
+    return f"{a['scenes']} rooms, pooled" if key == ("heldout", "heldout") and a else key[1]
+
+
+def _diff(a: dict | None, b: dict | None) -> str:
+    return f"{a['delivered'] - b['delivered']:+d}" if a and b and a["boxes"] == b["boxes"] else "-"
+
+
+def _order(keys) -> list[tuple[str, str]]:
+    return sorted(keys, key=lambda k: (k[0] == "heldout", k))
+
+
 def today_table() -> str:
     """Learned against scripted per scene, waypoints on, from the files of TODAY."""
-    found: dict[str, dict[tuple[str, str], dict]] = {}
-    made = []
-    for pol, names in TODAY.items():
-        found[pol] = {}
-        for name in names:
-            path = HERE / "results" / name
-            if not path.exists():
-                continue
-            d = json.loads(path.read_text())
-            made.append(f"- `{path.relative_to(HERE.parent.parent)}`: `{d['command']}`")
-            for a in d["aggregate"].values():
-                rooms = a["group"] == "heldout" and a["scene"] != "heldout"
-                if a["waypoints"] and a["policies"] == pol and not rooms:
-                    found[pol].setdefault((a["group"], a["scene"]), a)
-    learned, scripted = found.get("generalist", {}), found.get("scripted", {})
+    made: list[str] = []
+    learned = _per_scene("generalist", TODAY["generalist"], made)
+    scripted = _per_scene("scripted", TODAY["scripted"], made)
     lines = [
         "| group | scene | learned (generalist): boxes delivered [95% CI] | scripted [95% CI] | learned - scripted |",
         "|---|---|---|---|---|",
     ]
-    for key in sorted(learned.keys() | scripted.keys(), key=lambda k: (k[0] == "heldout", k)):
+    for key in _order(learned.keys() | scripted.keys()):
         a, b = learned.get(key), scripted.get(key)
-        scene = f"{a['scenes']} rooms, pooled" if key == ("heldout", "heldout") and a else key[1]
-        diff = f"{a['delivered'] - b['delivered']:+d}" if a and b and a["boxes"] == b["boxes"] else "-"
-        lines.append(f"| {key[0]} | {scene} | {_boxes(a) if a else '-'} | {_boxes(b) if b else '-'} | {diff} |")
+        lines.append(f"| {key[0]} | {_scene_label(key, a)} | {_boxes(a) if a else '-'} | {_boxes(b) if b else '-'} "
+                     f"| {_diff(a, b)} |")  # fmt: skip
+    return "\n".join(lines) + "\n\nMade by:\n\n" + "\n".join(made) + "\n"
+
+
+def change_table() -> str:
+    """Today's files against the ones before the last controller change (BEFORE), per policy and scene."""
+    made: list[str] = []
+    lines = [
+        "| policies | group | scene | before: boxes delivered [95% CI] | today [95% CI] | today - before |",
+        "|---|---|---|---|---|---|",
+    ]
+    for pol, names in TODAY.items():
+        before, now = _per_scene(pol, BEFORE[pol], made), _per_scene(pol, names, made)
+        for key in _order(before.keys() & now.keys()):
+            a, b = now[key], before[key]
+            lines.append(f"| {pol} | {key[0]} | {_scene_label(key, a)} | {_boxes(b)} | {_boxes(a)} | {_diff(a, b)} |")
     return "\n".join(lines) + "\n\nMade by:\n\n" + "\n".join(made) + "\n"
 
 
@@ -250,6 +288,8 @@ def main(argv: list[str] | None = None) -> None:
         files = files + delivery
     if TODAY_BEGIN in text:
         text = _replace(text, TODAY_BEGIN, TODAY_END, today_table())
+    if CHANGE_BEGIN in text:
+        text = _replace(text, CHANGE_BEGIN, CHANGE_END, change_table())
     if GEN_BEGIN in text:
         text = _replace(text, GEN_BEGIN, GEN_END, generation_line())
     if ROOMS_BEGIN in text:
