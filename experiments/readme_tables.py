@@ -251,6 +251,37 @@ def box_sizes() -> list[str]:
     return [source(d / "sizes.json"), f"Evaluation: `{doc['command']}`.", ""] + table(["condition", *cells], rows)
 
 
+DENSE_WAYPOINTS = HERE / "animation" / "results" / "delivery_s16_dense_waypoints.json"
+
+
+def box_dense_waypoints() -> list[str]:
+    """6.1's intermediate points in the dense scene, with learned policies: the generalist pair on the
+    generated dense scenes, waypoints on against off, from one measure_delivery.py file."""
+    doc = load(DENSE_WAYPOINTS)
+    cells = {a["waypoints"]: a for a in doc["aggregate"].values() if a["policies"] == "generalist"}
+    on, off = cells[True], cells[False]
+
+    def rate(a: dict) -> str:
+        lo, hi = a["ci95"]
+        return f"{a['delivered']}/{a['boxes']} = {a['delivery_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
+
+    def why(a: dict) -> str:
+        return ", ".join(f"{k} {v}" for k, v in sorted(a["failures"].items())) or "–"
+
+    apart = overlap(*({"low": a["ci95"][0], "high": a["ci95"][1]} for a in (on, off)))
+    rescued = on["delivery_rate"] > off["delivery_rate"] and apart == "CIs disjoint"
+    verdict = "**agrees**" if rescued else "**disagrees**" if apart == "CIs disjoint" else "**not shown** (CIs overlap)"
+    rows = [[label, rate(a), why(a)] for label, a in (("on", on), ("off", off))]
+    return [
+        f"Written by `{COMMAND}` from `{DENSE_WAYPOINTS.relative_to(HERE.parent)}` (`{doc['command']}`);",
+        "boxes delivered with Wilson 95% intervals, one generated dense scene per seed.",
+        "",
+        *table(["waypoints", "boxes delivered [95% CI]", "not delivered: why"], rows),
+        "",
+        f"Intermediate points rescue the dense scene (6.1), with learned policies: {verdict}; on against off, {apart}.",
+    ]
+
+
 # --- physics-aware ------------------------------------------------------------------------------
 def phys_friction() -> list[str]:
     f = load(PHYS / "findings.json")["friction"]
@@ -538,6 +569,7 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "rays": box_rays,
         "obstacle-scale": box_obstacle_scale,
         "box-size": box_sizes,
+        "dense-waypoints": box_dense_waypoints,
     },
     PHYS / "README.md": {
         "settings": settings(PHYS),
