@@ -254,24 +254,39 @@ def box_sizes() -> list[str]:
 DENSE_WAYPOINTS = HERE / "animation" / "results" / "delivery_s16_dense_waypoints.json"
 
 
+DENSE_SMALL_BOX = HERE / "animation" / "results" / "delivery_s16_dense_small_box.json"
+
+
+def _dense_cells(path: Path) -> tuple[dict, dict[bool, dict]]:
+    """A measure_delivery.py file of the generalist pair on the dense scenes: (the file, waypoints -> cell)."""
+    doc = load(path)
+    return doc, {a["waypoints"]: a for a in doc["aggregate"].values() if a["policies"] == "generalist"}
+
+
+def _delivered(a: dict) -> str:
+    lo, hi = a["ci95"]
+    return f"{a['delivered']}/{a['boxes']} = {a['delivery_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def _why(a: dict) -> str:
+    return ", ".join(f"{k} {v}" for k, v in sorted(a["failures"].items())) or "–"
+
+
+def _verdict(better: dict, worse: dict) -> tuple[str, str]:
+    """(agrees / disagrees / not shown, CIs overlap or disjoint) for "`better` delivers more than `worse`"."""
+    apart = overlap(*({"low": a["ci95"][0], "high": a["ci95"][1]} for a in (better, worse)))
+    if apart != "CIs disjoint":
+        return "**not shown** (CIs overlap)", apart
+    return ("**agrees**" if better["delivery_rate"] > worse["delivery_rate"] else "**disagrees**"), apart
+
+
 def box_dense_waypoints() -> list[str]:
     """6.1's intermediate points in the dense scene, with learned policies: the generalist pair on the
     generated dense scenes, waypoints on against off, from one measure_delivery.py file."""
-    doc = load(DENSE_WAYPOINTS)
-    cells = {a["waypoints"]: a for a in doc["aggregate"].values() if a["policies"] == "generalist"}
+    doc, cells = _dense_cells(DENSE_WAYPOINTS)
     on, off = cells[True], cells[False]
-
-    def rate(a: dict) -> str:
-        lo, hi = a["ci95"]
-        return f"{a['delivered']}/{a['boxes']} = {a['delivery_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
-
-    def why(a: dict) -> str:
-        return ", ".join(f"{k} {v}" for k, v in sorted(a["failures"].items())) or "–"
-
-    apart = overlap(*({"low": a["ci95"][0], "high": a["ci95"][1]} for a in (on, off)))
-    rescued = on["delivery_rate"] > off["delivery_rate"] and apart == "CIs disjoint"
-    verdict = "**agrees**" if rescued else "**disagrees**" if apart == "CIs disjoint" else "**not shown** (CIs overlap)"
-    rows = [[label, rate(a), why(a)] for label, a in (("on", on), ("off", off))]
+    verdict, apart = _verdict(on, off)
+    rows = [[label, _delivered(a), _why(a)] for label, a in (("on", on), ("off", off))]
     return [
         f"Written by `{COMMAND}` from `{DENSE_WAYPOINTS.relative_to(HERE.parent)}` (`{doc['command']}`);",
         "boxes delivered with Wilson 95% intervals, one generated dense scene per seed.",
@@ -280,6 +295,28 @@ def box_dense_waypoints() -> list[str]:
         "",
         f"Intermediate points rescue the dense scene (6.1), with learned policies: {verdict}; on against off, {apart}.",
     ]
+
+
+def box_dense_small_box() -> list[str]:
+    """6.1's smaller box in the dense scene: the same scenes and seeds with every box's sides scaled
+    (measure_delivery.py --box-scale), against the scenes as generated, waypoints off and on."""
+    _, full = _dense_cells(DENSE_WAYPOINTS)
+    doc, small = _dense_cells(DENSE_SMALL_BOX)
+    scale = small[False]["box_scale"]
+    rows = [[f"x {s:g}", label, _delivered(c[wp]), _why(c[wp])]
+            for wp, label in ((False, "off"), (True, "on")) for s, c in ((1.0, full), (scale, small))]  # fmt: skip
+    lines = [
+        f"Written by `{COMMAND}` from `{DENSE_WAYPOINTS.relative_to(HERE.parent)}` and "
+        f"`{DENSE_SMALL_BOX.relative_to(HERE.parent)}` (`{doc['command']}`); boxes delivered with Wilson 95% "
+        "intervals, the same generated dense scenes and seeds.",
+        "",
+        *table(["box sides", "waypoints", "boxes delivered [95% CI]", "not delivered: why"], rows),
+        "",
+    ]
+    for wp, label in ((False, "without waypoints"), (True, "with waypoints")):
+        verdict, apart = _verdict(small[wp], full[wp])
+        lines.append(f"A smaller box sticks less (6.1), {label}: {verdict}; x {scale:g} against x 1, {apart}.")
+    return lines
 
 
 # --- physics-aware ------------------------------------------------------------------------------
@@ -570,6 +607,7 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "obstacle-scale": box_obstacle_scale,
         "box-size": box_sizes,
         "dense-waypoints": box_dense_waypoints,
+        "dense-small-box": box_dense_small_box,
     },
     PHYS / "README.md": {
         "settings": settings(PHYS),

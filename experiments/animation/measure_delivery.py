@@ -97,16 +97,25 @@ SWITCHES = {
 }
 
 
+# What is changed in each scene, after the controller's switches in a job: row key -> its value in
+# rows measured before it existed
+SCENE_CHANGES = {
+    "box_scale": 1.0,  # every box's sides times this (its mass kept): 6.1's smaller box
+}
+
+
 def run_one(job: tuple) -> dict:
-    """One run of a job (group, scene, seed, waypoints, policies, *the SWITCHES' values)."""
+    """One run of a job (group, scene, seed, waypoints, policies, *the SWITCHES' values, *the
+    SCENE_CHANGES' values)."""
     import torch
 
     torch.set_num_threads(1)
     from boxpush2d.animate import Animator, ControllerConfig
 
     group, scene, seed, waypoints, policies, *values = job
-    switches = dict(zip(SWITCHES, values, strict=True))
-    spec = variant(scene, seed)
+    switches = dict(zip(SWITCHES, values[: len(SWITCHES)], strict=True))
+    changes = dict(zip(SCENE_CHANGES, values[len(SWITCHES) :], strict=True))
+    spec = scaled(variant(scene, seed), changes["box_scale"])
     push, navigate = roles(policies)
     t = time.perf_counter()
     config = ControllerConfig(waypoints=waypoints, **{SWITCHES[k][0]: v for k, v in switches.items()})
@@ -117,6 +126,7 @@ def run_one(job: tuple) -> dict:
         "seed": seed,
         "waypoints": waypoints,
         **switches,
+        **changes,
         "policies": policies,
         "boxes": len(result.boxes),
         "delivered": len(result.delivered),
@@ -150,12 +160,22 @@ def summarise(rows: list[dict]) -> dict:
     }
 
 
+def scaled(spec, box_scale: float):
+    """`spec` with every box's sides times `box_scale` (1: unchanged)."""
+    if box_scale == 1.0:
+        return spec
+    boxes = tuple(b.model_copy(update={"size": tuple(box_scale * v for v in b.size)}) for b in spec.boxes)
+    return spec.replace(boxes=boxes)
+
+
 def switches_of(rows: list[dict]) -> dict:
     """Each switch as the rows ran it: on if any run had it on, a distance the largest of theirs."""
     out = {}
     for k, (_, old, _) in SWITCHES.items():
         values = [r.get(k, old) for r in rows]
         out[k] = any(values) if isinstance(old, bool) else max(values, default=old)
+    for k, old in SCENE_CHANGES.items():
+        out[k] = max((r.get(k, old) for r in rows), default=old)
     return out
 
 
@@ -208,7 +228,8 @@ def aggregate(rows: list[dict]) -> dict:
 def _key(row: dict) -> tuple:
     """A row's job (a row measured before a switch existed has the switch's old value)."""
     return (row["group"], row["scene"], row["seed"], row["waypoints"], row["policies"],
-            *(row.get(k, old) for k, (_, old, _) in SWITCHES.items()))  # fmt: skip
+            *(row.get(k, old) for k, (_, old, _) in SWITCHES.items()),
+            *(row.get(k, old) for k, old in SCENE_CHANGES.items()))  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -229,6 +250,7 @@ def main(argv: list[str] | None = None) -> None:
                    help="[m] a box pushed this far to the side of its way is planned again (0: never)")  # fmt: skip
     p.add_argument("--rewalks", type=int, default=ControllerConfig().rewalks,
                    help="times a walk is planned again from where the agent stands after a walk waypoint timed out")  # fmt: skip
+    p.add_argument("--box-scale", type=float, default=1.0, help="every box's sides times this (its mass kept)")
     p.add_argument("--seeds", type=int, default=30)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1)
@@ -243,7 +265,9 @@ def main(argv: list[str] | None = None) -> None:
     def switched(wp: bool) -> tuple:
         return tuple(chosen[k] if wp or not needs else old for k, (_, old, needs) in SWITCHES.items())
 
-    jobs = [(g, s, seed, wp, pol, *switched(wp)) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
+    if not a.box_scale > 0:
+        p.error(f"--box-scale {a.box_scale}: must be > 0")
+    jobs = [(g, s, seed, wp, pol, *switched(wp), a.box_scale) for pol in policies for g in a.groups.split(",") for s in scenes_of(g)
             for seed in range(a.first_seed, a.first_seed + a.seeds) for wp in waypoints]  # fmt: skip
     t = time.perf_counter()
     log = a.out.with_suffix(".runs.jsonl")  # every finished run, at once: a rerun skips what is done
