@@ -30,6 +30,9 @@ from boxpush2d.ablation.report import read_study, summarise_study
 from boxpush2d.ablation.stats import mean_ci, summarise
 from boxpush2d.ablation.store import Store
 
+sys.path.insert(0, str(Path(__file__).parent / "animation"))
+from report import boxes_cell, why_cell  # noqa: E402  (the animation tables' cells, one implementation)
+
 HERE = Path(__file__).parent
 COMMAND = "python experiments/readme_tables.py"
 BOX, PHYS, EXPL = HERE / "box_manipulation", HERE / "physics_aware", HERE / "exploration"
@@ -252,8 +255,6 @@ def box_sizes() -> list[str]:
 
 
 DENSE_WAYPOINTS = HERE / "animation" / "results" / "delivery_s16_dense_waypoints.json"
-
-
 DENSE_SMALL_BOX = HERE / "animation" / "results" / "delivery_s16_dense_small_box.json"
 
 
@@ -261,15 +262,6 @@ def _dense_cells(path: Path) -> tuple[dict, dict[bool, dict]]:
     """A measure_delivery.py file of the generalist pair on the dense scenes: (the file, waypoints -> cell)."""
     doc = load(path)
     return doc, {a["waypoints"]: a for a in doc["aggregate"].values() if a["policies"] == "generalist"}
-
-
-def _delivered(a: dict) -> str:
-    lo, hi = a["ci95"]
-    return f"{a['delivered']}/{a['boxes']} = {a['delivery_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
-
-
-def _why(a: dict) -> str:
-    return ", ".join(f"{k} {v}" for k, v in sorted(a["failures"].items())) or "–"
 
 
 def _verdict(better: dict, worse: dict) -> tuple[str, str]:
@@ -286,7 +278,7 @@ def box_dense_waypoints() -> list[str]:
     doc, cells = _dense_cells(DENSE_WAYPOINTS)
     on, off = cells[True], cells[False]
     verdict, apart = _verdict(on, off)
-    rows = [[label, _delivered(a), _why(a)] for label, a in (("on", on), ("off", off))]
+    rows = [[label, boxes_cell(a), why_cell(a)] for label, a in (("on", on), ("off", off))]
     return [
         f"Written by `{COMMAND}` from `{DENSE_WAYPOINTS.relative_to(HERE.parent)}` (`{doc['command']}`);",
         "boxes delivered with Wilson 95% intervals, one generated dense scene per seed.",
@@ -303,7 +295,7 @@ def box_dense_small_box() -> list[str]:
     _, full = _dense_cells(DENSE_WAYPOINTS)
     doc, small = _dense_cells(DENSE_SMALL_BOX)
     scale = small[False]["box_scale"]
-    rows = [[f"x {s:g}", label, _delivered(c[wp]), _why(c[wp])]
+    rows = [[f"x {s:g}", label, boxes_cell(c[wp]), why_cell(c[wp])]
             for wp, label in ((False, "off"), (True, "on")) for s, c in ((1.0, full), (scale, small))]  # fmt: skip
     lines = [
         f"Written by `{COMMAND}` from `{DENSE_WAYPOINTS.relative_to(HERE.parent)}` and "

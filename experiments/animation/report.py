@@ -86,12 +86,12 @@ def table(files: list[Path]) -> str:
     return "\n".join(lines) + "\n" + notes + "\nMade by:\n\n" + "\n".join(commands) + "\n"
 
 
-def _boxes(a: dict) -> str:
+def boxes_cell(a: dict) -> str:
     lo, hi = a["ci95"]
     return f"{a['delivered']}/{a['boxes']} = {a['delivery_rate']:.2f} [{lo:.2f}, {hi:.2f}]"
 
 
-def _why(a: dict) -> str:
+def why_cell(a: dict) -> str:
     return ", ".join(f"{kind} {n}" for kind, n in a["failures"].items()) or "-"
 
 
@@ -130,7 +130,7 @@ def delivery_table(files: list[Path], heldout_rooms: bool = False) -> str:
                 f"| {f.stem.removeprefix('delivery_')} | {a['group']} | {scene} | {a['policies']} "
                 f"| {'on' if a['waypoints'] else 'off'}"
                 f"{_variant(a)} "
-                f"| {d['seeds'][0]}-{d['seeds'][1]} | {_boxes(a)} | {a['runs_delivered']}/{a['runs']} | {_why(a)} "
+                f"| {d['seeds'][0]}-{d['seeds'][1]} | {boxes_cell(a)} | {a['runs_delivered']}/{a['runs']} | {why_cell(a)} "
                 f"| {_num(a['mean_time_success'])} | {_num(a['mean_collisions'])} | {_settled(a, d['runs'])} |"
             )
         commands.append(f"- `{f.relative_to(HERE.parent.parent)}`: `{d['command']}` ({d['wall_s']:.0f} s)")
@@ -250,7 +250,7 @@ def today_table() -> str:
     ]
     for key in _order(learned.keys() | scripted.keys()):
         a, b = learned.get(key), scripted.get(key)
-        lines.append(f"| {key[0]} | {_scene_label(key, a)} | {_boxes(a) if a else '-'} | {_boxes(b) if b else '-'} "
+        lines.append(f"| {key[0]} | {_scene_label(key, a)} | {boxes_cell(a) if a else '-'} | {boxes_cell(b) if b else '-'} "
                      f"| {_diff(a, b)} |")  # fmt: skip
     return "\n".join(lines) + "\n\nMade by:\n\n" + "\n".join(made) + "\n"
 
@@ -266,7 +266,9 @@ def change_table() -> str:
         before, now = _per_scene(pol, BEFORE[pol], made), _per_scene(pol, names, made)
         for key in _order(before.keys() & now.keys()):
             a, b = now[key], before[key]
-            lines.append(f"| {pol} | {key[0]} | {_scene_label(key, a)} | {_boxes(b)} | {_boxes(a)} | {_diff(a, b)} |")
+            lines.append(
+                f"| {pol} | {key[0]} | {_scene_label(key, a)} | {boxes_cell(b)} | {boxes_cell(a)} | {_diff(a, b)} |"
+            )
     return "\n".join(lines) + "\n\nMade by:\n\n" + "\n".join(made) + "\n"
 
 
