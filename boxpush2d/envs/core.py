@@ -52,6 +52,7 @@ from boxpush2d.physics.world import ITERATIONS, World
 from boxpush2d.rewards import StepContext
 from boxpush2d.rewards.compose import EnergyNormaliser, weighted_terms
 from boxpush2d.rewards.context import RewardParams, Snapshot, restack_params, stack_params
+from boxpush2d.rewards.terms import TERMS
 from boxpush2d.scenes.goals import BoxOutsideCircleGoal
 
 SENSOR_KEYS = ("agent", "box")
@@ -526,7 +527,7 @@ class Core:
         self._term_names = list(dict.fromkeys(name for w in self.weights for name in w))
         self.term_mask = {name: np.array([name in w for w in self.weights]) for name in self._term_names}
         self.term_everywhere = {name: bool(m.all()) for name, m in self.term_mask.items()}
-        self._proximity = "proximity" in self._term_names
+        self._reads = frozenset().union(*(TERMS[name].reads for name in self._term_names))
 
     def _read(self) -> np.ndarray:
         """Every body's record in the Space, (records, 6) as pymunk.batch packs them (columns RX, RY,
@@ -597,7 +598,8 @@ class Core:
             actions = self._checked(actions, active)
         decision_dt = self.dt * self.substeps
         fwd, left, omega = self.mode.command(actions, decision_dt)
-        nearest = self._nearest() if self._proximity else np.full(n, math.inf)
+        reads = self._reads
+        nearest = self._nearest() if "nearest_obstacle" in reads else np.full(n, np.nan)
         touching = np.zeros(n, dtype=np.int64)
         collided, pushing, touched = (np.zeros(n, dtype=bool) for _ in range(3))
         began, agent_began = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
@@ -637,9 +639,9 @@ class Core:
                           box_radius=self.box_radius, collided=collided, collisions_began=began,
                           agent_collisions_began=agent_began, episode_collisions=self.episode_collisions.copy(),
                           impact_speed=impact, pushing=pushing, energy=energy,
-                          energy_cost=self.energy_norm.energy_cost(energy, pushing & active),
-                          episode_energy_cost=self.energy_norm.episode_energy_cost(self.episode_energy,
-                                                                                   success & active),
+                          energy_cost=self.energy_norm.energy_cost(energy, pushing & active, "energy_cost" in reads),
+                          episode_energy_cost=self.energy_norm.episode_energy_cost(
+                              self.episode_energy, success & active, "episode_energy_cost" in reads),
                           success=success, target_reached=touched, action=self.mode.normalised(actions),
                           nearest_obstacle=nearest)  # fmt: skip
         reward, parts = self._reward(ctx)

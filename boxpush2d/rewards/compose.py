@@ -73,12 +73,18 @@ class EnergyNormaliser:
         self.step_energy = MinMax(n)  # E(t) over pushing decisions
         self.episode_energy = MinMax(n)  # sum of E(t) over successful episodes
 
-    def energy_cost(self, energy: np.ndarray, pushing: np.ndarray) -> np.ndarray:
+    # The histories are kept on every decision; the costs are worked out only when asked (`value`),
+    # NaN otherwise: a term added later (by a curriculum) sees the history of the whole run.
+    def energy_cost(self, energy: np.ndarray, pushing: np.ndarray, value: bool = True) -> np.ndarray:
         self.step_energy.update(energy, pushing)
+        if not value:
+            return np.full(len(energy), np.nan)
         return np.where(pushing, self.step_energy.normalise(energy), 0.0)
 
-    def episode_energy_cost(self, episode_energy: np.ndarray, success: np.ndarray) -> np.ndarray:
+    def episode_energy_cost(self, episode_energy: np.ndarray, success: np.ndarray, value: bool = True) -> np.ndarray:
         self.episode_energy.update(episode_energy, success)
+        if not value:
+            return np.full(len(episode_energy), np.nan)
         ok = success & self.episode_energy.spread()
         return np.where(ok, self.episode_energy.normalise(episode_energy), 0.0)
 

@@ -17,21 +17,30 @@ from boxpush2d.rewards.context import StepContext
 TermFn = Callable[[StepContext], np.ndarray]
 
 
+# StepContext fields that the batched core fills only when a term of the step's weights reads them
+# (it fills them with NaN otherwise, so that a term reading one it did not declare gives NaN)
+ON_DEMAND = frozenset({"energy_cost", "episode_energy_cost", "nearest_obstacle"})
+
+
 @dataclass(frozen=True)
 class Term:
     name: str
     fn: TermFn
     doc: str
+    reads: frozenset[str] = frozenset()  # the ON_DEMAND fields it reads
 
 
 TERMS: dict[str, Term] = {}
 
 
-def term(name: str):
+def term(name: str, reads: tuple[str, ...] = ()):
+    if not set(reads) <= ON_DEMAND:
+        raise ValueError(f"reward term '{name}': reads {sorted(set(reads) - ON_DEMAND)}, not on demand")
+
     def register(fn: TermFn) -> TermFn:
         if name in TERMS:
             raise ValueError(f"reward term '{name}' registered twice")
-        TERMS[name] = Term(name, fn, (fn.__doc__ or "").strip())
+        TERMS[name] = Term(name, fn, (fn.__doc__ or "").strip(), frozenset(reads))
         return fn
 
     return register
@@ -78,7 +87,7 @@ def success(c: StepContext) -> np.ndarray:
 
 
 # --- physics-aware study ---------------------------------------------------------------------
-@term("energy")
+@term("energy", reads=("energy_cost",))
 def energy(c: StepContext) -> np.ndarray:
     """Adaptive energy cost c(t) = (E - E_min) / (E_max - E_min) while pushing, else 0."""
     return np.where(c.pushing, c.energy_cost, 0.0)
@@ -108,7 +117,7 @@ def wall_collision(c: StepContext) -> np.ndarray:
     return np.asarray(c.collisions_began, dtype=float)
 
 
-@term("success_energy")
+@term("success_energy", reads=("episode_energy_cost",))
 def success_energy(c: StepContext) -> np.ndarray:
     """On success, 1 - c(tau)/2: the success reward falls (to half) with the relative episode energy."""
     return np.where(c.success, 1.0 - 0.5 * c.episode_energy_cost, 0.0)
@@ -165,7 +174,7 @@ def approach(c: StepContext) -> np.ndarray:
     return np.where(c.cur.has_box & ~c.pushing, _reach(c.prev) - _reach(c.cur), 0.0)
 
 
-@term("proximity")
+@term("proximity", reads=("nearest_obstacle",))
 def proximity(c: StepContext) -> np.ndarray:
     """Cost in [0, 1]: how far inside the safe distance the nearest obstacle is."""
     d = c.nearest_obstacle

@@ -214,3 +214,18 @@ def test_every_preset_names_only_registered_terms():
     for name, weights in PRESETS.items():
         assert set(weights) <= set(TERMS), name
         assert resolve_weights(name, "box_manipulation") == weights
+
+
+@pytest.mark.parametrize("name", sorted(TERMS))
+def test_every_term_declares_the_on_demand_fields_it_reads(name):
+    # the batched core fills an on-demand field only for a term that declares it (NaN otherwise):
+    # a term's value must not depend on a field it did not declare, and must on each it did
+    from boxpush2d.rewards.terms import ON_DEMAND
+
+    live = dict(pushing=True, success=True)
+    for field in ON_DEMAND:
+        outs = [TERMS[name].fn(ctx(**live, **{field: v})) for v in (0.3, 0.7, math.nan)]
+        if field in TERMS[name].reads:
+            assert outs[0] != pytest.approx(outs[1]), (name, field)
+        else:
+            assert np.isfinite(outs[2]).all() and outs[0] == pytest.approx(outs[1]) == outs[2], (name, field)
