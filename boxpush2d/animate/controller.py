@@ -98,6 +98,9 @@ class ControllerConfig(Closed):
     # [s] a navigation that has not come stall_progress closer to its goal in this long has timed out:
     # a navigator pinned against furniture or the box does not spend the whole navigate_time there
     navigate_stall_time: Annotated[float, Field(gt=0)] = 6.0
+    # [m] a navigation that moves the box this far has shoved it ("shoved", a strike as a stall is):
+    # a navigator going round a box pressed into an aisle pushed it 5 m along the aisle; 0: never
+    shove_distance: Annotated[float, Field(ge=0)] = 1.0
     # a walk waypoint the navigator did not reach (it timed out: off through another door, pinned on
     # furniture) has the walk planned again from where the agent stands, this many times per
     # navigation; then the agent goes for the pushing side from there
@@ -302,6 +305,7 @@ class Animator:
         sample = getattr(role.act, "sample", None) if kind == "push" and cfg.stall_sampling and self.stalls else None
         steers = getattr(role.act, "keeps_course", False)
         way = (tuple(env.world.pose(box)[:2]), line[1]) if kind == "push" and line is not None and not steers else None
+        shove = tuple(env.world.pose(box)[:2]) if kind == "navigate" and cfg.shove_distance > 0 else None
         while True:
             moved = carrot(env.world.pose(box)[:2]) if carrot is not None else None
             if moved is not None:
@@ -323,6 +327,8 @@ class Animator:
             elif kind == "navigate":
                 late = now - start > limit or pinned(now, info["goal_distance"])
                 outcome = "timeout" if late else None
+                if shove is not None and math.dist(env.world.pose(box)[:2], shove) > cfg.shove_distance:
+                    outcome = "shoved"
             elif any(math.dist(env.world.pose(n)[:2], p) > cfg.disturb_distance for n, p in others.items()):
                 outcome = "disturbed"  # the agent is pushing another box: handed back to navigation
             else:
@@ -351,7 +357,7 @@ class Animator:
                     )
                     if outcome != "arrived":
                         break
-                if outcome == "budget":
+                if outcome in ("budget", "shoved"):
                     return outcome
                 if outcome != "timeout":
                     break
@@ -582,7 +588,7 @@ class Animator:
                 k, strikes = k + 1, 0
             elif outcome in ("budget", "off course"):
                 return outcome
-            elif outcome in ("lost", "stalled", "timeout", "disturbed"):
+            elif outcome in ("lost", "stalled", "timeout", "disturbed", "shoved"):
                 strikes += 1
                 if strikes >= self.config.strikes:
                     return "jammed"

@@ -238,15 +238,23 @@ def _room_behind(grid, cmap, path, steps, k: int, behind: tuple[float, float]) -
     return 0 <= i < rows and 0 <= j < cols and bool(cmap[i, j] >= behind[1])
 
 
-def _stand_room(grid, cmap, p, toward, behind: tuple[float, float]) -> float:
-    """The clearance [m] where the agent stands to push a box at p towards `toward` (0 outside)."""
+def _stand_room(grid, cmap, p, toward, behind: tuple[float, float], across: float = 0.0) -> float:
+    """The clearance [m] where the agent stands to push a box at p towards `toward` (0 outside):
+    behind its centre, or, with `across` [m], the most open place up to that far to either side
+    (the agent pushes the face off its centre)."""
     u = np.asarray(toward, dtype=float) - np.asarray(p, dtype=float)
     if np.linalg.norm(u) < 1e-9:
         return math.inf
-    q = np.asarray(p, dtype=float) - u / np.linalg.norm(u) * behind[0]
+    u /= np.linalg.norm(u)
+    q = np.asarray(p, dtype=float) - u * behind[0]
     rows, cols = grid.shape
-    i, j = int(q[1] // grid.cell), int(q[0] // grid.cell)
-    return float(cmap[i, j]) if 0 <= i < rows and 0 <= j < cols else 0.0
+    room = 0.0
+    for s in np.linspace(-across, across, 2 * int(across / grid.cell) + 1) if across > 0 else (0.0,):
+        x, y = q + s * np.array([-u[1], u[0]])
+        i, j = int(y // grid.cell), int(x // grid.cell)
+        if 0 <= i < rows and 0 <= j < cols:
+            room = max(room, float(cmap[i, j]))
+    return room
 
 
 def _with_room_behind(grid, cmap, points, need: float, behind: tuple[float, float]) -> list[tuple[float, float]]:
@@ -359,7 +367,12 @@ def recovery_point(
                 continue
             ext = abs(0.5 * b.size[0] * math.cos(a - b.angle)) + abs(0.5 * b.size[1] * math.sin(a - b.angle))
             stand = (ext + agent.radius + 0.05, agent.radius)  # the box's extent along u, then the agent
-            if _stand_room(grid, cmap, here, q, stand) < agent.radius * _GRID_SLACK - 0.5 * grid.cell:
+            # the agent may push the face off its centre (a box pressed against a corridor's side,
+            # the agent wider than half the box: behind its centre the agent would be in the wall)
+            across = max(
+                0.0, abs(0.5 * b.size[0] * math.sin(a - b.angle)) + abs(0.5 * b.size[1] * math.cos(a - b.angle)) - 0.1
+            )
+            if _stand_room(grid, cmap, here, q, stand, across) < agent.radius * _GRID_SLACK - 0.5 * grid.cell:
                 continue  # (flush against a wall is room enough; the grid rounds it down)
             near_tried = max((math.cos(a - t) for t in tried), default=-1.0)
             s = min(room, comfort) - min(h, comfort) + 0.3 * float(u @ to_goal) - max(near_tried, 0.0) ** 4 + 0.05 * d

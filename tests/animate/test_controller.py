@@ -80,6 +80,21 @@ def test_a_pinned_navigator_times_out_after_the_stall_time_not_the_whole_navigat
     assert first["end_time"] - first["start_time"] == pytest.approx(3.0, abs=0.3)
 
 
+def test_a_navigation_that_shoves_the_box_ends_as_a_strike(scripted):
+    push, _ = scripted
+    ram = RolePolicy(lambda obs: 0, "boxpush2d/Navigate-v0")  # drives straight on, into the box
+    spec = open_scene()  # the agent starts on the goal's side of the box, facing it
+    spec = spec.replace(agents=(spec.agents[0].model_copy(update={"position": (7.2, 5.0), "angle": math.pi}),))
+    phases = {}
+    for shove in (0.0, 1.0):
+        config = ControllerConfig(box_time=30.0, navigate_time=20.0, walk=False, shove_distance=shove, strikes=1)
+        phases[shove] = Animator(spec, push, ram, config).run().phases
+    assert phases[0.0][0]["outcome"] != "shoved"  # off: the navigator pushes the box on
+    first = phases[1.0][0]
+    assert first["role"] == "navigate" and first["outcome"] == "shoved"
+    assert first["end_time"] < phases[0.0][0]["end_time"]
+
+
 def test_the_navigate_time_grows_with_the_way_to_walk(scripted):
     spec = open_scene()
     far = spec.replace(agents=(spec.agents[0].model_copy(update={"position": (1.0, 1.0)}),))  # some 5 m away

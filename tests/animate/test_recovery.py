@@ -95,6 +95,27 @@ def test_recovery_points_leave_room_for_the_agent_and_avoid_the_directions_tried
     assert recovery_point(pocket, "crate", spec.goal) is None
 
 
+def test_a_box_pressed_against_an_aisle_side_is_pushed_free_by_the_agent_off_the_face_centre():
+    # a 1.9 m aisle between two racks; the box (0.7 m wide) pressed against the south rack and an
+    # agent wider than half the box: behind the box's centre the agent would stand in the rack
+    spec = SceneSpec.model_validate(
+        {
+            "name": "aisle",
+            "arena": {"width": 20.0, "height": 10.0},
+            "agents": [{**AGENT, "position": (10.7, 4.4)}],
+            "boxes": [{"name": "crate", "position": (9.5, 4.26), "size": (1.1, 0.7), "mass": 25.0}],
+            "obstacles": [
+                {"name": "south_rack", "polygon": [(4.0, 2.9), (16.0, 2.9), (16.0, 3.9), (4.0, 3.9)]},
+                {"name": "north_rack", "polygon": [(4.0, 5.8), (16.0, 5.8), (16.0, 6.8), (4.0, 6.8)]},
+            ],
+            "goal": {"kind": "box_pose", "box": "crate", "position": (9.0, 4.85)},
+        }
+    )
+    free = recovery_point(spec, "crate", spec.goal)
+    assert free is not None  # (None before: no face had room for the agent behind its centre)
+    assert abs(free[0] - 9.5) >= 0.5 and 4.2 < free[1] < 5.4  # along the aisle, not into either rack
+
+
 def test_every_waypoint_of_the_warehouse_leaves_room_for_the_agent_behind_the_box():
     spec = load(WAREHOUSE)
     plan = plan_box(spec, "crate", spec.goal)
