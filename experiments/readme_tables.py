@@ -18,6 +18,7 @@ import argparse
 import json
 import math
 import re
+import statistics
 import sys
 from collections import defaultdict
 from collections.abc import Callable
@@ -477,6 +478,97 @@ def expl_full() -> list[str]:
                                  "TPM / CPM / CPT in the study (Table 1)"], rows)  # fmt: skip
 
 
+def _claim(a: dict | None, b: dict | None, higher: bool) -> str:
+    """Whether "a is above b" (higher) or "a is below b" holds between two cells: agrees / disagrees
+    when the CIs are disjoint, else the direction, with "CIs overlap"."""
+    if not a or not b:
+        return "–"
+    apart = overlap(a, b)
+    holds = (a["mean"] > b["mean"]) == higher
+    if apart == "CIs disjoint":
+        return "**agrees**" if holds else "**disagrees**"
+    return f"direction {'agrees' if holds else 'disagrees'} ({apart})"
+
+
+def expl_full_findings() -> list[str]:
+    """Seed 002's findings of 6.1-6.3 and 6.6, each against the faithful study's cells."""
+    d = EXPL_FULL
+    if not (d / "results.sqlite").exists():
+        return [f"Written by `{COMMAND}`: `study_full.yaml` has not been run."]
+    tpm, cpt, cpm = "targets_per_minute", "collisions_per_target", "collisions_per_minute"
+    base, cur, hard = "baseline", "curriculum", "curriculum_hard_penalty"
+    last = extra_cells(d, "last_lesson_reached", base)
+
+    def c(v, m):
+        return cell(d, v, m)
+
+    def pair(v, w, m):
+        return f"{ci(c(v, m))} against {ci(c(w, m))}"
+
+    ratio = c(cur, tpm)["mean"] / c(base, tpm)["mean"]
+    rows = [
+        ["the baseline learns to reach the target, about 4 per minute (6.1, Table 1: 3.96)",
+         f"TPM {ci(c(base, tpm))}, success {ci(c(base, 'success_rate'))}",
+         "**agrees**" if c(base, "success_rate")["ci_low"] > 0.5 else "**disagrees**"],
+        ["the curriculum reaches 2.6 times the baseline's targets (6.2)",
+         f"TPM {pair(cur, base, tpm)} (ratio {num(ratio)})", _claim(c(cur, tpm), c(base, tpm), True)],
+        ["... with fewer collisions (6.2; CPT 1.09 against 1.25 in Table 1)",
+         f"CPT {pair(cur, base, cpt)}", _claim(c(cur, cpt), c(base, cpt), False)],
+        ["the harder penalty does about as well as the baseline (6.3)", f"TPM {pair(hard, base, tpm)}",
+         "**agrees** (CIs overlap)" if overlap(c(hard, tpm), c(base, tpm)) == "CIs overlap"
+         else "**disagrees** (CIs disjoint)"],
+        ["... and stays below the curriculum (6.3)", f"TPM {pair(hard, cur, tpm)}",
+         _claim(c(hard, tpm), c(cur, tpm), False)],
+        ["... with collisions per minute like the baseline's (6.3, Table 1: 4.592 against 4.984)",
+         f"CPM {pair(hard, base, cpm)}",
+         "**agrees** (CIs overlap)" if overlap(c(hard, cpm), c(base, cpm)) == "CIs overlap"
+         else "**disagrees** (CIs disjoint)"],
+        ["only the curriculum model reaches the last difficulty level (6.6)",
+         f"share of runs in the last lesson: curriculum {ci(last.get(cur))}, harder penalty {ci(last.get(hard))}",
+         "**agrees**" if last.get(hard) and last[hard]["mean"] < 1 and last.get(cur, {}).get("mean", 0) > 0
+         else "**disagrees**: the harder-penalty curriculum reaches its last lesson too"],
+    ]  # fmt: skip
+    return [source(d / "results.sqlite"), "CPT is CPM / TPM of the means over seeds, as the study's tables are.",
+            ""] + table(["finding of the study", "here", "agrees?"], rows)  # fmt: skip
+
+
+def expl_full_transfer() -> list[str]:
+    """Seed 002's 6.5 (Table 2) with the faithful study's curriculum policies on the structured scenes."""
+    d = EXPL_FULL
+    if not (d / "results.sqlite").exists():
+        return [f"Written by `{COMMAND}`: `study_full.yaml` has not been run."]
+    tpm, cpm = "targets_per_minute", "collisions_per_minute"
+    rows = []
+    for scene, (t2_cpm, t2_tpm, t2_cpt) in TABLE_2.items():
+        rows.append([scene] + [ci(cell(d, "curriculum", m, scene)) for m in EXPL_METRICS]
+                    + [f"{t2_tpm} / {t2_cpm} / {t2_cpt}"])  # fmt: skip
+
+    def c(scene, m):
+        return cell(d, "curriculum", m, scene)
+
+    best = max(TABLE_2, key=lambda sc: c(sc, tpm)["mean"])
+    findings = [
+        ["the tight corridor gives fewer targets than the wide one", _claim(c("corridor_tight", tpm), c("corridor", tpm), False)],
+        ["... and more collisions per minute", _claim(c("corridor_tight", cpm), c("corridor", cpm), True)],
+        ["the corridor gives the most targets per minute (Table 2)",
+         "**agrees**" if best == "corridor" else f"**disagrees**: the most here is {best}"],
+        ["turn and crossroad perform alike (TPM)",
+         "**agrees** (CIs overlap)" if overlap(c("turn", tpm), c("crossroad", tpm)) == "CIs overlap"
+         else "**disagrees** (CIs disjoint)"],
+        ["the crossroad has more collisions than the turn", _claim(c("crossroad", cpm), c("turn", cpm), True)],
+        ["rooms: low TPM, the agent staying in its spawn room (Table 2: the lowest of the five)",
+         "**agrees**" if min(TABLE_2, key=lambda sc: c(sc, tpm)["mean"]) == "rooms"
+         else f"**disagrees**: the lowest here is {min(TABLE_2, key=lambda sc: c(sc, tpm)['mean'])}"],
+        ["... and low CPM (Table 2: the second lowest; here: at most the median of the five)",
+         "**agrees**" if c("rooms", cpm)["mean"] <= statistics.median(c(sc, cpm)["mean"] for sc in TABLE_2)
+         else "**disagrees**: above the median of the five"],
+    ]  # fmt: skip
+    return ([source(d / "results.sqlite"), "The faithful study's curriculum policies (700k steps with curiosity in "
+             "the 50 x 50 world); the study's Table 2 is its curriculum model.", ""]
+            + table(["scene", "TPM", "CPM", "CPT", "success rate", "TPM / CPM / CPT in the study (Table 2)"], rows)
+            + [""] + table(["finding of the study (6.5)", "agrees?"], findings))  # fmt: skip
+
+
 def expl_transfer() -> list[str]:
     d = EXPL / "study"
     rows = []
@@ -610,6 +702,8 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
     EXPL / "README.md": {
         "settings": settings(EXPL),
         "full": expl_full,
+        "full-findings": expl_full_findings,
+        "full-transfer": expl_full_transfer,
         "shared": expl_shared,
         "transfer": expl_transfer,
     },
