@@ -126,6 +126,9 @@ def main() -> None:
          "{env_id}: one world's reset in a core of N worlds at two commits ({before}; {after}: OpenCV's region "
          "labelling in the dead-end check, bounding-box shortcuts in the overlap checks, a cheaper bool check in "
          "scene validation), alternated in one run"),
+        ("core_on_demand.json", "steps",
+         "{env_id} through {face} at two commits ({before}; {after}: the normalised energy costs and the "
+         "nearest obstacle worked out only when a reward term reads them), alternated in one run, resets included"),
     ):  # fmt: skip
         path = HERE / name
         if not path.exists():
