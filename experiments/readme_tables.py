@@ -244,6 +244,32 @@ def box_obstacle_scale() -> list[str]:
     )
 
 
+def box_faithful_pilot() -> list[str]:
+    """The faithful reward-term set-up's pilot: each variant's final evaluation and its best in-training one."""
+    d = BOX / "faithful_pilot"
+    if not (d / "results.sqlite").exists():
+        return [f"Written by `{COMMAND}`: `faithful_pilot.yaml` has not been run."]
+    with Store(d / "results.sqlite") as store:
+        runs, curves = store.runs(), store.curves()
+    best: dict[str, tuple[float, int]] = {}
+    for variant, _seed, t, m, v in curves:
+        if m == "success_rate" and v is not None and v > best.get(variant, (-1.0, 0))[0]:
+            best[variant] = (v, t)
+    rows = []
+    for r in runs:
+        v = r.variant
+        if r.status != "done":
+            rows.append([v, str(r.seed), r.status, "–", "–", "–", "–"])
+            continue
+        b, t = best.get(v, (math.nan, 0))
+        rows.append([v, str(r.seed)] + [ci(cell(d, v, m)) for m in
+                    ("success_rate", "final_position_error", "final_orientation_error")]
+                    + [f"{num(b)} at {t:,}", f"{r.seconds:.0f}"])  # fmt: skip
+    return [source(d / "results.sqlite") + " One seed per variant: no interval.", ""] + table(
+        ["variant", "seed", "success (50 episodes)", "final box-goal distance [m]", "final angle error [rad]",
+         "best in-training success, at step", "train wall [s]"], rows)  # fmt: skip
+
+
 def box_sizes() -> list[str]:
     d = BOX / "box_size"
     doc = load(d / "sizes.json")
@@ -690,6 +716,7 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "rays": box_rays,
         "obstacle-scale": box_obstacle_scale,
         "box-size": box_sizes,
+        "faithful-pilot": box_faithful_pilot,
         "dense-waypoints": box_dense_waypoints,
         "dense-small-box": box_dense_small_box,
     },
