@@ -17,8 +17,8 @@ from boxpush2d.rewards.context import StepContext
 TermFn = Callable[[StepContext], np.ndarray]
 
 
-# StepContext fields that the batched core fills only when a term of the step's weights reads them
-# (it fills them with NaN otherwise, so that a term reading one it did not declare gives NaN)
+# StepContext fields that the batched core fills only when a term of the step's weights declares it
+# reads them (NaN otherwise); tests/rewards checks that every term depends on what it declares alone
 ON_DEMAND = frozenset({"energy_cost", "episode_energy_cost", "nearest_obstacle"})
 
 
