@@ -270,6 +270,53 @@ def box_faithful_pilot() -> list[str]:
          "best in-training success, at step", "train wall [s]"], rows)  # fmt: skip
 
 
+def box_dense_trained() -> list[str]:
+    """6.1's "trained agents fail on the dense scene": the Push-v0 recipe trained on PushDense-v0,
+    beside the same recipe's sparse-scene curve at the same step."""
+    d = BOX / "dense_trained"
+    if not (d / "results.sqlite").exists():
+        return [f"Written by `{COMMAND}`: `dense_trained.yaml` has not been run."]
+    with Store(d / "results.sqlite") as store:
+        runs = store.runs()
+    done = [r for r in runs if r.status == "done"]
+    if not done:
+        return [f"Written by `{COMMAND}` from `{(d / 'results.sqlite').relative_to(HERE.parent)}`: "
+                f"0 of {len(runs)} runs finished."]  # fmt: skip
+    steps = max(r.config["total_timesteps"] for r in done)
+    band = json.loads(PUSH_CURVE.read_text())["mean_band"]
+    at = band["timesteps"].index(float(steps))
+    sparse = {"value": band["mean"][at], "low": band["ci_low"][at], "high": band["ci_high"][at], "n": band["n"][at]}
+    dense_curve = last_curve_point(d, "success_rate")["dense"]
+    final = cell(d, "dense", "success_rate")
+    rows = [
+        ["sparse (Push-v0)", str(int(band["n"][at])), ci(sparse), "–"],
+        ["dense (PushDense-v0)", str(len(done)), ci(dense_curve), ci(final)],
+    ]
+    if final["ci_high"] < 0.5:
+        verdict = "**agrees**: the dense runs fail in most episodes (the interval below one half)"
+    elif final["ci_low"] > 0.5:
+        verdict = "**disagrees**: the dense runs succeed in most episodes (the interval above one half)"
+    else:
+        verdict = "**not shown**: the interval spans one half"
+    return [
+        source(d / "results.sqlite", PUSH_CURVE)
+        + f" {len(done)} of {len(runs)} dense runs finished; the sparse row is the recipe's curve at the same step.",
+        "",
+        *table(
+            [
+                "scene",
+                "seeds",
+                f"success at the end of {steps:,} steps (the last in-training evaluation)",
+                "final evaluation (50 episodes)",
+            ],
+            rows,
+        ),  # fmt: skip
+        "",
+        f"Trained agents fail on the dense scene most of the time (6.1): {verdict}; "
+        f"dense against sparse at {steps:,} steps: {overlap(dense_curve, sparse)}.",
+    ]
+
+
 def box_sizes() -> list[str]:
     d = BOX / "box_size"
     doc = load(d / "sizes.json")
@@ -717,6 +764,7 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "obstacle-scale": box_obstacle_scale,
         "box-size": box_sizes,
         "faithful-pilot": box_faithful_pilot,
+        "dense-trained": box_dense_trained,
         "dense-waypoints": box_dense_waypoints,
         "dense-small-box": box_dense_small_box,
     },
