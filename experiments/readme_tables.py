@@ -563,6 +563,11 @@ def _claim(a: dict | None, b: dict | None, higher: bool) -> str:
     return f"direction {'agrees' if holds else 'disagrees'} ({apart})"
 
 
+def _alike(a: dict, b: dict) -> str:
+    """Whether "a is like b" holds between two cells: agrees when their CIs overlap."""
+    return "**agrees** (CIs overlap)" if overlap(a, b) == "CIs overlap" else "**disagrees** (CIs disjoint)"
+
+
 def expl_full_findings() -> list[str]:
     """Seed 002's findings of 6.1-6.3 and 6.6, each against the faithful study's cells."""
     d = EXPL_FULL
@@ -588,14 +593,11 @@ def expl_full_findings() -> list[str]:
         ["... with fewer collisions (6.2; CPT 1.09 against 1.25 in Table 1)",
          f"CPT {pair(cur, base, cpt)}", _claim(c(cur, cpt), c(base, cpt), False)],
         ["the harder penalty does about as well as the baseline (6.3)", f"TPM {pair(hard, base, tpm)}",
-         "**agrees** (CIs overlap)" if overlap(c(hard, tpm), c(base, tpm)) == "CIs overlap"
-         else "**disagrees** (CIs disjoint)"],
+         _alike(c(hard, tpm), c(base, tpm))],
         ["... and stays below the curriculum (6.3)", f"TPM {pair(hard, cur, tpm)}",
          _claim(c(hard, tpm), c(cur, tpm), False)],
         ["... with collisions per minute like the baseline's (6.3, Table 1: 4.592 against 4.984)",
-         f"CPM {pair(hard, base, cpm)}",
-         "**agrees** (CIs overlap)" if overlap(c(hard, cpm), c(base, cpm)) == "CIs overlap"
-         else "**disagrees** (CIs disjoint)"],
+         f"CPM {pair(hard, base, cpm)}", _alike(c(hard, cpm), c(base, cpm))],
         ["only the curriculum model reaches the last difficulty level (6.6)",
          f"share of runs in the last lesson: curriculum {ci(last.get(cur))}, harder penalty {ci(last.get(hard))}",
          "**agrees**" if last.get(hard) and last[hard]["mean"] < 1 and last.get(cur, {}).get("mean", 0) > 0
@@ -620,18 +622,16 @@ def expl_full_transfer() -> list[str]:
         return cell(d, "curriculum", m, scene)
 
     best = max(TABLE_2, key=lambda sc: c(sc, tpm)["mean"])
+    lowest = min(TABLE_2, key=lambda sc: c(sc, tpm)["mean"])
     findings = [
         ["the tight corridor gives fewer targets than the wide one", _claim(c("corridor_tight", tpm), c("corridor", tpm), False)],
         ["... and more collisions per minute", _claim(c("corridor_tight", cpm), c("corridor", cpm), True)],
         ["the corridor gives the most targets per minute (Table 2)",
          "**agrees**" if best == "corridor" else f"**disagrees**: the most here is {best}"],
-        ["turn and crossroad perform alike (TPM)",
-         "**agrees** (CIs overlap)" if overlap(c("turn", tpm), c("crossroad", tpm)) == "CIs overlap"
-         else "**disagrees** (CIs disjoint)"],
+        ["turn and crossroad perform alike (TPM)", _alike(c("turn", tpm), c("crossroad", tpm))],
         ["the crossroad has more collisions than the turn", _claim(c("crossroad", cpm), c("turn", cpm), True)],
         ["rooms: low TPM, the agent staying in its spawn room (Table 2: the lowest of the five)",
-         "**agrees**" if min(TABLE_2, key=lambda sc: c(sc, tpm)["mean"]) == "rooms"
-         else f"**disagrees**: the lowest here is {min(TABLE_2, key=lambda sc: c(sc, tpm)['mean'])}"],
+         "**agrees**" if lowest == "rooms" else f"**disagrees**: the lowest here is {lowest}"],
         ["... and low CPM (Table 2: the second lowest; here: at most the median of the five)",
          "**agrees**" if c("rooms", cpm)["mean"] <= statistics.median(c(sc, cpm)["mean"] for sc in TABLE_2)
          else "**disagrees**: above the median of the five"],
