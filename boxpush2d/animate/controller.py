@@ -534,12 +534,16 @@ class Animator:
         self.stalls = 0
         tried: list[tuple[tuple[float, float], float]] = []  # (where, direction [rad]) of each recovery
         while True:
+            if self._leg_done(box, goal):  # there already (no plan: its first leg may have no room behind)
+                return None
             try:
                 plan = self.plan(box, goal)
             except NoPathError as err:
                 if not err.pinned:
                     return f"no path from {fmt_point(self.poses[box])}"
                 plan = None  # pressed against something: pushed free first, then planned again
+                if err.plan is not None and self._free_point(box, goal, tried) is None:
+                    plan = err.plan  # no room behind the box, and nothing frees it: tried as it is
             if plan is not None:
                 plans.append(plan)
                 outcome = self._follow(plan, deadline)
@@ -556,14 +560,20 @@ class Animator:
             jams.append(where)
             if len(here) + 1 >= cfg.max_jams or len(jams) > cfg.max_recoveries:
                 return stuck
-            away = [a for p, a in tried if math.dist(p, where) < cfg.jam_radius]
-            free = recovery_point(self._now(box, goal), box, goal, away, cfg.planner)
+            free = self._free_point(box, goal, tried)
             if free is None:
                 return stuck
             tried.append((where, math.atan2(free[1] - where[1], free[0] - where[0])))
             unjam = BoxPoseGoal(box=box, position=free, tolerance={"position": cfg.recovery_tolerance})
             if self._follow(direct_plan(self._now(box, unjam), box, unjam), deadline, leg=-1) == "budget":
                 return f"timed out at {fmt_point(self.poses[box])}"
+
+    def _free_point(self, box: str, goal: Goal, tried) -> tuple[float, float] | None:
+        """Where to push the box free from where it stands (:func:`recovery_point`), away from the
+        directions `tried` here before."""
+        where = self.poses[box][:2]
+        away = [a for p, a in tried if math.dist(p, where) < self.config.jam_radius]
+        return recovery_point(self._now(box, goal), box, goal, away, self.config.planner)
 
     def _follow(self, plan: BoxPlan, deadline: float, leg: int = 0) -> str:
         """Runs the legs of `plan`: "delivered", "jammed" (a leg stalled, lost the box, moved another box

@@ -32,11 +32,14 @@ WALK_MARGIN = 0.12  # [m] an agent's grid walk keeps this from what it walks rou
 
 class NoPathError(BoxPushError):
     """No path exists on the grid for a box to its goal. `pinned`: the box stands closer to something
-    than any path may go (pushed against a wall or a shelf), so pushing it free first may open one."""
+    than any path may go (pushed against a wall or a shelf), so pushing it free first may open one.
+    `plan`: the plan refused because its first leg leaves the agent no room behind the box (to be
+    followed as it is when nothing pushes the box free)."""
 
-    def __init__(self, message: str, pinned: bool = False):
+    def __init__(self, message: str, pinned: bool = False, plan: BoxPlan | None = None):
         super().__init__(message)
         self.pinned = pinned
+        self.plan = plan
 
 
 class PlannerConfig(Closed):
@@ -52,6 +55,9 @@ class PlannerConfig(Closed):
     approach: Annotated[float, Field(ge=0)] = 2.0  # [m] straight final approach of oriented goals (0: none)
     max_walk: Annotated[float, Field(gt=0)] = 5.0  # [m] longest straight leg of the agent's walk
     walk_margin: Annotated[float, Field(ge=0)] = WALK_MARGIN  # [m] the agent's walk keeps from what it walks round
+    # a plan whose first leg leaves the agent no place behind the box (the box pressed against a wall
+    # that way) is refused as pinned: the box is pushed free by another face first
+    first_room: bool = True
 
 
 @dataclass(frozen=True)
@@ -165,12 +171,22 @@ def plan_box(spec: SceneSpec, box: str, goal: Goal, config: PlannerConfig | None
     points = _spaced(points, b.position, target, cfg.min_leg)
     points = _turn_points(path[: stop + 1], clear[: stop + 1], points, 0.5 * math.hypot(*b.size) * _GRID_SLACK)
     points = _with_room_behind(grid, cmap, [tuple(b.position), *points, tuple(target)], need_path, behind)[1:-1]
+    first = points[0] if points else target
     if pre is not None:
         points.append(tuple(pre))  # chosen with room behind it already
     angles = list(_corridor_angles(grid, cmap, path, [tuple(b.position), *points, (gx, gy)], b.size))
     if pre is not None and angles[-1] is not None:
         angles[-1] = goal.angle  # into a narrow final approach the box goes as it will stand
-    return BoxPlan(b.name, goal, path, tuple(points), length, cfg.tolerance, clear, tuple(angles))
+    plan = BoxPlan(b.name, goal, path, tuple(points), length, cfg.tolerance, clear, tuple(angles))
+    if cfg.first_room and not _pushable(grid, cmap, b, first, agent.radius):
+        # pushed free by another face first, as a box pinned with no path is
+        raise NoPathError(
+            f"no room for the agent behind box '{b.name}' at {fmt_point(b.position)} to push it towards"
+            f" {fmt_point(first)}",
+            pinned=True,
+            plan=plan,
+        )
+    return plan
 
 
 def fmt_point(p) -> str:
@@ -241,20 +257,47 @@ def _room_behind(grid, cmap, path, steps, k: int, behind: tuple[float, float]) -
 def _stand_room(grid, cmap, p, toward, behind: tuple[float, float], across: float = 0.0) -> float:
     """The clearance [m] where the agent stands to push a box at p towards `toward` (0 outside):
     behind its centre, or, with `across` [m], the most open place up to that far to either side
-    (the agent pushes the face off its centre)."""
-    u = np.asarray(toward, dtype=float) - np.asarray(p, dtype=float)
+    (the agent pushes the face off its centre). A place on the other side of a wall or a shelf from
+    the box counts as none: open as it may be, the agent there cannot touch the box."""
+    p = np.asarray(p, dtype=float)
+    u = np.asarray(toward, dtype=float) - p
     if np.linalg.norm(u) < 1e-9:
         return math.inf
     u /= np.linalg.norm(u)
-    q = np.asarray(p, dtype=float) - u * behind[0]
+    q = p - u * behind[0]
     rows, cols = grid.shape
     room = 0.0
     for s in np.linspace(-across, across, 2 * int(across / grid.cell) + 1) if across > 0 else (0.0,):
         x, y = q + s * np.array([-u[1], u[0]])
         i, j = int(y // grid.cell), int(x // grid.cell)
-        if 0 <= i < rows and 0 <= j < cols:
-            room = max(room, float(cmap[i, j]))
+        if 0 <= i < rows and 0 <= j < cols and cmap[i, j] > room and _segment_clearance(grid, cmap, p, (x, y)) > 0:
+            room = float(cmap[i, j])
     return room
+
+
+def _face_room(grid, cmap, b, p, toward, radius: float, inset: float = 0.1) -> float:
+    """The room [m] for an agent of `radius` to push box `b` (its size and angle), standing at p, towards
+    `toward`: behind the face that way, anywhere along the face but `inset` [m] from its ends
+    (:func:`_stand_room`)."""
+    a = math.atan2(toward[1] - p[1], toward[0] - p[0]) - b.angle
+    ext = abs(0.5 * b.size[0] * math.cos(a)) + abs(0.5 * b.size[1] * math.sin(a))  # the box's extent along the push
+    # the agent may push the face off its centre (a box pressed against a corridor's side, the agent
+    # wider than half the box: behind its centre the agent would be in the wall)
+    across = max(0.0, abs(0.5 * b.size[0] * math.sin(a)) + abs(0.5 * b.size[1] * math.cos(a)) - inset)
+    return _stand_room(grid, cmap, p, toward, (ext + radius + 0.05, radius), across)
+
+
+def _pushable(grid, cmap, b, toward, radius: float) -> bool:
+    """Whether an agent of `radius` has a place behind box `b` (where it stands) to push it towards
+    `toward`: not when every place behind the face that way is in or beyond a wall (the box pressed
+    against it, to be pushed away from it). Lenient (half the agent's radius, the whole face): a box
+    slid along a wall is pushed by the agent beside the wall, closer to it than a path would go."""
+    return _face_room(grid, cmap, b, b.position, toward, radius, 0.0) >= 0.5 * radius
+
+
+def _room_enough(grid, radius: float) -> float:
+    """The least stand room that lets the agent push: flush against a wall is enough (the grid rounds it down)."""
+    return radius * _GRID_SLACK - 0.5 * grid.cell
 
 
 def _with_room_behind(grid, cmap, points, need: float, behind: tuple[float, float]) -> list[tuple[float, float]]:
@@ -365,15 +408,8 @@ def recovery_point(
             low = min(need, h) - 0.5 * grid.cell  # a jammed box may stand closer to an obstacle than a path goes
             if room < low or _segment_clearance(grid, cmap, here, q) < low:
                 continue
-            ext = abs(0.5 * b.size[0] * math.cos(a - b.angle)) + abs(0.5 * b.size[1] * math.sin(a - b.angle))
-            stand = (ext + agent.radius + 0.05, agent.radius)  # the box's extent along u, then the agent
-            # the agent may push the face off its centre (a box pressed against a corridor's side,
-            # the agent wider than half the box: behind its centre the agent would be in the wall)
-            across = max(
-                0.0, abs(0.5 * b.size[0] * math.sin(a - b.angle)) + abs(0.5 * b.size[1] * math.cos(a - b.angle)) - 0.1
-            )
-            if _stand_room(grid, cmap, here, q, stand, across) < agent.radius * _GRID_SLACK - 0.5 * grid.cell:
-                continue  # (flush against a wall is room enough; the grid rounds it down)
+            if _face_room(grid, cmap, b, here, q, agent.radius) < _room_enough(grid, agent.radius):
+                continue
             near_tried = max((math.cos(a - t) for t in tried), default=-1.0)
             s = min(room, comfort) - min(h, comfort) + 0.3 * float(u @ to_goal) - max(near_tried, 0.0) ** 4 + 0.05 * d
             if s > score:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from boxpush2d.animate import Animator, ControllerConfig, RolePolicy, ScriptedPusher, plan_box
-from boxpush2d.animate.planner import NoPathError, recovery_point
+from boxpush2d.animate.planner import NoPathError, PlannerConfig, recovery_point
 from boxpush2d.scenes import load
 from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
 from boxpush2d.scenes.spec import Obstacle, SceneSpec
@@ -114,6 +114,47 @@ def test_a_box_pressed_against_an_aisle_side_is_pushed_free_by_the_agent_off_the
     free = recovery_point(spec, "crate", spec.goal)
     assert free is not None  # (None before: no face had room for the agent behind its centre)
     assert abs(free[0] - 9.5) >= 0.5 and 4.2 < free[1] < 5.4  # along the aisle, not into either rack
+
+
+def _thin_wall_room(goal):
+    # a 0.2 m wall between a corridor (north) and an open office (south); the cabinet pressed against
+    # the wall's corridor side: behind it, on the far side of the wall, the office is open
+    return SceneSpec.model_validate(
+        {
+            "name": "thin_wall",
+            "arena": {"width": 20.0, "height": 10.0},
+            "agents": [{**AGENT, "position": (6.0, 6.5)}],
+            "boxes": [{"name": "crate", "position": (10.0, 5.32), "size": (0.9, 0.6), "mass": 35.0}],
+            "obstacles": [{"name": "wall", "polygon": [(0.0, 4.8), (20.0, 4.8), (20.0, 5.0), (0.0, 5.0)]}],
+            "goal": {"kind": "box_pose", "box": "crate", "position": goal},
+        }
+    )
+
+
+def test_a_box_pressed_against_a_thin_wall_is_not_pushed_from_the_room_behind_it():
+    # pushed away from the wall (north), the agent would have to stand in the office, through the wall
+    spec = _thin_wall_room((10.0, 8.5))
+    with pytest.raises(NoPathError, match="no room for the agent behind box 'crate'") as err:
+        plan_box(spec, "crate", spec.goal)
+    assert err.value.pinned  # so the controller pushes it free by another face first
+    free = recovery_point(spec, "crate", spec.goal)
+    assert free is not None and abs(free[0] - 10.0) >= 0.5 and abs(free[1] - 5.32) < 0.4  # along the wall
+    along = _thin_wall_room((15.0, 5.5))  # along the wall the agent stands in the corridor: planned
+    assert plan_box(along, "crate", along.goal).box == "crate"
+
+
+def test_a_plan_refused_for_want_of_room_behind_the_box_is_followed_when_nothing_frees_the_box(
+    scripted, monkeypatch
+):
+    import boxpush2d.animate.controller as controller
+
+    spec = _thin_wall_room((10.0, 8.5))
+    monkeypatch.setattr(controller, "recovery_point", lambda *a, **k: None)  # no face to push it free by
+    result = Animator(spec, *scripted, ControllerConfig(box_time=20.0), seed=0).run()
+    refused = plan_box(spec, "crate", spec.goal, PlannerConfig(first_room=False))
+    assert result.plans and result.plans[0].waypoints == refused.waypoints  # tried as it is, not given up
+    assert any(ph["role"] == "push" and ph["leg"] == 0 for ph in result.phases)
+    assert not result.failures["crate"].startswith("no path")
 
 
 def test_every_waypoint_of_the_warehouse_leaves_room_for_the_agent_behind_the_box():
