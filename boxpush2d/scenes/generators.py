@@ -57,6 +57,9 @@ class BoxSceneParams(Closed):
     # pi: anywhere around the box, small: already behind it (an easy push)
     agent_spawn_arc: Annotated[float, Field(gt=0, le=math.pi)] = math.pi
     obstacle_layout: Literal["fixed", "random"] = "fixed"
+    # [m] centres of a fixed layout of one's own (obstacle_layout fixed), in place of the scene's; each
+    # obstacle is obstacle_size times its scale factor (the paper's 6.3.2: fixed places, scaled sizes)
+    obstacle_positions: tuple[Vec2, ...] | None = Field(default=None, max_length=40)
     n_random_obstacles: Annotated[int, Field(ge=0, le=40)] = 6
     obstacle_size: Size2 = (1.0, 1.0)  # [m] at scale 1 (dense: rotated to stand across the path)
     obstacle_scale: Literal["none", "CA", "CB"] = "none"  # CA: one factor for all; CB: each its own
@@ -88,7 +91,7 @@ def _box_scene(name: str, anchors, obstacle_size, p: BoxSceneParams, rng) -> Sce
     box_angle = p.box_angle if p.box_angle is not None else float(rng.uniform(-math.pi, math.pi))
     b.box(p.box_position, size, box_angle, mass=p.box_mass, name="box")
     if p.obstacle_layout == "fixed":
-        positions = list(anchors)
+        positions = list(anchors if p.obstacle_positions is None else p.obstacle_positions)
     else:
         w, h = p.arena
         positions = []

@@ -169,6 +169,24 @@ def test_box_scene_parameters(name, seed, scale, level, layout, scene_file):
         assert len(spec.obstacles) <= p.n_random_obstacles
 
 
+@pytest.mark.parametrize("scale", ["CA", "CB"])
+def test_a_fixed_layout_of_ones_own_keeps_its_places_and_scales_its_sizes(scale, scene_file):
+    # the box study's 6.3.2: the obstacles at fixed places, their sizes scaled (CA: all by one factor)
+    places = [(12.0, 4.0), (12.0, 12.0), (9.0, 8.0 + 4.5), (15.0, 8.0 - 4.5)]
+    params = {"obstacle_positions": places, "obstacle_scale": scale, "scale_factors": [1.0, 1.5, 2.0]}
+    sizes = set()
+    for seed in range(12):
+        spec = generate("sparse", seed, params)
+        assert_valid(spec, scene_file)
+        assert np.allclose([o.position for o in spec.obstacles], places)
+        factors = [o.size[0] for o in spec.obstacles]  # obstacle_size (1, 1) at scale 1
+        assert all(any(math.isclose(f, g) for g in (1.0, 1.5, 2.0)) for f in factors)
+        assert len(set(factors)) == 1 or scale == "CB"
+        sizes.add(tuple(factors))
+    assert len(sizes) > 1  # drawn per episode
+    assert scale == "CA" or any(len(set(f)) > 1 for f in sizes)
+
+
 # --- exploration study: the curriculum's ranges ---------------------------------------------
 def _gap_rect_rect(a_center, a_side, b_center, b_size) -> float:
     """Separation of two axis-aligned rectangles along the better of x and y (SAT)."""

@@ -79,6 +79,7 @@ meta:
     agent_spawn_radius: [1.5, 4.0]
     agent_spawn_arc: 3.141592653589793
     obstacle_layout: fixed
+    obstacle_positions: null
     n_random_obstacles: 6
     obstacle_size: [1.0, 1.0]
     obstacle_scale: none
