@@ -542,8 +542,10 @@ class Animator:
                 if not err.pinned:
                     return f"no path from {fmt_point(self.poses[box])}"
                 plan = None  # pressed against something: pushed free first, then planned again
-                if err.plan is not None and self._free_point(box, goal, tried) is None:
-                    plan = err.plan  # no room behind the box, and nothing frees it: tried as it is
+                last = sum(math.dist(p, self.poses[box][:2]) < cfg.jam_radius for p in jams) + 1 >= cfg.max_jams
+                if err.plan is not None and (last or self._free_point(box, goal, tried) is None):
+                    # no room behind the box, and nothing frees it (or this is the last try here): tried as it is
+                    plan = err.plan
             if plan is not None:
                 plans.append(plan)
                 outcome = self._follow(plan, deadline)
