@@ -30,15 +30,15 @@ TODAY_BEGIN, TODAY_END = "<!-- today:begin -->", "<!-- today:end -->"
 # The measurements of today's shipped policies, planner and controller, learned and scripted on the
 # same seeds: the files the headline table reads (a scene measured in two files is read from the first)
 TODAY = {
+    "generalist": ("delivery_s18_generalist.json",),
+    "scripted": ("delivery_s18_scripted.json",),
+}
+# ...and the files of the same policies with the controller before the last change (cc2069a and
+# 64a8e9d: no stand place beyond a wall from the box; a plan whose first leg leaves the agent no place
+# behind the box is refused as pinned, and followed on the last try), on the same seeds
+BEFORE = {
     "generalist": ("delivery_s17_generalist.json",),
     "scripted": ("delivery_s17_scripted.json",),
-}
-# ...and the files of the same policies with the controller before the last change (9991ea5: a
-# jammed box pushed free with the agent off the face's centre; a navigation that shoves the box is
-# a strike), on the same seeds
-BEFORE = {
-    "generalist": ("delivery_s16_generalist.json",),
-    "scripted": ("delivery_s16_scripted.json",),
 }
 CHANGE_BEGIN, CHANGE_END = "<!-- change:begin -->", "<!-- change:end -->"
 

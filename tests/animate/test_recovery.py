@@ -143,9 +143,7 @@ def test_a_box_pressed_against_a_thin_wall_is_not_pushed_from_the_room_behind_it
     assert plan_box(along, "crate", along.goal).box == "crate"
 
 
-def test_a_plan_refused_for_want_of_room_behind_the_box_is_followed_when_nothing_frees_the_box(
-    scripted, monkeypatch
-):
+def test_a_plan_refused_for_want_of_room_behind_the_box_is_followed_when_nothing_frees_the_box(scripted, monkeypatch):
     import boxpush2d.animate.controller as controller
 
     spec = _thin_wall_room((10.0, 8.5))
