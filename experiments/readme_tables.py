@@ -140,7 +140,8 @@ def box_reward_terms() -> list[str]:
             cell(d, "no_forward", "final_position_error"), "**no** on this task"),
         row("without orientation progress the goal orientation is not met (6.1, 2)", "final orientation error [rad]",
             full("final_orientation_error"), cell(d, "no_orientation", "final_orientation_error"),
-            "**untestable here**: orientation is not part of success; both are near a random orientation's π/4"),
+            "**untestable here**: orientation is not part of success; both are near a random orientation's π/4"
+            " (tested on the full task above)"),
         row("without the collision term the agent pushes the box into obstacles (6.1, 3)", "collisions per episode",
             full("collisions"), cell(d, "no_collision", "collisions"),
             "**no**: collisions are rare in both (the clutter check below: direction only)"),
@@ -315,6 +316,58 @@ def box_dense_trained() -> list[str]:
         f"Trained agents fail on the dense scene most of the time (6.1): {verdict}; "
         f"dense against sparse at {steps:,} steps: {overlap(dense_curve, sparse)}.",
     ]
+
+
+def box_reward_terms_full_task() -> list[str]:
+    """Section 6.1's ablation on the full task (the orientation part of success): each finding against
+    the Push-v0 recipe with all terms, as far as the study has run."""
+    d = BOX / "reward_terms_full_task"
+    if not (d / "results.sqlite").exists():
+        return [f"Written by `{COMMAND}`: `reward_terms_full_task.yaml` has not been run."]
+    with Store(d / "results.sqlite") as store:
+        runs = store.runs()
+    done = {v: sum(r.status == "done" for r in runs if r.variant == v) for v in dict.fromkeys(r.variant for r in runs)}
+    if not done.get("full"):
+        return [f"Written by `{COMMAND}` from `{(d / 'results.sqlite').relative_to(HERE.parent)}`: "
+                f"{sum(done.values())} of {len(runs)} runs finished, none of the full reward yet."]  # fmt: skip
+    train_return = last_curve_point(d, "return")
+    full = lambda m: cell(d, "full", m)  # noqa: E731
+    drop = lambda v, m: cell(d, v, m) if done.get(v) else None  # noqa: E731
+
+    def row(finding, label, other, metric, higher):
+        base = train_return.get("full") if metric == "return" else full(metric)
+        return [finding, label, ci(base), ci(other), _claim(other, base, higher)]
+
+    delivers = full("success_rate")
+    if delivers["n"] < 2:
+        delivers_verdict = f"direction {'agrees' if delivers['mean'] > 0.5 else 'disagrees'} (one seed)"
+    else:
+        delivers_verdict = "**agrees**" if delivers["ci_low"] > 0.5 else "**not shown**: the interval reaches one half"
+    rows = [
+        ["with all four terms the agent delivers the box (6.1)", "success rate (above one half?)", ci(delivers), "–",
+         delivers_verdict],
+        row("without forward progress the box is not pushed to the goal (6.1, 1)", "success rate",
+            drop("no_forward", "success_rate"), "success_rate", False),
+        row("", "final box-goal distance [m]", drop("no_forward", "final_position_error"),
+            "final_position_error", True),
+        row("without orientation progress the goal orientation is not met (6.1, 2)", "final orientation error [rad]",
+            drop("no_orientation", "final_orientation_error"), "final_orientation_error", True),
+        row("", "success rate (the orientation is part of it)", drop("no_orientation", "success_rate"),
+            "success_rate", False),
+        row("without the collision term the agent pushes the box into obstacles (6.1, 3)", "collisions per episode",
+            drop("no_collision", "collisions"), "collisions", True),
+        row("without the finish-time term the cumulative reward in the learning session is higher (6.1, 4)",
+            "return at the last in-training evaluation", train_return.get("no_time") if done.get("no_time") else None,
+            "return", True),
+        row("... and the orientation is sometimes not adjusted near the goal (6.1, 4)", "final orientation error [rad]",
+            drop("no_time", "final_orientation_error"), "final_orientation_error", True),
+    ]  # fmt: skip
+    finished = ", ".join(f"{v} {n}/{sum(r.variant == v for r in runs)}" for v, n in done.items())
+    return [
+        source(d / "results.sqlite") + f' Runs finished: {finished}. A claim reads "agrees" when the dropped'
+        " term's interval lies on the finding's side of the full reward's, \"direction\" when they overlap.",
+        "",
+    ] + table(["finding of the study (section, item)", "measured", "all terms", "term dropped", "agrees?"], rows)
 
 
 def box_sizes() -> list[str]:
@@ -557,7 +610,8 @@ def _claim(a: dict | None, b: dict | None, higher: bool) -> str:
     if not a or not b:
         return "–"
     apart = overlap(a, b)
-    holds = (a["mean"] > b["mean"]) == higher
+    mean = lambda c: c.get("mean", c.get("value"))  # noqa: E731  (a summary cell or an Estimate)
+    holds = (mean(a) > mean(b)) == higher
     if apart == "CIs disjoint":
         return "**agrees**" if holds else "**disagrees**"
     return f"direction {'agrees' if holds else 'disagrees'} ({apart})"
@@ -758,6 +812,7 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
     BOX / "README.md": {
         "settings": settings(BOX),
         "reward-terms": box_reward_terms,
+        "reward-terms-full-task": box_reward_terms_full_task,
         "reward-weights": box_weights,
         "reward-checks": box_checks,
         "rays": box_rays,
