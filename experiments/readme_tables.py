@@ -330,9 +330,8 @@ def box_reward_terms_full_task() -> list[str]:
     if not done.get("full"):
         return [f"Written by `{COMMAND}` from `{(d / 'results.sqlite').relative_to(HERE.parent)}`: "
                 f"{sum(done.values())} of {len(runs)} runs finished, none of the full reward yet."]  # fmt: skip
-    train_return = last_curve_point(d, "return")
+    train_return = last_curve_point(d, "return")  # (finished runs only, as the cells are)
     full = lambda m: cell(d, "full", m)  # noqa: E731
-    drop = lambda v, m: cell(d, v, m) if done.get(v) else None  # noqa: E731
 
     def row(finding, label, other, metric, higher):
         base = train_return.get("full") if metric == "return" else full(metric)
@@ -347,20 +346,19 @@ def box_reward_terms_full_task() -> list[str]:
         ["with all four terms the agent delivers the box (6.1)", "success rate (above one half?)", ci(delivers), "–",
          delivers_verdict],
         row("without forward progress the box is not pushed to the goal (6.1, 1)", "success rate",
-            drop("no_forward", "success_rate"), "success_rate", False),
-        row("", "final box-goal distance [m]", drop("no_forward", "final_position_error"),
+            cell(d, "no_forward", "success_rate"), "success_rate", False),
+        row("", "final box-goal distance [m]", cell(d, "no_forward", "final_position_error"),
             "final_position_error", True),
         row("without orientation progress the goal orientation is not met (6.1, 2)", "final orientation error [rad]",
-            drop("no_orientation", "final_orientation_error"), "final_orientation_error", True),
-        row("", "success rate (the orientation is part of it)", drop("no_orientation", "success_rate"),
+            cell(d, "no_orientation", "final_orientation_error"), "final_orientation_error", True),
+        row("", "success rate (the orientation is part of it)", cell(d, "no_orientation", "success_rate"),
             "success_rate", False),
         row("without the collision term the agent pushes the box into obstacles (6.1, 3)", "collisions per episode",
-            drop("no_collision", "collisions"), "collisions", True),
+            cell(d, "no_collision", "collisions"), "collisions", True),
         row("without the finish-time term the cumulative reward in the learning session is higher (6.1, 4)",
-            "return at the last in-training evaluation", train_return.get("no_time") if done.get("no_time") else None,
-            "return", True),
+            "return at the last in-training evaluation", train_return.get("no_time"), "return", True),
         row("... and the orientation is sometimes not adjusted near the goal (6.1, 4)", "final orientation error [rad]",
-            drop("no_time", "final_orientation_error"), "final_orientation_error", True),
+            cell(d, "no_time", "final_orientation_error"), "final_orientation_error", True),
     ]  # fmt: skip
     finished = ", ".join(f"{v} {n}/{sum(r.variant == v for r in runs)}" for v, n in done.items())
     return [

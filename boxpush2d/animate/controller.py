@@ -533,19 +533,26 @@ class Animator:
         self.replans = 0  # plans made again because a push carried the box off its path
         self.stalls = 0
         tried: list[tuple[tuple[float, float], float]] = []  # (where, direction [rad]) of each recovery
+
+        def jams_here() -> list[tuple[float, float]]:
+            return [p for p in jams if math.dist(p, self.poses[box][:2]) < cfg.jam_radius]
+
         while True:
             if self._leg_done(box, goal):  # there already (no plan: its first leg may have no room behind)
                 return None
+            free = None  # where to push the box free from here, once looked for
             try:
                 plan = self.plan(box, goal)
             except NoPathError as err:
                 if not err.pinned:
                     return f"no path from {fmt_point(self.poses[box])}"
                 plan = None  # pressed against something: pushed free first, then planned again
-                last = sum(math.dist(p, self.poses[box][:2]) < cfg.jam_radius for p in jams) + 1 >= cfg.max_jams
-                if err.plan is not None and (last or self._free_point(box, goal, tried) is None):
-                    # no room behind the box, and nothing frees it (or this is the last try here): tried as it is
-                    plan = err.plan
+                if err.plan is not None:
+                    last = len(jams_here()) + 1 >= cfg.max_jams
+                    free = None if last else self._free_point(box, goal, tried)
+                    if free is None:
+                        # no room behind the box, and nothing frees it (or this is the last try here): tried as it is
+                        plan = err.plan
             if plan is not None:
                 plans.append(plan)
                 outcome = self._follow(plan, deadline)
@@ -558,11 +565,12 @@ class Animator:
                     continue
             where = (float(self.poses[box][0]), float(self.poses[box][1]))
             stuck = f"jammed at {fmt_point(where)}" if plan is not None else f"no path from {fmt_point(where)}"
-            here = [p for p in jams if math.dist(p, where) < cfg.jam_radius]
+            here = jams_here()
             jams.append(where)
             if len(here) + 1 >= cfg.max_jams or len(jams) > cfg.max_recoveries:
                 return stuck
-            free = self._free_point(box, goal, tried)
+            if plan is not None or free is None:  # (the box has moved since, or it was not looked for)
+                free = self._free_point(box, goal, tried)
             if free is None:
                 return stuck
             tried.append((where, math.atan2(free[1] - where[1], free[0] - where[0])))
