@@ -223,26 +223,42 @@ def box_rays() -> list[str]:
          "final success (50 episodes)", "wall s per run (mean)"], rows)  # fmt: skip
 
 
-def box_obstacle_scale() -> list[str]:
-    d = BOX / "obstacle_scale"
-    conv = load(d / "convergence.json")
-    rows = [[v, c["reached"], ci(c["auc"]), ci(cell(d, v, "success_rate"))] for v, c in conv["variants"].items()]
-    p = cell(d, "CB", "success_rate")["p_improvement"]
-    return [source(d / "convergence.json", d / "results.sqlite"), f"Convergence: `{conv['command']}`.", ""] + (
-        table(
-            [
-                "condition",
-                f"runs reaching {conv['threshold']} success",
-                "area under the success curve",
-                "final success (50 episodes)",
-            ],
-            rows,
-        )  # fmt: skip
-        + [
-            "",
-            f"P(CB's final success above CA's) = {num(p)}; AUC {overlap(*(conv['variants'][v]['auc'] for v in ('CA', 'CB')))}.",
+def box_obstacle_scale(folder: str = "obstacle_scale") -> Callable[[], list[str]]:
+    """CA against CB (6.3.2, Fig. 11: CA converges in fewer episodes), from a study's convergence.json."""
+
+    def make() -> list[str]:
+        d = BOX / folder
+        if not (d / "convergence.json").exists():
+            return [f"Written by `{COMMAND}`: `{folder}.yaml` has no finished run yet."]
+        conv = load(d / "convergence.json")
+        cv = conv["variants"]
+        if not {"CA", "CB"} <= cv.keys():
+            return [f"Written by `{COMMAND}` from `{(d / 'convergence.json').relative_to(HERE.parent)}`: "
+                    f"finished runs of {', '.join(sorted(cv)) or 'neither condition'} only."]  # fmt: skip
+        rows = [
+            [v, c["reached"], ci(c["timesteps_to_threshold"]), ci(c["auc"]), ci(cell(d, v, "success_rate"))]
+            for v, c in cv.items()
         ]
-    )
+        p = cell(d, "CB", "success_rate")["p_improvement"]
+        return [source(d / "convergence.json", d / "results.sqlite"), f"Convergence: `{conv['command']}`.", ""] + (
+            table(
+                [
+                    "condition",
+                    f"runs reaching {conv['threshold']} success",
+                    "timesteps to reach it (those runs)",
+                    "area under the success curve",
+                    "final success (50 episodes)",
+                ],
+                rows,
+            )  # fmt: skip
+            + [
+                "",
+                f"P(CB's final success above CA's) = {num(p)}. CA converges faster than CB (6.3.2, Fig. 11), "
+                f"read as a larger area under the success curve: {_claim(cv['CA']['auc'], cv['CB']['auc'], True)}.",
+            ]
+        )
+
+    return make
 
 
 def box_faithful_pilot() -> list[str]:
@@ -814,7 +830,8 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "reward-weights": box_weights,
         "reward-checks": box_checks,
         "rays": box_rays,
-        "obstacle-scale": box_obstacle_scale,
+        "obstacle-scale": box_obstacle_scale(),
+        "obstacle-scale-fixed": box_obstacle_scale("obstacle_scale_fixed"),
         "box-size": box_sizes,
         "faithful-pilot": box_faithful_pilot,
         "dense-trained": box_dense_trained,

@@ -312,6 +312,9 @@ class FrictionBandsParams(Closed):
     box_size: Size2 = (1.0, 1.0)
     box_mass: PosFloat = 10.0
     region_size: Size2 = (3.0, 2.5)  # [m] the target region
+    # [m] least distance from the band boundary to the region's near edge (the far wall keeps 0.3):
+    # a region far from the boundary makes a detour over the start band differ from the straight push
+    region_gap: Annotated[float, Field(ge=0.3)] = 0.3
     agent_radius: PosFloat = 0.4
 
 
@@ -329,17 +332,19 @@ def friction_bands(rng: np.random.Generator, p: FrictionBandsParams) -> SceneSpe
     start_lo, start_hi = (0.0, mid) if p.start_band == "low" else (mid, h)
     goal_lo, goal_hi = (mid, h) if p.start_band == "low" else (0.0, mid)
     rw, rh = p.region_size
-    if mid < rh + 0.6 or mid < 2.4 or w < rw + 7.0:
+    gap = p.region_gap
+    if mid < rh + gap + 0.3 or mid < 2.4 or w < rw + 7.0:
         raise SceneGenerationError(
             f"friction_bands: arena {w:g} x {h:g} m is too small for its bands and region {rw:g} x {rh:g} m "
-            f"(each band, half the arena's height, needs at least max(region height + 0.6, 2.4) m and the "
-            f"width at least region width + 7 m)"
+            f"{gap:g} m from the band boundary (each band, half the arena's height, needs at least "
+            f"max(region height + region_gap + 0.3, 2.4) m and the width at least region width + 7 m)"
         )
     by = float(rng.uniform(start_lo + 1.2, start_hi - 1.2))
     bx = float(rng.uniform(2.5, 4.0))
     b.box((bx, by), p.box_size, float(rng.uniform(-math.pi, math.pi)), mass=p.box_mass)
     rx = float(rng.uniform(w - rw / 2 - 2.5, w - rw / 2 - 0.5))
-    ry = float(rng.uniform(goal_lo + rh / 2 + 0.3, goal_hi - rh / 2 - 0.3))
+    near, far = (gap, 0.3) if p.start_band == "low" else (0.3, gap)  # the boundary is at goal_lo when low
+    ry = float(rng.uniform(goal_lo + rh / 2 + near, goal_hi - rh / 2 - far))
     region = [
         (rx - rw / 2, ry - rh / 2),
         (rx + rw / 2, ry - rh / 2),

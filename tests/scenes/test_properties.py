@@ -308,6 +308,23 @@ def test_friction_bands_box_starts_on_one_band_and_goal_lies_on_the_other(seed, 
     assert FrictionBandsParams(**params).region_size == pytest.approx((x1 - x0, y1 - y0))
 
 
+@PARAM_SETTINGS
+@given(seed=seeds, start_band=st.sampled_from(["low", "high"]), gap=st.floats(0.3, 2.0))
+def test_friction_bands_region_keeps_its_gap_from_the_band_boundary(seed, start_band, gap):
+    params = {"arena": [16.0, 10.0], "region_size": [2.5, 2.0], "region_gap": gap, "start_band": start_band}
+    region = np.asarray(generate("friction_bands", seed, params).goal.polygon)
+    ys = region[:, 1]
+    boundary = 5.0
+    near = ys.min() - boundary if start_band == "low" else boundary - ys.max()
+    assert near >= gap - 1e-9
+    assert ys.max() <= 10.0 - 0.3 + 1e-9 and ys.min() >= 0.3 - 1e-9  # the far wall keeps its 0.3 m
+
+
+def test_friction_bands_region_gap_that_does_not_fit_the_band_is_a_named_generation_error():
+    with pytest.raises(SceneGenerationError, match=r"region 2.5 x 2 m 2.5 m from the band boundary"):
+        generate("friction_bands", 0, {"arena": [16.0, 8.0], "region_size": [2.5, 2.0], "region_gap": 2.5})
+
+
 def test_variable_mass_draws_its_configuration_from_the_given_set():
     drawn = {generate("variable_mass", seed, {"configurations": [3, 12]}).meta["configuration"] for seed in range(40)}
     assert drawn == {3, 12}
