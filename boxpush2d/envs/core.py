@@ -301,6 +301,7 @@ class Core:
         self.max_speed = pad.get("max_speed", (), float, 1.0)
         self.max_omega = pad.get("max_omega", (), float, 1.0)
         self.max_speed[i], self.max_omega[i] = agent.max_speed, agent.max_angular_speed
+        self._speed_limits = np.stack([self.max_speed, self.max_omega], axis=1)  # for _assemble, per step
         # bodies and static shapes as contact entities
         ents = []  # (body id, kind code, name, local index)
         for shape in world.shapes:
@@ -646,7 +647,10 @@ class Core:
                           nearest_obstacle=nearest)  # fmt: skip
         reward, parts = self._reward(ctx)
         for f in Snapshot.__dataclass_fields__:
-            getattr(self.prev, f)[active] = getattr(cur, f)[active]
+            if everyone:  # a plain copy: a boolean mask on both sides costs more
+                getattr(self.prev, f)[...] = getattr(cur, f)
+            else:
+                getattr(self.prev, f)[active] = getattr(cur, f)[active]
         self.episode_return[active] += reward[active]
         with np.errstate(invalid="ignore"):
             terminated = success | (self.episode_return < self.floor)
@@ -717,11 +721,11 @@ class Core:
         values = np.empty((len(idx), self.obs.shape[1]))
         assemble(idx, self._codes, self._cols, state, self.agent_row, self.box_row, self.orient_row, self.box_rows,
                  self.n_boxes_obs if "boxes_in_agent" in self.parts else 0, self.goal_point, self.diag, self.arena,
-                 self.box_size, np.stack([self.max_speed, self.max_omega], axis=1), self.goal_angle, self.symmetric,
+                 self.box_size, self._speed_limits, self.goal_angle, self.symmetric,
                  self.has_angle, VELOCITY_BOUND, values)  # fmt: skip
         for key, sl in self._ray_parts:
             values[:, sl] = self.history[key][idx].reshape(len(idx), -1)
-        return np.clip(values, self.low, self.high)
+        return np.clip(values, self.low, self.high, out=values)
 
     def observations(self, copy: bool = True) -> np.ndarray | dict[str, np.ndarray]:
         """Every world's observation: the (N, dim) array, or with a camera a dict of (N, ...) arrays."""
