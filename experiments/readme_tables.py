@@ -261,30 +261,34 @@ def box_obstacle_scale(folder: str = "obstacle_scale") -> Callable[[], list[str]
     return make
 
 
-def box_faithful_pilot() -> list[str]:
-    """The faithful reward-term set-up's pilot: each variant's final evaluation and its best in-training one."""
-    d = BOX / "faithful_pilot"
-    if not (d / "results.sqlite").exists():
-        return [f"Written by `{COMMAND}`: `faithful_pilot.yaml` has not been run."]
-    with Store(d / "results.sqlite") as store:
-        runs, curves = store.runs(), store.curves()
-    best: dict[str, tuple[float, int]] = {}
-    for variant, _seed, t, m, v in curves:
-        if m == "success_rate" and v is not None and v > best.get(variant, (-1.0, 0))[0]:
-            best[variant] = (v, t)
-    rows = []
-    for r in runs:
-        v = r.variant
-        if r.status != "done":
-            rows.append([v, str(r.seed), r.status, "–", "–", "–", "–"])
-            continue
-        b, t = best.get(v, (math.nan, 0))
-        rows.append([v, str(r.seed)] + [ci(cell(d, v, m)) for m in
-                    ("success_rate", "final_position_error", "final_orientation_error")]
-                    + [f"{num(b)} at {t:,}", f"{r.seconds:.0f}"])  # fmt: skip
-    return [source(d / "results.sqlite") + " One seed per variant: no interval.", ""] + table(
-        ["variant", "seed", "success (50 episodes)", "final box-goal distance [m]", "final angle error [rad]",
-         "best in-training success, at step", "train wall [s]"], rows)  # fmt: skip
+def pilot_table(d: Path, study: str, metrics: dict[str, str]) -> Callable[[], list[str]]:
+    """A one-seed probe study's table (`metrics`: store name -> column title): each variant's final
+    evaluation and its best in-training success."""
+
+    def make() -> list[str]:
+        if not (d / "results.sqlite").exists():
+            return [f"Written by `{COMMAND}`: `{study}` has not been run."]
+        with Store(d / "results.sqlite") as store:
+            runs, curves = store.runs(), store.curves()
+        best: dict[str, tuple[float, int]] = {}
+        for variant, _seed, t, m, v in curves:
+            if m == "success_rate" and v is not None and v > best.get(variant, (-1.0, 0))[0]:
+                best[variant] = (v, t)
+        rows = []
+        for r in runs:
+            v = r.variant
+            if r.status != "done":
+                rows.append([v, str(r.seed), r.status] + ["–"] * (len(metrics) + 1))
+                continue
+            b, t = best.get(v, (math.nan, 0))
+            rows.append(
+                [v, str(r.seed)] + [ci(cell(d, v, m)) for m in metrics] + [f"{num(b)} at {t:,}", f"{r.seconds:.0f}"]
+            )
+        return [source(d / "results.sqlite") + " One seed per variant: no interval.", ""] + table(
+            ["variant", "seed", *metrics.values(), "best in-training success, at step", "train wall [s]"], rows
+        )
+
+    return make
 
 
 def box_dense_trained() -> list[str]:
@@ -833,7 +837,15 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "obstacle-scale": box_obstacle_scale(),
         "obstacle-scale-fixed": box_obstacle_scale("obstacle_scale_fixed"),
         "box-size": box_sizes,
-        "faithful-pilot": box_faithful_pilot,
+        "faithful-pilot": pilot_table(
+            BOX / "faithful_pilot",
+            "faithful_pilot.yaml",
+            {
+                "success_rate": "success (50 episodes)",
+                "final_position_error": "final box-goal distance [m]",
+                "final_orientation_error": "final angle error [rad]",
+            },
+        ),
         "dense-trained": box_dense_trained,
         "dense-waypoints": box_dense_waypoints,
         "dense-small-box": box_dense_small_box,
@@ -841,6 +853,15 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
     PHYS / "README.md": {
         "settings": settings(PHYS),
         "friction": phys_friction,
+        "friction-faithful-probes": pilot_table(
+            PHYS / "friction_faithful" / "probes",
+            "friction_faithful_probes.yaml",
+            {
+                "success_rate": "success on the 14 m floor (50 episodes)",
+                "low_band_fraction": "alpha(tau)",
+                "energy": "energy [J]",
+            },
+        ),
         "mass": phys_mass,
         "mass-per-configuration": phys_mass_per_configuration,
     },
