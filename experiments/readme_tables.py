@@ -836,6 +836,7 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "rays": box_rays,
         "obstacle-scale": box_obstacle_scale(),
         "obstacle-scale-fixed": box_obstacle_scale("obstacle_scale_fixed"),
+        "obstacle-scale-fixed-long": box_obstacle_scale("obstacle_scale_fixed_long"),
         "box-size": box_sizes,
         "faithful-pilot": pilot_table(
             BOX / "faithful_pilot",
