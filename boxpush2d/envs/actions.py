@@ -61,6 +61,8 @@ def _check(space: spaces.Space, actions, who: str) -> np.ndarray:
     if a.dtype.kind not in "biuf" or a.size == 0 or a.ndim < k or a.shape[a.ndim - k :] != shape:
         raise _refuse(space, actions, who)
     a = a.reshape(-1, *shape)
+    if isinstance(space, spaces.Discrete) and a.dtype.kind in "iu" and a.min() >= 0 and a.max() < space.n:
+        return a  # the common case, whole integer actions in range: two reductions instead of the masks below
     if isinstance(space, spaces.Box):
         with np.errstate(invalid="ignore"):
             bad = ~(np.isfinite(a) & (a >= space.low) & (a <= space.high))

@@ -629,12 +629,13 @@ class Core:
                 self.time += self.dt
             else:
                 self.time[active] += self.dt
-        self.steps[active] += 1
-        self.episode_collisions[active] += agent_began[active]
-        self.episode_energy[active] += energy[active]
+        on = slice(None) if everyone else active  # every world stepped: no boolean masks to apply
+        self.steps[on] += 1
+        self.episode_collisions[on] += agent_began[on]
+        self.episode_energy[on] += energy[on]
         state = self._local_state(rec)
         dist, phi, success, outside = self._measure(state, touched)
-        self.targets[active] += touched[active]
+        self.targets[on] += touched[on]
         cur = self._snapshot(state, dist, phi)
         ctx = StepContext(prev=self.prev, cur=cur, dt=decision_dt, step=self.steps.copy(), params=self.params,
                           box_radius=self.box_radius, collided=collided, collisions_began=began,
@@ -647,15 +648,12 @@ class Core:
                           nearest_obstacle=nearest)  # fmt: skip
         reward, parts = self._reward(ctx)
         for f in Snapshot.__dataclass_fields__:
-            if everyone:  # a plain copy: a boolean mask on both sides costs more
-                getattr(self.prev, f)[...] = getattr(cur, f)
-            else:
-                getattr(self.prev, f)[active] = getattr(cur, f)[active]
-        self.episode_return[active] += reward[active]
+            getattr(self.prev, f)[on] = getattr(cur, f)[on]
+        self.episode_return[on] += reward[on]
         with np.errstate(invalid="ignore"):
             terminated = success | (self.episode_return < self.floor)
         truncated = ~terminated & (self.steps >= self.max_steps)
-        idx = np.flatnonzero(active)
+        idx = self._all if everyone else np.flatnonzero(active)
         self._observe(idx, rec, state)
         self.last = {"reward": reward, "terminated": terminated & active, "truncated": truncated & active,
                      "success": success, "parts": parts, "touching": touching, "energy": energy,
@@ -700,17 +698,18 @@ class Core:
         if len(idx) == 0:
             return
         d = self.body_rec.shape[1]
-        self.rays.pose[idx, :d] = rec[self.body_rec[idx]][..., STATE_COLUMNS[:3]]
+        sel = slice(None) if len(idx) == self.n else idx  # (idx is sorted) views, not copies, for all worlds
+        self.rays.pose[sel, :d] = rec[self.body_rec[sel]][..., STATE_COLUMNS[:3]]
         self.rays.cast(idx)
         fresh = self._fresh[idx]
         for k, key in enumerate(self.sensor_keys):
             hist = self.history[key]
-            enc = self.rays.enc(k)[idx].reshape(len(idx), -1)
+            enc = self.rays.enc(k)[sel].reshape(len(idx), -1)
             if hist.shape[1] > 1:
                 hist[idx, :-1] = hist[idx, 1:]
                 hist[idx[fresh]] = enc[fresh, None, :]
-            hist[idx, -1] = enc
-        self._fresh[idx] = False
+            hist[sel, -1] = enc
+        self._fresh[sel] = False
         self.obs[idx] = self._assemble(idx, state)
         if self.camera is not None:
             self.camera.render(idx, state)
