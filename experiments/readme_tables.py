@@ -202,25 +202,32 @@ def box_checks() -> list[str]:
     )
 
 
-def box_rays() -> list[str]:
-    d = BOX / "rays"
-    conv = load(d / "convergence.json")
-    with Store(d / "results.sqlite") as store:
-        seconds = defaultdict(list)
-        for r in store.runs("done"):
-            seconds[r.variant].append(r.seconds)
-    rows = []
-    for v, c in conv["variants"].items():
-        rows.append([v.removeprefix("n_rays_"), c["reached"], ci(c["auc"]), ci(cell(d, v, "success_rate")),
-                     num(float(np.mean(seconds[v])))])  # fmt: skip
-    rows.sort(key=lambda r: int(r[0]))
-    return [
-        source(d / "convergence.json", d / "results.sqlite"),
-        f"Convergence: `{conv['command']}`.",
-        "",
-    ] + table(
-        ["agent rays", f"runs reaching {conv['threshold']} success", "area under the success curve",
-         "final success (50 episodes)", "wall s per run (mean)"], rows)  # fmt: skip
+def box_rays(folder: str = "rays") -> Callable[[], list[str]]:
+    """The agent-ray sweep of a study (4, 8, 12, 30 rays), from its convergence.json and store."""
+
+    def make() -> list[str]:
+        d = BOX / folder
+        if not (d / "convergence.json").exists():
+            return [f"Written by `{COMMAND}`: `{folder}.yaml` has no convergence.json yet (no finished run)."]
+        conv = load(d / "convergence.json")
+        with Store(d / "results.sqlite") as store:
+            seconds = defaultdict(list)
+            for r in store.runs("done"):
+                seconds[r.variant].append(r.seconds)
+        rows = []
+        for v, c in conv["variants"].items():
+            rows.append([v.removeprefix("n_rays_"), c["reached"], ci(c["auc"]), ci(cell(d, v, "success_rate")),
+                         num(float(np.mean(seconds[v])))])  # fmt: skip
+        rows.sort(key=lambda r: int(r[0]))
+        return [
+            source(d / "convergence.json", d / "results.sqlite"),
+            f"Convergence: `{conv['command']}`.",
+            "",
+        ] + table(
+            ["agent rays", f"runs reaching {conv['threshold']} success", "area under the success curve",
+             "final success (50 episodes)", "wall s per run (mean)"], rows)  # fmt: skip
+
+    return make
 
 
 def box_obstacle_scale(folder: str = "obstacle_scale") -> Callable[[], list[str]]:
@@ -833,7 +840,8 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "reward-terms-full-task": box_reward_terms_full_task,
         "reward-weights": box_weights,
         "reward-checks": box_checks,
-        "rays": box_rays,
+        "rays": box_rays(),
+        "rays-full-task": box_rays("rays_full_task"),
         "obstacle-scale": box_obstacle_scale(),
         "obstacle-scale-fixed": box_obstacle_scale("obstacle_scale_fixed"),
         "obstacle-scale-fixed-long": box_obstacle_scale("obstacle_scale_fixed_long"),
