@@ -337,7 +337,8 @@ class Core:
         self.ctl_ids = pad.get("ctl_ids", (), np.uint64)
         self.ctl_ids[i] = world.record(slot.agent_name).control.id
         # boxes: floor friction and energy
-        self._box_recs = getattr(self, "_box_recs", [[] for _ in range(self.n)])
+        if not hasattr(self, "_box_recs"):  # (a getattr default would build the N lists at every load)
+            self._box_recs = [[] for _ in range(self.n)]
         self._box_recs[i] = [world.record(b.name) for b in spec.boxes]
         # floor zones (the last listed on top)
         zones = spec.floor.zones
