@@ -464,9 +464,20 @@ def box_dense_small_box() -> list[str]:
 
 
 # --- physics-aware ------------------------------------------------------------------------------
-def phys_friction() -> list[str]:
-    f = load(PHYS / "findings.json")["friction"]
-    d = PHYS / "friction"
+def phys_friction(key: str = "friction", folder: str = "friction") -> Callable[[], list[str]]:
+    """Basic against energy-aware on a friction floor: findings.json's re-evaluation (`key`) and the
+    study's own store (`folder`)."""
+
+    def make() -> list[str]:
+        found = load(PHYS / "findings.json").get(key)
+        if found is None:
+            return [f"Written by `{COMMAND}`: `findings.json` has no `{key}` yet (its study has not finished)."]
+        return _friction_rows(found, PHYS / folder)
+
+    return make
+
+
+def _friction_rows(f: dict, d: Path) -> list[str]:
     rows = [[v, ci(c["success_rate"]), ci(c["energy_per_success"]), ci(c["alpha_success"]),
              ci(cell(d, v, "energy")), ", ".join(num(x) for x in per_seed(d, v, "energy"))]
             for v, c in f.items()]  # fmt: skip
@@ -476,7 +487,8 @@ def phys_friction() -> list[str]:
     return (
         [
             source(PHYS / "findings.json", d / "results.sqlite"),
-            "Re-evaluation: 100 episodes per run (`findings.json`); the study's own evaluation: `friction/report.md`.",
+            f"Re-evaluation: 100 episodes per run (`findings.json`); the study's own evaluation: "
+            f"`{(d / 'report.md').relative_to(PHYS)}`.",
             "",
         ]
         + table(
@@ -861,7 +873,8 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
     },
     PHYS / "README.md": {
         "settings": settings(PHYS),
-        "friction": phys_friction,
+        "friction": phys_friction(),
+        "friction-faithful": phys_friction("friction_faithful", "friction_faithful/study"),
         "friction-faithful-probes": pilot_table(
             PHYS / "friction_faithful" / "probes",
             "friction_faithful_probes.yaml",

@@ -2,12 +2,13 @@
 
 python experiments/physics_aware/figures.py
 
-Reads friction/episodes.json (per-episode success, energy and alpha), mass/configurations.json
+Reads friction/episodes.json and friction_faithful/study/episodes.json (per-episode success, energy
+and alpha), mass/configurations.json
 (per-configuration success and heavy-box rate) and mass_per_configuration/episodes.json (per-episode
 success, energy and box pushed of the one-trial-per-configuration study), all written by
-experiments/eval_grid.py with the commands in friction_study.yaml, mass_study.yaml and
+experiments/eval_grid.py with the commands in friction_study.yaml, friction_faithful_study.yaml, mass_study.yaml and
 mass_per_configuration_study.yaml; writes alpha_histogram.png, heavy_by_configuration.png,
-heavy_per_trial.png and findings.json / findings.md here. Intervals are 95% bootstrap CIs over seeds
+heavy_per_trial.png (and alpha_histogram_faithful.png) and findings.json / findings.md here. Intervals are 95% bootstrap CIs over seeds
 (over trials for the per-configuration study: one trial per configuration).
 """
 
@@ -38,13 +39,21 @@ def fmt(e: dict) -> str:
     return f"{e['mean']:.3f} [{e['ci_low']:.3f}, {e['ci_high']:.3f}] (n={e['n']})"
 
 
-def friction(findings: dict, lines: list[str]) -> None:
-    doc = json.loads((HERE / "friction" / "episodes.json").read_text())
+# the friction studies: (key in findings.json, folder of episodes.json, title, histogram file)
+FRICTION = (
+    ("friction", "friction", "Friction bands", "alpha_histogram.png"),
+    ("friction_faithful", "friction_faithful/study", "Friction bands, the faithful floor",
+     "alpha_histogram_faithful.png"),
+)  # fmt: skip
+
+
+def friction(findings: dict, lines: list[str], key: str, folder: str, title: str, histogram: str) -> None:
+    doc = json.loads((HERE / folder / "episodes.json").read_text())
     variants = sorted({r["variant"] for r in doc["runs"]})
     fig, ax = plt.subplots(figsize=(6, 3.5))
     bins = np.linspace(0, 1, 11)
     lines += [
-        "## Friction bands",
+        f"## {title}",
         "",
         f"From `{doc['command']}`; per run the mean over its episodes, then the mean over seeds.",
         "",
@@ -61,22 +70,22 @@ def friction(findings: dict, lines: list[str]) -> None:
         alpha = [np.mean(a) if a else None for a in alphas_per_run]
         pooled = [a for run in alphas_per_run for a in run]
         ax.hist(pooled, bins=bins, alpha=0.55, label=f"{v} ({len(pooled)} successful episodes)", density=True)
-        findings.setdefault("friction", {})[v] = {
+        findings.setdefault(key, {})[v] = {
             "success_rate": est(success),
             "energy_per_success": est(energy),
             "alpha_success": est(alpha),
             "alpha_histogram": np.histogram(pooled, bins=bins)[0].tolist(),
         }
-        f = findings["friction"][v]
+        f = findings[key][v]
         lines.append(f"| {v} | {fmt(f['success_rate'])} | {fmt(f['energy_per_success'])} | {fmt(f['alpha_success'])} |")
     ax.set_xlabel("alpha(tau): fraction of the box's path on the low-friction band")
     ax.set_ylabel("density")
     ax.legend(fontsize=8)
     ax.set_title("Successful episodes, all seeds", fontsize=9)
     fig.tight_layout()
-    fig.savefig(HERE / "alpha_histogram.png", dpi=120)
+    fig.savefig(HERE / histogram, dpi=120)
     plt.close(fig)
-    lines += ["", "![alpha histogram](alpha_histogram.png)", ""]
+    lines += ["", f"![alpha histogram]({histogram})", ""]
 
 
 def rate(run: dict, names: list[str], key: str) -> float | None:
@@ -213,8 +222,9 @@ def mass_per_configuration(findings: dict, lines: list[str]) -> None:
 def main() -> None:
     findings: dict = {"command": COMMAND}
     lines = ["# Physics-aware findings", "", f"Written by `{COMMAND}`.", ""]
-    if (HERE / "friction" / "episodes.json").exists():
-        friction(findings, lines)
+    for key, folder, title, histogram in FRICTION:
+        if (HERE / folder / "episodes.json").exists():
+            friction(findings, lines, key, folder, title, histogram)
     if (HERE / "mass" / "configurations.json").exists():
         mass(findings, lines)
     if (HERE / "mass_per_configuration" / "episodes.json").exists():
