@@ -57,4 +57,5 @@ meta:
     box_size: [1.0, 1.0]
     box_mass: 10.0
     region_size: [3.0, 2.5]
+    region_gap: 0.3
     agent_radius: 0.4
