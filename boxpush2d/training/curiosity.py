@@ -12,6 +12,11 @@ As in ML-Agents: loss = 10 * (0.2 * forward + 0.8 * inverse), Adam at 3e-4, enco
 hidden layers of 256 with Swish (SiLU), He-normal initialisation, and the intrinsic reward capped at
 1 / strength and zero until the first update.
 
+A Dict observation (a camera's `image` beside a `vector`) is encoded as ML-Agents encodes visual
+observations for its reward signals: each image (channels first, uint8 scaled to [0, 1]) through
+its "simple" convolutional encoder (8x8 stride 4 with 16 filters, 4x4 stride 2 with 32, Leaky ReLU),
+the flattened maps and the vectors together into phi. Images are kept as uint8 in the buffer.
+
 Use::
 
     envs = make_vec_env("boxpush2d/Explore-v0", n_envs=8)
@@ -54,11 +59,49 @@ def _mlp(n_in: int, hidden: int, n_out: int, out_act: bool) -> torch.nn.Sequenti
     return torch.nn.Sequential(first, torch.nn.SiLU(), last, *([torch.nn.SiLU()] if out_act else []))
 
 
+def _image_encoder(channels: int, height: int, width: int) -> tuple[torch.nn.Sequential, int]:
+    """ML-Agents' "simple" visual encoder and the width of its flattened output."""
+    net = torch.nn.Sequential(
+        torch.nn.Conv2d(channels, 16, 8, stride=4),
+        torch.nn.LeakyReLU(),
+        torch.nn.Conv2d(16, 32, 4, stride=2),
+        torch.nn.LeakyReLU(),
+        torch.nn.Flatten(),
+    )
+    with torch.no_grad():
+        width_out = int(net(torch.zeros(1, channels, height, width)).shape[1])
+    return net, width_out
+
+
+def observation_parts(space: spaces.Space) -> dict[str | None, tuple[tuple[int, ...], torch.dtype, bool]]:
+    """Per observation part (None for a Box space, else each Dict key): (shape, buffer dtype, is an
+    image). An image is a 3-D Box (channels, height, width) of at least 36 x 36 pixels."""
+    if isinstance(space, spaces.Box):
+        return {None: ((int(np.prod(space.shape)),), torch.float32, False)}
+    if not isinstance(space, spaces.Dict):
+        raise ConfigError([f"observation space: must be a Box or a Dict of Boxes, got {space}"], "ICM")
+    parts: dict[str | None, tuple[tuple[int, ...], torch.dtype, bool]] = {}
+    for key, sub in space.spaces.items():
+        if not isinstance(sub, spaces.Box) or len(sub.shape) not in (1, 3):
+            raise ConfigError(
+                [f"observation space['{key}']: must be a vector Box or a channels-first image Box, got {sub}"], "ICM"
+            )
+        if len(sub.shape) == 3:
+            if min(sub.shape[1:]) < 36:
+                raise ConfigError([f"observation space['{key}']: images need 36 x 36 pixels or more, got {sub.shape}"],
+                                  "ICM")  # fmt: skip
+            dtype = torch.uint8 if sub.dtype == np.uint8 else torch.float32
+            parts[key] = (tuple(int(v) for v in sub.shape), dtype, True)
+        else:
+            parts[key] = ((int(sub.shape[0]),), torch.float32, False)
+    return parts
+
+
 class ICM(torch.nn.Module):
-    """Encoder, inverse and forward models for a Box observation space and a Discrete, MultiDiscrete
-    or Box action space. Discrete parts enter the forward model one-hot and are predicted with one
-    cross-entropy per component; Box actions (rescaled to [-1, 1] when bounded) with squared
-    error."""
+    """Encoder, inverse and forward models for a Box or Dict (images and vectors) observation space
+    and a Discrete, MultiDiscrete or Box action space. Discrete parts enter the forward model one-hot
+    and are predicted with one cross-entropy per component; Box actions (rescaled to [-1, 1] when
+    bounded) with squared error."""
 
     def __init__(
         self,
@@ -68,8 +111,7 @@ class ICM(torch.nn.Module):
         hidden_size: int = 256,
     ):
         super().__init__()
-        if not isinstance(observation_space, spaces.Box):
-            raise ConfigError([f"observation space: must be a Box, got {observation_space}"], "ICM")
+        self.parts = observation_parts(observation_space)
         if isinstance(action_space, spaces.Discrete):
             branches = [int(action_space.n)]
             start = np.array([action_space.start])
@@ -88,15 +130,32 @@ class ICM(torch.nn.Module):
         self.branches = branches
         if branches:
             self.register_buffer("act_start", torch.as_tensor(start, dtype=torch.long))
-        self.obs_dim = int(np.prod(observation_space.shape))
         self.action_dim = len(branches) if branches else int(np.prod(action_space.shape))
         act_features = sum(branches) if branches else self.action_dim
-        self.encoder = _mlp(self.obs_dim, encoding_size, encoding_size, out_act=True)
+        self.images = torch.nn.ModuleDict()
+        features = 0
+        for key, (shape, _, image) in self.parts.items():
+            if image:
+                self.images[key], width = _image_encoder(*shape)
+                features += width
+            else:
+                features += shape[0]
+        self.encoder = _mlp(features, encoding_size, encoding_size, out_act=True)
         self.inverse = _mlp(2 * encoding_size, hidden_size, act_features, out_act=False)
         self.forward_model = _mlp(encoding_size + act_features, hidden_size, encoding_size, False)
 
-    def encode(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.encoder(obs.reshape(len(obs), -1).float())
+    def encode(self, obs: torch.Tensor | dict[str, torch.Tensor]) -> torch.Tensor:
+        if not isinstance(obs, dict):
+            return self.encoder(obs.reshape(len(obs), -1).float())
+        features = []
+        for key, (_, dtype, image) in self.parts.items():
+            x = obs[key]
+            if image:
+                x = x.float() / 255.0 if dtype == torch.uint8 else x.float()
+                features.append(self.images[key](x))
+            else:
+                features.append(x.reshape(len(x), -1).float())
+        return self.encoder(torch.cat(features, dim=1))
 
     def _action_features(self, actions: torch.Tensor) -> torch.Tensor:
         """One-hot per discrete component, or the Box action in [-1, 1]: shape (batch, features)."""
@@ -138,6 +197,17 @@ class ICM(torch.nn.Module):
         return forward.mean(), inverse.mean()
 
 
+def _copy(obs):
+    """A copy of a vec env's observations: an array, or a dict of arrays (a Dict space)."""
+    if isinstance(obs, dict):
+        return {k: np.array(v, copy=True) for k, v in obs.items()}
+    return np.array(obs, copy=True)
+
+
+def _cloned(x):
+    return {k: v.clone() for k, v in x.items()} if isinstance(x, dict) else x.clone()
+
+
 class CuriosityVecEnv(VecEnvWrapper):
     """Adds `strength * intrinsic` to every reward of `venv` and trains an ICM on the transitions.
 
@@ -164,21 +234,22 @@ class CuriosityVecEnv(VecEnvWrapper):
         self.optimizer = torch.optim.Adam(self.icm.parameters(), lr=config.learning_rate)
         self.generator = torch.Generator().manual_seed(seed)
         n = config.buffer_size
-        self._obs = torch.zeros(n, self.icm.obs_dim)
-        self._next_obs = torch.zeros(n, self.icm.obs_dim)
+        # one tensor per observation part (the key None for a Box space), images as uint8
+        self._obs = {k: torch.zeros(n, *shape, dtype=dtype) for k, (shape, dtype, _) in self.icm.parts.items()}
+        self._next_obs = {k: torch.zeros_like(v) for k, v in self._obs.items()}
         self._actions = torch.zeros(n, self.icm.action_dim)  # integers are exact in float32 here
         self._filled = self._cursor = 0
         self.num_steps = self.updates = 0  # vec-env steps seen, gradient steps taken
         self.intrinsic_mean = 0.0  # running mean of the unweighted intrinsic reward
         self._intrinsic_count = 0
         self.last_losses = (math.nan, math.nan)  # (forward, inverse) of the last gradient step
-        self._last_obs: np.ndarray | None = None
+        self._last_obs: np.ndarray | dict[str, np.ndarray] | None = None
         self._pending_actions: np.ndarray | None = None
 
     # --- VecEnv API ---------------------------------------------------------------------------
     def reset(self):
         obs = self.venv.reset()
-        self._last_obs = np.array(obs, copy=True)
+        self._last_obs = _copy(obs)
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:
@@ -189,9 +260,14 @@ class CuriosityVecEnv(VecEnvWrapper):
         obs, rewards, dones, infos = self.venv.step_wait()
         if self._last_obs is None:
             raise RuntimeError("CuriosityVecEnv: call reset() before step()")
-        next_obs = np.array(obs, copy=True)
+        next_obs = _copy(obs)
         for i in np.flatnonzero(dones):
-            next_obs[i] = infos[i]["terminal_observation"]
+            terminal = infos[i]["terminal_observation"]
+            if isinstance(next_obs, dict):
+                for k, part in next_obs.items():
+                    part[i] = terminal[k]
+            else:
+                next_obs[i] = terminal
         batch = self._tensors(self._last_obs, self._pending_actions, next_obs)
         intrinsic = self.icm.intrinsic_reward(*batch).numpy()
         weighted = self._weight(intrinsic).astype(rewards.dtype)
@@ -199,20 +275,31 @@ class CuriosityVecEnv(VecEnvWrapper):
         for i, info in enumerate(infos):
             info["reward/curiosity"] = float(weighted[i])
         self._remember(intrinsic, *batch)
-        self._last_obs = np.array(obs, copy=True)
+        self._last_obs = _copy(obs)
         self.num_steps += 1
         if self.num_steps % self.config.train_every == 0:
             self.train()
         return obs, rewards, dones, infos
 
     # --- curiosity ----------------------------------------------------------------------------
-    def _tensors(self, obs, actions, next_obs) -> tuple[torch.Tensor, ...]:
-        n = len(obs)
-        return (
-            torch.as_tensor(np.asarray(obs, dtype=np.float32).reshape(n, -1)),
-            torch.as_tensor(np.asarray(actions, dtype=np.float32).reshape(n, -1)),
-            torch.as_tensor(np.asarray(next_obs, dtype=np.float32).reshape(n, -1)),
-        )
+    def _tensors(self, obs, actions, next_obs) -> tuple[Any, torch.Tensor, Any]:
+        """(obs, actions, next_obs) as the ICM takes them: a float tensor (n, features) for a Box
+        space, a dict of tensors in the buffer's dtypes for a Dict."""
+        n = len(actions)
+        return self._observation(obs, n), torch.as_tensor(np.asarray(actions, np.float32).reshape(n, -1)), \
+            self._observation(next_obs, n)  # fmt: skip
+
+    def _observation(self, obs, n: int):
+        parts = self.icm.parts
+        if None in parts:
+            return torch.as_tensor(np.asarray(obs, dtype=np.float32).reshape(n, -1))
+        numpy_dtype = {torch.uint8: np.uint8, torch.float32: np.float32}
+        return {k: torch.as_tensor(np.asarray(obs[k], dtype=numpy_dtype[dtype]).reshape(n, *shape))
+                for k, (shape, dtype, _) in parts.items()}  # fmt: skip
+
+    def _rows(self, store: dict, idx):
+        """Rows idx of a buffer, in the form the ICM takes."""
+        return store[None][idx] if None in store else {k: v[idx] for k, v in store.items()}
 
     def _weight(self, intrinsic: np.ndarray) -> np.ndarray:
         strength = self.config.strength
@@ -229,10 +316,13 @@ class CuriosityVecEnv(VecEnvWrapper):
         total = self._intrinsic_count + len(intrinsic)
         self.intrinsic_mean += (float(intrinsic.sum()) - len(intrinsic) * self.intrinsic_mean) / total
         self._intrinsic_count = total
-        rows = (self._cursor + torch.arange(len(obs))) % self.config.buffer_size
-        self._obs[rows], self._actions[rows], self._next_obs[rows] = obs, actions, next_obs
+        rows = (self._cursor + torch.arange(len(actions))) % self.config.buffer_size
+        for store, batch in ((self._obs, obs), (self._next_obs, next_obs)):
+            for k, part in batch.items() if isinstance(batch, dict) else ((None, batch),):
+                store[k][rows] = part
+        self._actions[rows] = actions
         self._cursor = int(rows[-1] + 1) % self.config.buffer_size
-        self._filled = min(self._filled + len(obs), self.config.buffer_size)
+        self._filled = min(self._filled + len(actions), self.config.buffer_size)
 
     def train(self, gradient_steps: int | None = None) -> None:
         """Gradient steps on minibatches drawn uniformly from the buffer; by default `epochs` passes
@@ -246,7 +336,8 @@ class CuriosityVecEnv(VecEnvWrapper):
         beta = cfg.forward_weight
         for _ in range(gradient_steps):
             idx = torch.randint(self._filled, (cfg.batch_size,), generator=self.generator)
-            forward, inverse = self.icm.losses(self._obs[idx], self._actions[idx], self._next_obs[idx])
+            forward, inverse = self.icm.losses(self._rows(self._obs, idx), self._actions[idx],
+                                               self._rows(self._next_obs, idx))  # fmt: skip
             loss = LOSS_MULTIPLIER * (beta * forward + (1.0 - beta) * inverse)
             self.optimizer.zero_grad()
             loss.backward()
@@ -271,10 +362,11 @@ class CuriosityVecEnv(VecEnvWrapper):
             "icm": self.icm.state_dict(),
             "optimizer": self.optimizer.state_dict(),
             "generator": self.generator.get_state(),
+            # a Box space's parts are plain tensors, as checkpoints before Dict spaces have them
             "buffer": (
-                self._obs[:n].clone(),
+                _cloned(self._rows(self._obs, slice(0, n))),
                 self._actions[:n].clone(),
-                self._next_obs[:n].clone(),
+                _cloned(self._rows(self._next_obs, slice(0, n))),
             ),
             "counters": [self._cursor, self.num_steps, self.updates, self._intrinsic_count],
             "intrinsic_mean": self.intrinsic_mean,
@@ -296,8 +388,11 @@ class CuriosityVecEnv(VecEnvWrapper):
         self.optimizer.load_state_dict(state["optimizer"])
         self.generator.set_state(state["generator"])
         obs, actions, next_obs = state["buffer"]
-        n = len(obs)
-        self._obs[:n], self._actions[:n], self._next_obs[:n] = obs, actions, next_obs
+        n = len(actions)
+        for store, saved_part in ((self._obs, obs), (self._next_obs, next_obs)):
+            for k, part in saved_part.items() if isinstance(saved_part, dict) else ((None, saved_part),):
+                store[k][:n] = part
+        self._actions[:n] = actions
         self._filled = n
         self._cursor, self.num_steps, self.updates, self._intrinsic_count = state["counters"]
         self.intrinsic_mean = state["intrinsic_mean"]

@@ -1,5 +1,6 @@
-"""The curiosity reward: novelty ranks above familiarity, the wrapper adds exactly what it reports,
-it runs under PPO for every action-space kind, checkpoints round-trip, config errors name fields."""
+"""The curiosity reward: novelty ranks above familiarity (vector and image observations), the
+wrapper adds exactly what it reports, it runs under PPO for every action-space kind and for a
+camera's Dict observations, checkpoints round-trip, config errors name fields."""
 
 import copy
 
@@ -40,6 +41,54 @@ class RingEnv(gym.Env):
         return ANCHORS[self.k], 0.0, False, False, {}
 
 
+IMAGE = (3, 36, 36)
+IMAGES = np.random.default_rng(3).integers(0, 256, (4, *IMAGE), dtype=np.uint8)
+CAMERA = {"sensors": {"agent": None, "camera": {"size": [36, 36], "fov": 20.0, "rotate": True, "channels": "rgb"}},
+          "observation": ["agent_velocity"]}  # fmt: skip
+
+
+class ImageRingEnv(RingEnv):
+    """RingEnv seen through a camera: each state an image with the state's vector beside it."""
+
+    observation_space = spaces.Dict(
+        {"image": spaces.Box(0, 255, IMAGE, np.uint8), "vector": spaces.Box(-1.0, 1.0, (DIM,), np.float32)}
+    )
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        return self._obs(), {}
+
+    def step(self, action):
+        super().step(action)
+        return self._obs(), 0.0, False, False, {}
+
+    def _obs(self):
+        return {"image": IMAGES[self.k], "vector": ANCHORS[self.k]}
+
+
+def _ring_obs(k):
+    return {"image": IMAGES[k], "vector": ANCHORS[k]}
+
+
+def test_repeated_image_transitions_earn_less_than_novel_ones():
+    venv = CuriosityVecEnv(DummyVecEnv([ImageRingEnv, ImageRingEnv]), {**SMALL, "train_every": 4}, seed=0)
+    assert venv._obs["image"].dtype == torch.uint8  # images stay bytes in the buffer
+    venv.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(600):
+        venv.step(rng.integers(0, 2, 2))
+    k = np.array([0, 1, 2, 3, 0, 1, 2, 3])
+    a = np.array([1, 1, 1, 1, 0, 0, 0, 0])
+    repeated = venv.intrinsic_reward(_ring_obs(k), a, _ring_obs((k + 2 * a - 1) % 4))
+    far = np.random.default_rng(2)
+    novel_obs = [{"image": far.integers(0, 256, (64, *IMAGE), dtype=np.uint8),
+                  "vector": far.uniform(-1, 1, (64, DIM)).astype(np.float32)} for _ in range(2)]  # fmt: skip
+    novel = venv.intrinsic_reward(novel_obs[0], rng.integers(0, 2, 64), novel_obs[1])
+    # Measured: repeated mean 9e-3 (max 0.016), novel mean 0.27 (min 0.13).
+    assert novel.mean() > 10 * repeated.mean()
+    assert novel.min() > 3 * repeated.max()
+
+
 def test_repeated_transitions_earn_less_than_novel_ones():
     venv = CuriosityVecEnv(DummyVecEnv([RingEnv, RingEnv]), {**SMALL, "train_every": 4}, seed=0)
     venv.reset()
@@ -65,12 +114,26 @@ def _pair(env_id, env_kwargs, seed=0):
     return make(), CuriosityVecEnv(make(), {**SMALL, "strength": 0.2}, seed=seed)
 
 
+def _assert_same_obs(a, b):
+    for k in a if isinstance(a, dict) else (None,):
+        np.testing.assert_array_equal(a[k] if k else a, b[k] if k else b)
+
+
+def _next_obs(infos, dones, obs):
+    """The observations each transition ended in: the terminal one where an episode ended."""
+    rows = [i["terminal_observation"] if d else None for i, d in zip(infos, dones, strict=True)]
+    if isinstance(obs, dict):
+        return {k: np.stack([r[k] if r is not None else v[j] for j, r in enumerate(rows)]) for k, v in obs.items()}
+    return np.stack([r if r is not None else obs[j] for j, r in enumerate(rows)])
+
+
 @pytest.mark.parametrize(
     ("env_id", "env_kwargs"),
     [
         ("boxpush2d/Explore-v0", {"max_steps": 15}),  # MultiDiscrete
         ("boxpush2d/Push-v0", {"max_steps": 15, "action_mode": "continuous"}),  # Box
         ("boxpush2d/Push-v0", {"max_steps": 15}),  # Discrete (discrete6)
+        ("boxpush2d/Explore-v0", {"max_steps": 15, **CAMERA}),  # a camera's Dict observations
     ],
 )
 def test_rewards_are_env_rewards_plus_reported_curiosity(env_id, env_kwargs):
@@ -90,14 +153,12 @@ def test_rewards_are_env_rewards_plus_reported_curiosity(env_id, env_kwargs):
         icm_before, last_obs, trained = copy.deepcopy(wrapped.icm), obs_w, wrapped.updates > 0
         obs_b, rew_b, done_b, info_b = base.step(actions)
         obs_w, rew_w, done_w, info_w = wrapped.step(actions)
-        np.testing.assert_array_equal(obs_b, obs_w)
+        _assert_same_obs(obs_b, obs_w)
         np.testing.assert_array_equal(done_b, done_w)
         curiosity = np.array([i["reward/curiosity"] for i in info_w], dtype=rew_b.dtype)
         np.testing.assert_array_equal(rew_w, rew_b + curiosity)  # exact, in the env's dtype
         # Episode ends score the transition into the terminal observation, not the reset one.
-        next_obs = np.stack(
-            [i["terminal_observation"] if d else o for i, d, o in zip(info_w, done_w, obs_w, strict=True)]
-        )
+        next_obs = _next_obs(info_w, done_w, obs_w)
         if trained:
             expected = strength * icm_before.intrinsic_reward(*wrapped._tensors(last_obs, actions, next_obs)).numpy()
             np.testing.assert_allclose(curiosity, np.minimum(expected, 1.0), rtol=1e-5, atol=1e-7)
@@ -105,8 +166,10 @@ def test_rewards_are_env_rewards_plus_reported_curiosity(env_id, env_kwargs):
         weighted += curiosity.tolist()
     assert dones_seen == 4  # both envs truncated at steps 15 and 30
     assert wrapped.updates > 0 and all(i["reward/curiosity"] > 0 for i in info_w)
-    # strength 0.2 puts some steps above ML-Agents' cap (weighted reward <= 1) and some below.
-    assert 1.0 in weighted and 0.0 < min(w for w in weighted if w > 0) < 1.0
+    assert 0.0 < min(w for w in weighted if w > 0) < 1.0
+    if "sensors" not in env_kwargs:  # the camera's encoding errs less: no step reaches the cap
+        # strength 0.2 puts some steps above ML-Agents' cap (weighted reward <= 1) and some below.
+        assert 1.0 in weighted
 
 
 @pytest.mark.parametrize(
@@ -128,6 +191,18 @@ def test_ppo_learns_through_the_wrapper(env_id, env_kwargs):
     assert venv.num_steps == 128 and venv.updates > 0
     stats = venv.stats()
     assert np.isfinite(stats["curiosity/forward_loss"]) and stats["curiosity/intrinsic_mean"] > 0
+
+
+def test_ppo_learns_through_the_wrapper_on_camera_observations():
+    venv = CuriosityVecEnv(
+        make_vec_env("boxpush2d/Explore-v0", n_envs=2, seed=0, env_kwargs=CAMERA), {**SMALL, "train_every": 16}, seed=0
+    )
+    model = PPO("MultiInputPolicy", venv, n_steps=64, batch_size=64, n_epochs=1, seed=0, verbose=0)
+    before = [p.detach().clone() for p in venv.icm.images.parameters()]
+    model.learn(128)
+    assert venv.num_steps == 64 and venv.updates > 0
+    # the convolutional encoder is trained by the ICM's losses
+    assert any(not torch.equal(b, p) for b, p in zip(before, venv.icm.images.parameters(), strict=True))
 
 
 def test_same_seed_same_rewards_and_global_rng_untouched():
@@ -171,6 +246,25 @@ def test_save_load_round_trip(tmp_path):
         other.load(tmp_path / "curiosity.pt")
 
 
+def test_save_load_round_trip_with_images(tmp_path):
+    def make(seed):
+        return CuriosityVecEnv(DummyVecEnv([ImageRingEnv, ImageRingEnv]), SMALL, seed)
+
+    a = make(0)
+    a.reset()
+    for t in range(20):
+        a.step(np.array([t % 2, 1]))
+    a.save(tmp_path / "curiosity.pt")
+    b = make(1)
+    b.load(tmp_path / "curiosity.pt")
+    probe = (_ring_obs(np.array([0, 1])), np.array([1, 0]), _ring_obs(np.array([1, 0])))
+    np.testing.assert_array_equal(a.intrinsic_reward(*probe), b.intrinsic_reward(*probe))
+    assert torch.equal(a._obs["image"][:40], b._obs["image"][:40]) and b._filled == 40
+    a.train(3)
+    b.train(3)
+    np.testing.assert_array_equal(a.intrinsic_reward(*probe), b.intrinsic_reward(*probe))
+
+
 @pytest.mark.parametrize(
     ("raw", "names"),
     [
@@ -191,8 +285,12 @@ def test_config_errors_name_the_field(raw, names):
 
 
 def test_unsupported_spaces_are_named():
-    with pytest.raises(ConfigError, match="observation space"):
-        ICM(spaces.Dict({"x": spaces.Box(0, 1, (2,))}), spaces.Discrete(2))
+    with pytest.raises(ConfigError, match="observation space: must be a Box or a Dict"):
+        ICM(spaces.Tuple((spaces.Box(0, 1, (2,)),)), spaces.Discrete(2))
+    with pytest.raises(ConfigError, match=r"observation space\['x'\]: must be a vector Box"):
+        ICM(spaces.Dict({"x": spaces.Discrete(3)}), spaces.Discrete(2))
+    with pytest.raises(ConfigError, match=r"observation space\['image'\]: images need 36 x 36"):
+        ICM(spaces.Dict({"image": spaces.Box(0, 255, (3, 16, 16), np.uint8)}), spaces.Discrete(2))
     with pytest.raises(ConfigError, match="action space"):
         ICM(spaces.Box(0, 1, (2,)), spaces.MultiBinary(3))
     with pytest.raises(ConfigError, match="buffer_size"):
