@@ -45,6 +45,7 @@ from boxpush2d.config import Closed
 from boxpush2d.envs.base import behind_box_goal
 from boxpush2d.episodes import Episode, EpisodeRecorder
 from boxpush2d.errors import BoxPushError
+from boxpush2d.physics.world import G
 from boxpush2d.scenes.spec import AgentReachGoal, BoxPoseGoal, Goal, SceneSpec
 
 Policy = Callable[[np.ndarray], Any]
@@ -525,7 +526,8 @@ class Animator:
         """Moves one box to its pose, following a plan; a box that jams is pushed free by another face
         (:func:`recovery_point`) and re-planned from where it is, as is a box that has no path because
         it stands pressed against something (`NoPathError.pinned`). None when delivered, else the
-        reason it was not: "no path from (x, y)", "jammed at (x, y)" or "timed out at (x, y)"."""
+        reason it was not: "no path from (x, y)", "jammed at (x, y)", "timed out at (x, y)" or "too heavy at
+        (x, y): ..." (the floor holds it with more than the agent can push)."""
         cfg = self.config
         box = goal.box
         deadline = self.t0 + cfg.box_time
@@ -540,6 +542,9 @@ class Animator:
         while True:
             if self._leg_done(box, goal):  # there already (no plan: its first leg may have no room behind)
                 return None
+            heavy = self._too_heavy(box)
+            if heavy is not None:
+                return heavy
             free = None  # where to push the box free from here, once looked for
             try:
                 plan = self.plan(box, goal)
@@ -577,6 +582,18 @@ class Animator:
             unjam = BoxPoseGoal(box=box, position=free, tolerance={"position": cfg.recovery_tolerance})
             if self._follow(direct_plan(self._now(box, unjam), box, unjam), deadline, leg=-1) == "budget":
                 return f"timed out at {fmt_point(self.poses[box])}"
+
+    def _too_heavy(self, box: str) -> str | None:
+        """The reason a box cannot be moved at all where it stands, else None: the floor's friction on
+        it (mu m g) is at least the most the agent's drive pushes with (its max_force)."""
+        x, y = (float(v) for v in self.poses[box][:2])
+        b, agent = self.scene.box(box), self.scene.agent()
+        mu = self.scene.friction_at(x, y)
+        need = mu * b.mass * G
+        if need < agent.max_force:
+            return None
+        return (f"too heavy at {fmt_point((x, y))}: the floor's friction holds it with {mu:g} x {b.mass:g} kg x g = "
+                f"{need:.0f} N, and agent '{agent.name}' pushes with at most {agent.max_force:.0f} N")  # fmt: skip
 
     def _free_point(self, box: str, goal: Goal, tried) -> tuple[float, float] | None:
         """Where to push the box free from where it stands (:func:`recovery_point`), away from the

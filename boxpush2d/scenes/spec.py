@@ -13,6 +13,7 @@ import yaml
 from pydantic import Field, model_validator
 
 from boxpush2d.config import Closed
+from boxpush2d.scenes.geometry import point_in_polygon
 from boxpush2d.scenes.goals import (
     GOAL_KINDS,
     AgentReachGoal,
@@ -192,6 +193,13 @@ class SceneSpec(Closed):
 
     def box(self, name: str | None = None) -> Box:
         return _by_name(self.boxes, name, "box")
+
+    def friction_at(self, x: float, y: float) -> float:
+        """The floor's friction coefficient at (x, y): the last zone listed that holds the point, else the floor's."""
+        for z in reversed(self.floor.zones):
+            if point_in_polygon(x, y, z.polygon):
+                return z.friction
+        return self.floor.friction
 
     def goal_box(self) -> Box | None:
         if self.goal is None or not self.boxes:

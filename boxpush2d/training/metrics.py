@@ -8,7 +8,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from boxpush2d.scenes.geometry import point_in_polygon
 from boxpush2d.scenes.occupancy import OccupancyGrid
 from boxpush2d.scenes.paths import shortest_path_length
 from boxpush2d.scenes.spec import SceneSpec
@@ -84,15 +83,8 @@ def low_band_fraction(scene: SceneSpec, xy: np.ndarray) -> float:
     if total <= 0:
         return math.nan
     mids = 0.5 * (xy[1:] + xy[:-1])
-    on_low = np.array([_friction(scene, x, y) == lowest for x, y in mids])
+    on_low = np.array([scene.friction_at(x, y) == lowest for x, y in mids])
     return float(seg[on_low].sum() / total)
-
-
-def _friction(scene: SceneSpec, x: float, y: float) -> float:
-    for z in reversed(scene.floor.zones):
-        if point_in_polygon(x, y, z.polygon):
-            return z.friction
-    return scene.floor.friction
 
 
 def events_per_minute(records: list[EpisodeRecord], wall: float | None = None) -> dict[str, float]:

@@ -12,7 +12,7 @@ from boxpush2d.animate import Animator, ControllerConfig, RolePolicy, ScriptedPu
 from boxpush2d.animate.planner import NoPathError, PlannerConfig, recovery_point
 from boxpush2d.scenes import load
 from boxpush2d.scenes.occupancy import OccupancyGrid, grid_cell
-from boxpush2d.scenes.spec import Obstacle, SceneSpec
+from boxpush2d.scenes.spec import Floor, Obstacle, SceneSpec, Zone
 from tests.animate.conftest import AGENT, corner_scene, corridor_scene, open_scene, wall_scene
 
 WAREHOUSE = Path(__file__).parents[2] / "experiments" / "animation" / "scenes" / "warehouse.yaml"
@@ -67,6 +67,24 @@ def test_a_box_without_a_path_is_named_and_the_animation_goes_on(scripted):
     assert result.failures == {"crate": "no path from (5.00, 7.00)"} and not result.success
     assert result.time == 0.0 and result.phases == []
     assert "crate: no path from (5.00, 7.00)" in result.summary()
+
+
+@pytest.mark.parametrize(("mass", "rug"), [(130.0, None), (60.0, 1.1)])
+def test_a_box_the_agent_cannot_move_is_named_too_heavy_at_once(scripted, mass, rug):
+    # the agent pushes with at most 600 N; the floor (0.5 by default, or a rug under the box) holds
+    # the box with mu m g: 0.5 x 130 x 9.81 = 638 N, or 1.1 x 60 x 9.81 = 647 N
+    spec = open_scene()
+    zones = (Zone(name="rug", polygon=[(5, 4), (7, 4), (7, 6), (5, 6)], friction=rug),) if rug else ()
+    spec = spec.replace(boxes=(spec.box().model_copy(update={"mass": mass}),), floor=Floor(zones=zones))
+    result = Animator(spec, *scripted).run()
+    mu = rug or 0.5
+    assert result.failures == {"crate": f"too heavy at (6.00, 5.00): the floor's friction holds it with {mu:g} x "
+                                        f"{mass:g} kg x g = {mu * mass * 9.81:.0f} N, and agent 'agent' pushes with "
+                                        "at most 600 N"}  # fmt: skip
+    assert result.time == 0.0 and result.phases == [] and not result.success
+    # just light enough: the same box is pushed (and delivered)
+    lighter = spec.replace(boxes=(spec.box().model_copy(update={"mass": 0.95 * 600 / (mu * 9.81)}),))
+    assert "crate" not in Animator(lighter, *scripted).run().failures
 
 
 def test_a_box_out_of_time_is_timed_out_where_it_stands(scripted):
