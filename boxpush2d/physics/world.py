@@ -73,7 +73,6 @@ class World:
         self._bodies: dict[str, _Body] = {}
         self._energy: dict[str, float] = {}
         self.step_energy: dict[str, float] = {}
-        self._zones = [(np.asarray(z.polygon, dtype=float).tolist(), z.friction) for z in reversed(spec.floor.zones)]
         self._build_static()
         for i, a in enumerate(spec.agents):
             self._add_agent(a, group=i + 1)
@@ -246,10 +245,7 @@ class World:
         return self._energy[name]
 
     def friction_at(self, x: float, y: float) -> float:
-        for poly, mu in self._zones:
-            if point_in_polygon(x, y, poly):
-                return mu
-        return self.spec.floor.friction
+        return self.spec.friction_at(x, y)
 
     def zone_at(self, x: float, y: float) -> str | None:
         for z in reversed(self.spec.floor.zones):
