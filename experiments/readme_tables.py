@@ -733,6 +733,69 @@ def expl_full_transfer() -> list[str]:
             + [""] + table(["finding of the study (6.5)", "agrees?"], findings))  # fmt: skip
 
 
+CAMERA_FULL = EXPL / "camera_full"
+TABLE_1_CAMERA = (7.264, 3.048, 2.38)  # seed 002, Table 1: CPM, TPM, CPT of the camera model
+
+
+def expl_camera_full() -> list[str]:
+    """Seed 002's camera model (6.4, 6.6) as it sets it up (camera_full_study.yaml, 74k steps)
+    against the faithful study's LIDAR models (study_full.yaml, 700k steps)."""
+    path = CAMERA_FULL / "results.sqlite"
+    if not path.exists():
+        return [f"Written by `{COMMAND}`: `camera_full_study.yaml` has not been run."]
+    with Store(path) as store:
+        runs = store.runs()
+    done = [r for r in runs if r.status == "done"]
+    lines = [source(path, EXPL_FULL / "results.sqlite") + f" {len(done)} of {len(runs)} camera runs finished.",
+             "CPT is CPM / TPM of the means over seeds, as the study's tables are."]  # fmt: skip
+    if not done:
+        return lines
+    tpm, cpt = "targets_per_minute", "collisions_per_target"
+    cam = lambda m: cell(CAMERA_FULL, "camera", m)  # noqa: E731
+    lidar = lambda v, m: cell(EXPL_FULL, v, m)  # noqa: E731
+    last = extra_cells(CAMERA_FULL, "last_lesson_reached", "camera")
+    last_lidar = extra_cells(EXPL_FULL, "last_lesson_reached", "baseline")
+    rows = [
+        ["camera (74k steps)"]
+        + [ci(cam(m)) for m in EXPL_METRICS]
+        + [ci(last.get("camera"))]
+        + [" / ".join(str(v) for v in (TABLE_1_CAMERA[1], TABLE_1_CAMERA[0], TABLE_1_CAMERA[2]))]
+    ]
+    for v, (t_cpm, t_tpm, t_cpt) in TABLE_1.items():
+        rows.append([f"{v} (LIDAR, 700k steps)"] + [ci(lidar(v, m)) for m in EXPL_METRICS]
+                    + [ci(last_lidar.get(v)), f"{t_tpm} / {t_cpm} / {t_cpt}"])  # fmt: skip
+    ret_cam = last_curve_point(CAMERA_FULL, "return").get("camera")
+    ret_lidar = last_curve_point(EXPL_FULL, "return")
+    value = lambda c: c.get("mean", c.get("value"))  # noqa: E731  (a summary cell or an Estimate)
+    order = sorted([("camera", ret_cam), ("curriculum", ret_lidar.get("curriculum")),
+                    ("curriculum_hard_penalty", ret_lidar.get("curriculum_hard_penalty"))],
+                   key=lambda kv: -value(kv[1]) if kv[1] else math.inf)  # fmt: skip
+    worse = {v: _claim(cam(tpm), lidar(v, tpm), False) for v in TABLE_1}
+    targets = cam(tpm)["mean"] > 0
+    ratio = lidar("curriculum", tpm)["mean"] / cam(tpm)["mean"] if targets else math.inf
+    findings = [
+        ["the camera model performs significantly worse than the others (6.4; Table 1: TPM 3.048)",
+         f"TPM {ci(cam(tpm))} against " + ", ".join(f"{v} {ci(lidar(v, tpm))}" for v in TABLE_1),
+         "; ".join(f"{v}: {w}" for v, w in worse.items())],
+        ["... with about 2.5 obstacle hits per target (6.4; Table 1: CPT 2.38 against the curriculum's 1.09)",
+         f"CPT {ci(cam(cpt))} against {ci(lidar('curriculum', cpt))}",
+         _claim(cam(cpt), lidar("curriculum", cpt), True) if targets
+         else "**untestable**: the camera models reach no target (CPT undefined)"],
+        ["... taking about 3 times as long per target as the curriculum model (6.4; Table 1: 9.616 / 3.048 = 3.2)",
+         f"curriculum TPM / camera TPM = {num(ratio)}",
+         "**agrees**" if 2.0 <= ratio <= 4.5 else ("**disagrees**: " + ("less" if ratio < 2.0 else "more")
+                                                   + " than 2-4.5" + ("" if targets else " (no target reached)"))],
+        ["the cumulative reward ends highest for the camera, then the curriculum, then the harder penalty (6.6)",
+         "return at each run's last in-training evaluation (its own lesson): "
+         + ", ".join(f"{k} {ci(c)}" for k, c in order),
+         "**agrees**" if [k for k, _ in order] == ["camera", "curriculum", "curriculum_hard_penalty"]
+         else "**disagrees**: the order is " + " > ".join(k for k, _ in order)],
+    ]  # fmt: skip
+    return (lines + [""] + table(["training", "TPM", "CPM", "CPT", "success rate", "share of runs in the last lesson",
+                                  "TPM / CPM / CPT in the study (Table 1)"], rows)
+            + [""] + table(["finding of the study", "here", "agrees?"], findings))  # fmt: skip
+
+
 def expl_transfer() -> list[str]:
     d = EXPL / "study"
     rows = []
@@ -892,6 +955,7 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "full": expl_full,
         "full-findings": expl_full_findings,
         "full-transfer": expl_full_transfer,
+        "camera-full": expl_camera_full,
         "shared": expl_shared,
         "transfer": expl_transfer,
     },
