@@ -66,8 +66,8 @@ class BenchConfig:
     rounds: int = 2  # alternating blocks per method; the median is reported
     seed: int = 0
     ppo_envs: tuple[int, ...] = (8, 64)
-    ppo_timesteps: int = 8192
-    ppo_rounds: int = 1
+    ppo_timesteps: int = 16384
+    ppo_rounds: int = 3  # alternating core and ceiling; the median (one round swung 0.6-0.8 under load)
     # configs/push_sparse.yaml's PPO (the project's training run), one torch thread as the trainer
     ppo: dict[str, Any] = field(
         default_factory=lambda: {"n_steps": 128, "batch_size": 512, "n_epochs": 5, "learning_rate": 3e-4}
