@@ -202,8 +202,9 @@ def box_checks() -> list[str]:
     )
 
 
-def box_rays(folder: str = "rays") -> Callable[[], list[str]]:
-    """The agent-ray sweep of a study (4, 8, 12, 30 rays), from its convergence.json and store."""
+def box_rays(folder: str = "rays", findings: bool = False) -> Callable[[], list[str]]:
+    """The agent-ray sweep of a study (4, 8, 12, 30 rays), from its convergence.json and store; with
+    `findings`, 6.3.1's findings against it."""
 
     def make() -> list[str]:
         d = BOX / folder
@@ -219,15 +220,44 @@ def box_rays(folder: str = "rays") -> Callable[[], list[str]]:
             rows.append([v.removeprefix("n_rays_"), c["reached"], ci(c["auc"]), ci(cell(d, v, "success_rate")),
                          num(float(np.mean(seconds[v])))])  # fmt: skip
         rows.sort(key=lambda r: int(r[0]))
-        return [
+        lines = [
             source(d / "convergence.json", d / "results.sqlite"),
             f"Convergence: `{conv['command']}`.",
             "",
         ] + table(
             ["agent rays", f"runs reaching {conv['threshold']} success", "area under the success curve",
              "final success (50 episodes)", "wall s per run (mean)"], rows)  # fmt: skip
+        return lines + ([""] + _ray_findings(d, conv) if findings else [])
 
     return make
+
+
+def _ray_findings(d: Path, conv: dict) -> list[str]:
+    """6.3.1's findings (Fig. 7, 10) against a ray sweep: converging in fewer episodes read as a larger
+    area under the success curve, the reward as the final evaluation's return, push-and-adjust as the
+    agent's mean heading change per decision (`smoothness`)."""
+    auc = {int(v.removeprefix("n_rays_")): c["auc"] for v, c in conv["variants"].items()}
+    ret = {int(v.removeprefix("n_rays_")): c for v, c in extra_cells(d, "return", "n_rays_8").items()}
+    turn = {int(v.removeprefix("n_rays_")): c for v, c in extra_cells(d, "smoothness", "n_rays_8").items()}
+
+    def both(cells, n, others, higher):
+        return "; ".join(f"{n} against {o}: {_claim(cells[n], cells[o], higher)}" for o in others)
+
+    rows = [
+        ["12 rays converge in fewer episodes than 4 or 8 (Fig. 7a)", "area under the success curve: "
+         + ", ".join(f"{n}: {ci(auc[n])}" for n in (4, 8, 12)), both(auc, 12, (4, 8), True)],
+        ["with few rays more samples are needed: 4 rays the slowest of 4, 8, 12 (125k against 100k and 102k episodes)",
+         "the same areas", both(auc, 4, (8, 12), False)],
+        ["the reward received is less for fewer rays (Fig. 7a: 4 and 8 rays 4, 12 rays 4.5)",
+         "return of the final evaluation: " + ", ".join(f"{n}: {ci(ret[n])}" for n in (4, 8, 12)),
+         both(ret, 12, (4, 8), True)],
+        ["more rays need more samples to converge (6.3.1's reasoning; 30 rays, Fig. 7b)",
+         f"area under the success curve: 30: {ci(auc[30])}, 12: {ci(auc[12])}", both(auc, 30, (12,), False)],
+        ["with 30 rays the agent pushes and adjusts, with 12 it pushes along a smooth curve (Fig. 10b)",
+         "mean heading change per decision [rad], final evaluation: "
+         + ", ".join(f"{n}: {ci(turn[n])}" for n in (12, 30)), both(turn, 30, (12,), True)],
+    ]  # fmt: skip
+    return table(["finding of the study (6.3.1)", "here", "agrees?"], rows)
 
 
 def box_obstacle_scale(folder: str = "obstacle_scale") -> Callable[[], list[str]]:
@@ -916,7 +946,7 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "reward-weights": box_weights,
         "reward-checks": box_checks,
         "rays": box_rays(),
-        "rays-full-task": box_rays("rays_full_task"),
+        "rays-full-task": box_rays("rays_full_task", findings=True),
         "obstacle-scale": box_obstacle_scale(),
         "obstacle-scale-fixed": box_obstacle_scale("obstacle_scale_fixed"),
         "obstacle-scale-fixed-long": box_obstacle_scale("obstacle_scale_fixed_long"),
