@@ -810,7 +810,7 @@ def expl_camera_full() -> list[str]:
         ["... with about 2.5 obstacle hits per target (6.4; Table 1: CPT 2.38 against the curriculum's 1.09)",
          f"CPT {ci(cam(cpt))} against {ci(lidar('curriculum', cpt))}",
          _claim(cam(cpt), lidar("curriculum", cpt), True) if targets
-         else "**untestable**: the camera models reach no target (CPT undefined)"],
+         else "**disagrees**: the camera models reach no target (CPT undefined), the study's about 3 a minute"],
         ["... taking about 3 times as long per target as the curriculum model (6.4; Table 1: 9.616 / 3.048 = 3.2)",
          f"curriculum TPM / camera TPM = {num(ratio)}",
          "**agrees**" if 2.0 <= ratio <= 4.5 else ("**disagrees**: " + ("less" if ratio < 2.0 else "more")
