@@ -1,0 +1,59 @@
+env:
+  id: boxpush2d/Push-v0
+  kwargs:
+    scene: sparse
+    action_mode: continuous
+    scene_params:
+      box_size:
+      - 6.0
+      - 3.0
+      agent_radius: 0.5
+      symmetric_goal: true
+      agent_spawn_radius:
+      - 4.0
+      - 7.0
+      agent_spawn_arc: 3.14159
+    observation:
+    - goal_in_box
+    - orientation
+    - box_in_agent
+    - agent_velocity
+    - agent_rays
+    - box_rays
+    - goal_in_agent
+rewards:
+  forward: 1.0
+  orientation: 0.05
+  collision: -1.0
+  time: -1.0
+algo: ppo
+hyperparameters:
+  learning_rate: 0.0003
+  n_steps: 256
+  batch_size: 1024
+  n_epochs: 5
+  gamma: 0.995
+  gae_lambda: 0.95
+  ent_coef: 0.005
+network:
+  hidden_units: 256
+  num_layers: 2
+  activation: silu
+  normalize_observations: true
+n_envs: 16
+vec_env: batched
+workers: 1
+total_timesteps: 6000000
+seed: 0
+eval:
+  every: 100000
+  episodes: 30
+  seed: 10000
+  deterministic: true
+  wall: null
+  follow_curriculum: false
+checkpoint_every: 100000
+curriculum: configs/push_curriculum.yaml
+intrinsic: null
+torch_threads: 1
+init_from: null
