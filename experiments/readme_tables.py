@@ -425,15 +425,53 @@ def box_reward_terms_full_task() -> list[str]:
     ] + table(["finding of the study (section, item)", "measured", "all terms", "term dropped", "agrees?"], rows)
 
 
-def box_sizes() -> list[str]:
-    d = BOX / "box_size"
-    doc = load(d / "sizes.json")
-    cells = list(doc["cells"])
-    order = sorted(
-        doc["summary"], key=lambda v: (v[:2], int(v.split("LV")[1]) if "LV" in v else 0)
-    )  # DA_LV1, _LV6, _LV11
-    rows = [[v] + [ci(doc["summary"][v][c]["success_rate"]) for c in cells] for v in order]
-    return [source(d / "sizes.json"), f"Evaluation: `{doc['command']}`.", ""] + table(["condition", *cells], rows)
+def box_sizes(folder: str = "box_size", findings: bool = False) -> Callable[[], list[str]]:
+    """Every box-size policy's success on every size (eval_grid's sizes.json); with `findings`, 6.4's
+    findings against it."""
+
+    def make() -> list[str]:
+        d = BOX / folder
+        if not (d / "sizes.json").exists():
+            return [f"Written by `{COMMAND}`: `{folder}.yaml` has no sizes.json yet (no finished run evaluated)."]
+        doc = load(d / "sizes.json")
+        cells = list(doc["cells"])
+        order = sorted(
+            doc["summary"], key=lambda v: (v[:2], int(v.split("LV")[1]) if "LV" in v else 0)
+        )  # DA_LV1, _LV6, _LV11
+        rows = [[v] + [ci(doc["summary"][v][c]["success_rate"]) for c in cells] for v in order]
+        lines = [source(d / "sizes.json"), f"Evaluation: `{doc['command']}`.", ""] + table(["condition", *cells], rows)
+        return lines + ([""] + _size_findings(doc["summary"]) if findings else [])
+
+    return make
+
+
+def _size_findings(summary: dict) -> list[str]:
+    """6.4's findings (Fig. 13) against the success of each condition's policies on each size."""
+
+    def c(v, size):
+        return summary.get(v, {}).get(size, {}).get("success_rate")
+
+    def pairs(items, higher):
+        return "; ".join(f"{a} against {b}: {_claim(c(*a.split(' on ')), c(*b.split(' on ')), higher)}"
+                         for a, b in items)  # fmt: skip
+
+    rows = [
+        ["DA: LV6 is the worst size, each policy on its own size (6.4, Fig. 13a)",
+         ", ".join(f"DA_{z} on {z}: {ci(c('DA_' + z, z))}" for z in ("LV1", "LV6", "LV11")),
+         pairs([("DA_LV6 on LV6", "DA_LV1 on LV1"), ("DA_LV6 on LV6", "DA_LV11 on LV11")], False)],
+        ["DB, trained LV1 -> LV6 -> LV11, pushes properly in LV6 and LV11 (6.4; here: on LV11, its last size)",
+         f"DB on LV11 (its last size): {ci(c('DB', 'LV11'))}",
+         "**agrees**" if (c("DB", "LV11") or {}).get("ci_low", 0) > 0.5 else "**disagrees** (not above one half)"],
+        ["... but after training fails on LV1 and LV6 (6.4: it forgets)",
+         ", ".join(f"DB on {z}: {ci(c('DB', z))}" for z in ("LV1", "LV6")),
+         pairs([("DB on LV1", "DA_LV1 on LV1"), ("DB on LV6", "DA_LV6 on LV6"),
+                ("DB on LV1", "DC on LV1"), ("DB on LV6", "DC on LV6")], False)],
+        ["DC, then trained on random sizes, handles every size (6.4)",
+         ", ".join(f"DC on {z}: {ci(c('DC', z))}" for z in ("LV1", "LV6", "LV11")),
+         "**agrees**" if all((c("DC", z) or {}).get("ci_low", 0) > 0.5 for z in ("LV1", "LV6", "LV11"))
+         else "**disagrees** (not above one half on every size)"],
+    ]  # fmt: skip
+    return table(["finding of the study (6.4)", "here", "agrees?"], rows)
 
 
 DENSE_WAYPOINTS = HERE / "animation" / "results" / "delivery_s16_dense_waypoints.json"
@@ -950,7 +988,8 @@ BLOCKS: dict[Path, dict[str, Callable[[], list[str]]]] = {
         "obstacle-scale": box_obstacle_scale(),
         "obstacle-scale-fixed": box_obstacle_scale("obstacle_scale_fixed"),
         "obstacle-scale-fixed-long": box_obstacle_scale("obstacle_scale_fixed_long"),
-        "box-size": box_sizes,
+        "box-size": box_sizes(),
+        "box-size-full-task": box_sizes("box_size_full_task", findings=True),
         "faithful-pilot": pilot_table(
             BOX / "faithful_pilot",
             "faithful_pilot.yaml",
