@@ -439,10 +439,31 @@ def box_sizes(folder: str = "box_size", findings: bool = False) -> Callable[[], 
             doc["summary"], key=lambda v: (v[:2], int(v.split("LV")[1]) if "LV" in v else 0)
         )  # DA_LV1, _LV6, _LV11
         rows = [[v] + [ci(doc["summary"][v][c]["success_rate"]) for c in cells] for v in order]
-        lines = [source(d / "sizes.json"), f"Evaluation: `{doc['command']}`.", ""] + table(["condition", *cells], rows)
+        lines = [source(d / "sizes.json"), f"Evaluation: `{doc['command']}`."]
+        if findings:  # a study still running: how much of it the table holds
+            evaluated = len({(r["variant"], r["seed"]) for r in doc["runs"]})
+            with Store(d / "results.sqlite") as store:
+                runs = store.runs()
+            lines.append(
+                f"{evaluated} of {len(runs)} runs evaluated ({sum(r.status == 'done' for r in runs)} finished)."
+            )
+        lines += [""] + table(["condition", *cells], rows)
         return lines + ([""] + _size_findings(doc["summary"]) if findings else [])
 
     return make
+
+
+def _above_half(cell: dict | None) -> str:
+    """Whether a success cell is above one half: agrees / disagrees when its CI lies on one side, else
+    the direction of its mean."""
+    if not cell or math.isnan(cell.get("mean", math.nan)):
+        return "–"
+    lo, hi = cell.get("ci_low", math.nan), cell.get("ci_high", math.nan)
+    if math.isnan(lo) or math.isnan(hi):
+        return f"direction {'agrees' if cell['mean'] > 0.5 else 'disagrees'} (CI undefined)"
+    if lo > 0.5 or hi < 0.5:
+        return "**agrees**" if lo > 0.5 else "**disagrees**"
+    return f"direction {'agrees' if cell['mean'] > 0.5 else 'disagrees'} (the CI holds one half)"
 
 
 def _size_findings(summary: dict) -> list[str]:
@@ -461,15 +482,14 @@ def _size_findings(summary: dict) -> list[str]:
          pairs([("DA_LV6 on LV6", "DA_LV1 on LV1"), ("DA_LV6 on LV6", "DA_LV11 on LV11")], False)],
         ["DB, trained LV1 -> LV6 -> LV11, pushes properly in LV6 and LV11 (6.4; here: on LV11, its last size)",
          f"DB on LV11 (its last size): {ci(c('DB', 'LV11'))}",
-         "**agrees**" if (c("DB", "LV11") or {}).get("ci_low", 0) > 0.5 else "**disagrees** (not above one half)"],
+         _above_half(c("DB", "LV11"))],
         ["... but after training fails on LV1 and LV6 (6.4: it forgets)",
          ", ".join(f"DB on {z}: {ci(c('DB', z))}" for z in ("LV1", "LV6")),
          pairs([("DB on LV1", "DA_LV1 on LV1"), ("DB on LV6", "DA_LV6 on LV6"),
                 ("DB on LV1", "DC on LV1"), ("DB on LV6", "DC on LV6")], False)],
         ["DC, then trained on random sizes, handles every size (6.4)",
          ", ".join(f"DC on {z}: {ci(c('DC', z))}" for z in ("LV1", "LV6", "LV11")),
-         "**agrees**" if all((c("DC", z) or {}).get("ci_low", 0) > 0.5 for z in ("LV1", "LV6", "LV11"))
-         else "**disagrees** (not above one half on every size)"],
+         "; ".join(f"{z}: {_above_half(c('DC', z))}" for z in ("LV1", "LV6", "LV11"))],
     ]  # fmt: skip
     return table(["finding of the study (6.4)", "here", "agrees?"], rows)
 
