@@ -444,9 +444,7 @@ def box_sizes(folder: str = "box_size", findings: bool = False) -> Callable[[], 
             evaluated = len({(r["variant"], r["seed"]) for r in doc["runs"]})
             with Store(d / "results.sqlite") as store:
                 runs = store.runs()
-            lines.append(
-                f"{evaluated} of {len(runs)} runs evaluated ({sum(r.status == 'done' for r in runs)} finished)."
-            )
+            lines.append(f"{evaluated} of {len(runs)} runs evaluated.")  # not the live store's count of finished
         lines += [""] + table(["condition", *cells], rows)
         return lines + ([""] + _size_findings(doc["summary"]) if findings else [])
 
